@@ -1,0 +1,23 @@
+/* hydroshell: impact of an elastic circular cylindrical shell on a thin layer of water
+ * (Korobkin's thin-layer model coupled to a normal-mode ring). One header for the library.
+ *
+ *   params.h      SI inputs, material presets, nondimensional parameters
+ *   shell.h       the ring in vacuo: stiffness blocks and frequencies (eqs 23-24)
+ *   jetroot.h     the jet root: conservation laws (11)-(15)
+ *   quadrature.h  Gauss-Legendre rules
+ *   model.h       one right-hand side of eqs (25)-(28) and the derived flow quantities
+ *   error.h       status codes
+ */
+#ifndef HYDROSHELL_H
+#define HYDROSHELL_H
+
+#define HS_VERSION "0.1.0"
+
+#include "hydroshell/error.h"
+#include "hydroshell/jetroot.h"
+#include "hydroshell/model.h"
+#include "hydroshell/params.h"
+#include "hydroshell/quadrature.h"
+#include "hydroshell/shell.h"
+
+#endif

@@ -1,0 +1,121 @@
+/* The coupled model: one right-hand side of eqs (25)-(28) with the turnover point c(t) as a
+ * state, and the flow quantities derived from the same evaluation.
+ *
+ * Everything here is nondimensional (scales in hs_nondim). theta = x/R throughout (eq. 17).
+ *
+ * Elastic state (size 4N + 3, offsets in hs_layout):
+ *     y = (a_0..a_N, b_1..b_N, a_0'..a_N', b_1'..b_N', c)
+ * Rigid state (size 1): y = (c). The rigid circle descends at unit speed,
+ *     f(x, t) = R - sqrt(R^2 - x^2) - t,
+ * Korobkin's rigid problem; it has no modal dynamics.
+ *
+ * After a successful hs_model_rhs() (or hs_model_hydro()) the model holds that point; the
+ * hs_model_flow / shape / velocity / pressure functions describe it. They are computed by the
+ * same code as the right-hand side, so output and dynamics never disagree.
+ */
+#ifndef HYDROSHELL_MODEL_H
+#define HYDROSHELL_MODEL_H
+
+#include <stddef.h>
+
+#include "hydroshell/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HS_QUADRATURE_DEFAULT 64
+
+typedef enum hs_structure {
+    HS_STRUCTURE_ELASTIC = 0, /* the ring of eqs (23)-(24) */
+    HS_STRUCTURE_RIGID = 1    /* rigid circle at constant unit speed, state (c) only */
+} hs_structure;
+
+typedef enum hs_motion {
+    /* The ring is free: the water slows its rigid descent through mode 1,
+     * (a_1 + b_1)'' = gamma p_1. The paper's setting. */
+    HS_MOTION_FREE = 0,
+    /* The rigid-body part of the descent is imposed, (a_1 + b_1)'' = 0: the shell is driven
+     * at the impact speed whatever the load (the reaction is not modelled). */
+    HS_MOTION_CONSTANT_VELOCITY = 1
+} hs_motion;
+
+typedef struct hs_model_options {
+    hs_structure structure;
+    hs_motion motion;     /* elastic structure only; the rigid circle always moves at unit speed */
+    int quadrature_nodes; /* Q, Gauss-Legendre nodes on [0, c]; 0 selects HS_QUADRATURE_DEFAULT */
+} hs_model_options;
+
+hs_model_options hs_model_options_default(void);
+
+/* Offsets of the state blocks. For the rigid structure only `c` and `size` are meaningful. */
+typedef struct hs_layout {
+    size_t a;    /* a_0..a_N      (N + 1) */
+    size_t b;    /* b_1..b_N      (N), b_n at b + n - 1 */
+    size_t da;   /* a_0'..a_N'    (N + 1) */
+    size_t db;   /* b_1'..b_N'    (N) */
+    size_t c;    /* turnover point */
+    size_t size; /* total */
+} hs_layout;
+
+/* The flow at the current point (all nondimensional). */
+typedef struct hs_flow {
+    double t, c;
+    double H_c;   /* gap 1 + f at x = c */
+    double U_c;   /* flux -int_0^c f_t at x = c */
+    double u_c;   /* liquid velocity U_c / H_c */
+    double c_dot; /* wetting speed, eq (15) */
+    double p_c;   /* pressure at the turnover point, eq (15) */
+    double h_j;   /* spray-jet thickness, eq (14) */
+    double H_min; /* smallest gap over the quadrature nodes and x = c */
+    double x_min; /* where H_min occurs */
+} hs_flow;
+
+typedef struct hs_model hs_model;
+
+/* Allocates a model for nd and opt (NULL: defaults). All memory the right-hand side needs is
+ * allocated here; hs_model_rhs allocates nothing. */
+int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
+                   size_t msglen);
+void hs_model_free(hs_model *m);
+
+hs_layout hs_model_layout(const hs_model *m);
+const hs_nondim *hs_model_nondim(const hs_model *m);
+const hs_model_options *hs_model_options_get(const hs_model *m);
+
+/* The rigid-body asymptotic state at a small t0 > 0 (notes, "The start is singular"):
+ * c = sqrt(6 R t0) and, for the elastic ring, the undeformed shell in rigid descent,
+ * a_1 = b_1 = -t0, a_1' = b_1' = -1, everything else 0. */
+int hs_model_rigid_start(const hs_model *m, double t0, double *y);
+
+/* y' = F(t, y): eqs (25)-(28) and c' from eq (15). Returns HS_SUCCESS, or a recoverable
+ * HS_EDOMAIN (c outside (0, R), H <= 0 at a node, H_c <= 1, non-finite state) or HS_ESINGULAR;
+ * on failure ydot is unspecified and the model holds no point. */
+int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot);
+
+/* The paper's K (length N + 1, eq 20 after the order swap) and S (row-major (N+1) x (N+1),
+ * S[m*(N+1) + n] = S_mn, eq 22 as corrected in the notes) at (t, y), such that the modal
+ * pressure is p_m = K_m - sum_n S_mn a_n''. Also sets the current point (without a''). */
+int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S);
+
+/* Quantities at the current point. The functions taking x accept any |x| <= c (the flow is
+ * symmetric); hs_model_shape accepts |x| < R. */
+const hs_flow *hs_model_flow(const hs_model *m);
+double hs_model_shape(const hs_model *m, double x);    /* f(x), eq (17) */
+double hs_model_velocity(const hs_model *m, double x); /* u(x) = U/H, eq (18) */
+/* Shell accelerations a_0''..a_N'' from the last hs_model_rhs (NULL for the rigid circle, whose
+ * acceleration is zero, or when no right-hand side has been evaluated). */
+const double *hs_model_acceleration(const hs_model *m);
+/* Pressure p(x), eq (10), with the time derivative u_t taken from the last hs_model_rhs; 0
+ * outside the contact region. HS_EINVAL if the current point has no accelerations. */
+int hs_model_pressure(const hs_model *m, double x, double *p);
+/* Modal pressure p_0..p_N, eq (19), into p (length N + 1), and the vertical hydrodynamic force
+ * per unit length int_{-c}^{c} p dx = pi R p_0 (eq 16 with theta = x/R). */
+int hs_model_modal_pressure(const hs_model *m, double *p);
+int hs_model_force(const hs_model *m, double *force);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

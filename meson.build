@@ -1,0 +1,62 @@
+project('hydroshell', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 0.63',
+  default_options : ['c_std=c17', 'warning_level=3', 'buildtype=debugoptimized', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments(cc.get_supported_arguments([
+  '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wconversion', '-Wno-sign-conversion',
+  '-Wdouble-promotion', '-Wundef', '-fno-math-errno']), language : 'c')
+# aligned_alloc and M_PI-free code need nothing beyond C17; POSIX for clock_gettime.
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+
+m_dep = cc.find_library('m', required : true)
+
+# SUNDIALS 6.4.1 on Debian ships a CMake package and no pkg-config file.
+sundials_modules = ['SUNDIALS::cvode_shared', 'SUNDIALS::nvecserial_shared',
+                    'SUNDIALS::sunmatrixdense_shared', 'SUNDIALS::sunlinsoldense_shared',
+                    'SUNDIALS::sunmatrixsparse_shared', 'SUNDIALS::sunlinsolklu_shared']
+sundials_dep = dependency('SUNDIALS', method : 'cmake', modules : sundials_modules,
+                          required : false)
+if not sundials_dep.found()
+  sundials_libs = []
+  foreach l : ['sundials_cvode', 'sundials_nvecserial', 'sundials_sunmatrixdense',
+               'sundials_sunlinsoldense', 'sundials_sunmatrixsparse', 'sundials_sunlinsolklu']
+    sundials_libs += cc.find_library(l, required : true)
+  endforeach
+  sundials_dep = declare_dependency(dependencies : sundials_libs)
+endif
+klu_dep = declare_dependency(
+  dependencies : cc.find_library('klu', required : true),
+  include_directories : include_directories('/usr/include/suitesparse'))
+if not cc.has_header('klu.h', include_directories : include_directories('/usr/include/suitesparse'))
+  error('klu.h not found: install libsuitesparse-dev')
+endif
+# libsundials-dev pulls in the MPI build of HDF5, which a bare 'hdf5' would resolve to.
+hdf5_dep = dependency('hdf5-serial', required : true)
+
+inc = include_directories('include')
+
+hydroshell_sources = files(
+  'src/error.c',
+  'src/params.c',
+  'src/quadrature.c',
+  'src/jetroot.c',
+  'src/shell.c',
+  'src/linalg.c',
+  'src/model.c',
+)
+
+libhydroshell = static_library('hydroshell', hydroshell_sources,
+  include_directories : inc,
+  dependencies : [m_dep])
+hydroshell_dep = declare_dependency(link_with : libhydroshell, include_directories : inc,
+  dependencies : [m_dep])
+
+executable('hydroshell-demo', 'src/demo/hydroshell_demo.c',
+  dependencies : [hydroshell_dep, sundials_dep, klu_dep, hdf5_dep],
+  install : true)
+
+subdir('tests')
+subdir('benchmarks')

@@ -1,0 +1,559 @@
+#include "hydroshell/model.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hydroshell/error.h"
+#include "hydroshell/jetroot.h"
+#include "hydroshell/quadrature.h"
+#include "hydroshell/shell.h"
+#include "linalg.h"
+
+#define PI 3.14159265358979323846
+
+/* What the current point holds. */
+enum { POINT_NONE = 0, POINT_KINEMATICS = 1, POINT_ACCELERATION = 2 };
+
+struct hs_model {
+    hs_nondim nd;
+    hs_model_options opt;
+    hs_layout lay;
+    int N, Q;
+    size_t nq;  /* Q rounded up to a multiple of 8: the row stride of the tables */
+    size_t nm;  /* N + 1 */
+
+    double *block; /* the single allocation everything below lives in */
+    double *z, *w; /* Gauss-Legendre rule on [-1, 1] */
+    double *xi, *om; /* nodes and weights on [0, c] */
+    double *ctab, *stab; /* cos(k xi/R), sin(k xi/R) for k = 0..N, row k at k*nq */
+    double *rprev, *rcur; /* rolling rows of the cosine recurrence for k = N+1..2N */
+    double *H, *invH, *ft, *U; /* gap, 1/H, f_t, U(xi; a') at the nodes */
+    double *wA, *wB, *wx; /* node weights of the K and S moments */
+    double *moment; /* C_k = int_0^c cos(k xi/R)/H, k = 0..2N */
+    double *kaa, *kab, *kbb; /* stiffness blocks, eqs (23)-(24) */
+    double *K;   /* eq (20) */
+    double *G;   /* diag(1/2, 1, ...) S: symmetric, positive semi-definite */
+    double *L;   /* Cholesky factor of diag(1/2, 1, ...) + gamma G */
+    double *acc; /* a'' */
+    double *a, *da; /* a and a' of the current point */
+    double *bcur;   /* b of the current point, b_n at n (b_0 = 0) */
+
+    hs_flow flow;
+    int point;
+};
+
+hs_model_options hs_model_options_default(void)
+{
+    hs_model_options o = {HS_STRUCTURE_ELASTIC, HS_MOTION_FREE, HS_QUADRATURE_DEFAULT};
+    return o;
+}
+
+static size_t round8(size_t n) { return (n + 7u) & ~(size_t)7u; }
+
+int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
+                   size_t msglen)
+{
+    if (out == NULL || nd == NULL) return hs_error(msg, msglen, HS_EINVAL, "no parameters given");
+    *out = NULL;
+    hs_model_options o = opt ? *opt : hs_model_options_default();
+    if (o.quadrature_nodes == 0) o.quadrature_nodes = HS_QUADRATURE_DEFAULT;
+    if (o.quadrature_nodes < 2 || o.quadrature_nodes > HS_QUADRATURE_MAX)
+        return hs_error(msg, msglen, HS_EINVAL, "quadrature_nodes must lie in [2, %d] (got %d)",
+                        HS_QUADRATURE_MAX, o.quadrature_nodes);
+    if (o.structure != HS_STRUCTURE_ELASTIC && o.structure != HS_STRUCTURE_RIGID)
+        return hs_error(msg, msglen, HS_EINVAL, "unknown structure %d", (int)o.structure);
+    if (o.motion != HS_MOTION_FREE && o.motion != HS_MOTION_CONSTANT_VELOCITY)
+        return hs_error(msg, msglen, HS_EINVAL, "unknown motion %d", (int)o.motion);
+    if (nd->modes < 1 || nd->modes > HS_MODES_MAX)
+        return hs_error(msg, msglen, HS_EINVAL, "modes must lie in [1, %d] (got %d)",
+                        HS_MODES_MAX, nd->modes);
+    if (!(nd->R > 0.0) || !(nd->alpha > 0.0) || !(nd->beta > 0.0) || !(nd->gamma > 0.0))
+        return hs_error(msg, msglen, HS_EINVAL,
+                        "nondimensional parameters R, alpha, beta, gamma must be positive");
+
+    hs_model *m = calloc(1, sizeof *m);
+    if (m == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model");
+    m->nd = *nd;
+    m->opt = o;
+    m->N = nd->modes;
+    m->Q = o.quadrature_nodes;
+    m->nq = round8((size_t)m->Q);
+    m->nm = (size_t)m->N + 1;
+    const size_t N = (size_t)m->N, nq = m->nq, nm = m->nm;
+
+    if (o.structure == HS_STRUCTURE_RIGID) {
+        m->lay = (hs_layout){0, 0, 0, 0, 0, 1};
+    } else {
+        m->lay.a = 0;
+        m->lay.b = nm;
+        m->lay.da = nm + N;
+        m->lay.db = 2 * nm + N;
+        m->lay.c = 2 * nm + 2 * N;
+        m->lay.size = m->lay.c + 1;
+    }
+
+    /* One block, every array padded to 8 doubles (64 bytes) so rows stay aligned alike. */
+    const size_t r8nm = round8(nm);
+    const size_t total = 4 * nq                 /* z, w, xi, om */
+                         + 2 * nm * nq          /* ctab, stab */
+                         + 2 * nq               /* rprev, rcur */
+                         + 7 * nq               /* H, invH, ft, U, wA, wB, wx */
+                         + round8(2 * N + 1)    /* moment */
+                         + 3 * r8nm             /* kaa, kab, kbb */
+                         + r8nm                 /* K */
+                         + 2 * nm * nm + 8      /* G, L */
+                         + 4 * r8nm;            /* acc, a, da, bcur */
+    m->block = aligned_alloc(64, round8(total) * sizeof(double));
+    if (m->block == NULL) {
+        free(m);
+        return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model (%zu doubles)",
+                        total);
+    }
+    memset(m->block, 0, round8(total) * sizeof(double));
+    double *p = m->block;
+#define CARVE(ptr, n) (ptr = p, p += (n))
+    CARVE(m->z, nq);
+    CARVE(m->w, nq);
+    CARVE(m->xi, nq);
+    CARVE(m->om, nq);
+    CARVE(m->ctab, nm * nq);
+    CARVE(m->stab, nm * nq);
+    CARVE(m->rprev, nq);
+    CARVE(m->rcur, nq);
+    CARVE(m->H, nq);
+    CARVE(m->invH, nq);
+    CARVE(m->ft, nq);
+    CARVE(m->U, nq);
+    CARVE(m->wA, nq);
+    CARVE(m->wB, nq);
+    CARVE(m->wx, nq);
+    CARVE(m->moment, round8(2 * N + 1));
+    CARVE(m->kaa, r8nm);
+    CARVE(m->kab, r8nm);
+    CARVE(m->kbb, r8nm);
+    CARVE(m->K, r8nm);
+    CARVE(m->G, nm * nm);
+    CARVE(m->L, nm * nm + 8);
+    CARVE(m->acc, r8nm);
+    CARVE(m->a, r8nm);
+    CARVE(m->da, r8nm);
+    CARVE(m->bcur, r8nm);
+#undef CARVE
+
+    int s = hs_gauss_legendre(m->Q, m->z, m->w);
+    if (s) {
+        hs_model_free(m);
+        return hs_error(msg, msglen, s, "cannot build the %d-point Gauss-Legendre rule", m->Q);
+    }
+    for (size_t n = 0; n < nm; n++) {
+        hs_stiffness k = hs_shell_stiffness(nd, (int)n);
+        m->kaa[n] = k.k_aa;
+        m->kab[n] = k.k_ab;
+        m->kbb[n] = k.k_bb;
+    }
+    *out = m;
+    return HS_SUCCESS;
+}
+
+void hs_model_free(hs_model *m)
+{
+    if (m == NULL) return;
+    free(m->block);
+    free(m);
+}
+
+hs_layout hs_model_layout(const hs_model *m) { return m->lay; }
+const hs_nondim *hs_model_nondim(const hs_model *m) { return &m->nd; }
+const hs_model_options *hs_model_options_get(const hs_model *m) { return &m->opt; }
+
+int hs_model_rigid_start(const hs_model *m, double t0, double *y)
+{
+    if (!(t0 > 0.0) || !isfinite(t0) || y == NULL) return HS_EINVAL;
+    const hs_layout *l = &m->lay;
+    memset(y, 0, l->size * sizeof *y);
+    y[l->c] = sqrt(6.0 * m->nd.R * t0);
+    if (m->opt.structure == HS_STRUCTURE_ELASTIC) {
+        y[l->a + 1] = -t0;
+        y[l->b] = -t0; /* b_1 */
+        y[l->da + 1] = -1.0;
+        y[l->db] = -1.0;
+    }
+    return HS_SUCCESS;
+}
+
+/* ---- Geometry and kinematics -------------------------------------------------------------- */
+
+/* Circle part of eq (17): R - sqrt(R^2 - x^2), written as x^2 / (R + sqrt(R^2 - x^2)) to keep
+ * its relative accuracy at small x, where the start happens. */
+static double circle_sag(double R, double x)
+{
+    return x * x / (R + sqrt((R - x) * (R + x)));
+}
+
+/* H, f_t, U(x; a') and U(x; a'') at one point, for either structure: eqs (17)-(18) with
+ * libm's trigonometric functions (used off the quadrature nodes, for output). */
+typedef struct point_kin {
+    double H, ft, U, Uacc;
+} point_kin;
+
+static point_kin kinematics_at(const hs_model *m, double x, int with_acc)
+{
+    const double R = m->nd.R;
+    point_kin k;
+    if (m->opt.structure == HS_STRUCTURE_RIGID) {
+        k.H = 1.0 + circle_sag(R, x) - m->flow.t;
+        k.ft = -1.0;
+        k.U = x;
+        k.Uacc = 0.0;
+        return k;
+    }
+    const double th = x / R, c1 = cos(th), s1 = sin(th);
+    double cn = 1.0, sn = 0.0;
+    double H = 1.0 + circle_sag(R, x) + 0.5 * m->a[0];
+    double ft = 0.5 * m->da[0];
+    double U = -0.5 * m->da[0] * x;
+    double Uacc = with_acc ? -0.5 * m->acc[0] * x : 0.0;
+    for (int n = 1; n <= m->N; n++) {
+        const double cnew = cn * c1 - sn * s1;
+        sn = sn * c1 + cn * s1;
+        cn = cnew;
+        H += m->a[n] * cn;
+        ft += m->da[n] * cn;
+        U -= R * m->da[n] / n * sn;
+        if (with_acc) Uacc -= R * m->acc[n] / n * sn;
+    }
+    k.H = H;
+    k.ft = ft;
+    k.U = U;
+    k.Uacc = Uacc;
+    return k;
+}
+
+/* Nodes and weights of the Q-point rule on [0, c]; then the tables cos(k xi/R), sin(k xi/R),
+ * k = 0..N, by the rotation recurrence (errors grow like k * eps, no drift in amplitude). */
+static void build_nodes(hs_model *m, double c)
+{
+    const size_t Q = (size_t)m->Q, nq = m->nq;
+    const double half = 0.5 * c, invR = 1.0 / m->nd.R;
+    double *c1 = m->ctab + nq, *s1 = m->stab + nq;
+    for (size_t q = 0; q < Q; q++) {
+        m->xi[q] = half * (1.0 + m->z[q]);
+        m->om[q] = half * m->w[q];
+        m->ctab[q] = 1.0;
+        m->stab[q] = 0.0;
+        const double th = m->xi[q] * invR;
+        c1[q] = cos(th);
+        s1[q] = sin(th);
+    }
+    for (size_t k = 2; k <= (size_t)m->N; k++) {
+        const double *cp = m->ctab + (k - 1) * nq, *sp = m->stab + (k - 1) * nq;
+        double *ck = m->ctab + k * nq, *sk = m->stab + k * nq;
+        for (size_t q = 0; q < Q; q++) {
+            ck[q] = cp[q] * c1[q] - sp[q] * s1[q];
+            sk[q] = sp[q] * c1[q] + cp[q] * s1[q];
+        }
+    }
+}
+
+/* Eqs (17)-(18) at the nodes: H = 1 + f, f_t and U(xi; a') for the elastic ring. */
+static void elastic_node_kinematics(hs_model *m)
+{
+    const size_t Q = (size_t)m->Q, nq = m->nq;
+    const double R = m->nd.R;
+    double *H = m->H, *ft = m->ft, *U = m->U;
+    for (size_t q = 0; q < Q; q++) {
+        H[q] = 1.0 + circle_sag(R, m->xi[q]) + 0.5 * m->a[0];
+        ft[q] = 0.5 * m->da[0];
+        U[q] = -0.5 * m->da[0] * m->xi[q];
+    }
+    for (int n = 1; n <= m->N; n++) {
+        const double an = m->a[n], dan = m->da[n], un = -R * m->da[n] / n;
+        const double *cn = m->ctab + (size_t)n * nq, *sn = m->stab + (size_t)n * nq;
+        for (size_t q = 0; q < Q; q++) {
+            H[q] += an * cn[q];
+            ft[q] += dan * cn[q];
+            U[q] += un * sn[q];
+        }
+    }
+}
+
+static void rigid_node_kinematics(hs_model *m, double t)
+{
+    const double R = m->nd.R;
+    for (size_t q = 0; q < (size_t)m->Q; q++) {
+        m->H[q] = 1.0 + circle_sag(R, m->xi[q]) - t;
+        m->ft[q] = -1.0;
+        m->U[q] = m->xi[q];
+    }
+}
+
+/* Loads the state, builds the nodes and evaluates the kinematics, the jet root (eqs 14-15)
+ * and K (eq 20 with the order of integration swapped, notes "Modal projection"). */
+static int evaluate_flow(hs_model *m, double t, const double *y)
+{
+    m->point = POINT_NONE;
+    const double R = m->nd.R;
+    const double c = y[m->lay.c];
+    if (!(c > 0.0) || !(c < R) || !isfinite(t)) return HS_EDOMAIN;
+    const int elastic = m->opt.structure == HS_STRUCTURE_ELASTIC;
+    const size_t nm = m->nm, Q = (size_t)m->Q, nq = m->nq;
+
+    if (elastic) {
+        memcpy(m->a, y + m->lay.a, nm * sizeof *m->a);
+        memcpy(m->da, y + m->lay.da, nm * sizeof *m->da);
+        m->bcur[0] = 0.0;
+        memcpy(m->bcur + 1, y + m->lay.b, (nm - 1) * sizeof *m->bcur);
+    }
+    m->flow.t = t;
+    m->flow.c = c;
+
+    build_nodes(m, c);
+    if (elastic)
+        elastic_node_kinematics(m);
+    else
+        rigid_node_kinematics(m, t);
+
+    const point_kin kc = kinematics_at(m, c, 0);
+    double Hmin = kc.H, xmin = c;
+    for (size_t q = 0; q < Q; q++) {
+        if (!(m->H[q] > 0.0)) return HS_EDOMAIN; /* also rejects NaN */
+        if (m->H[q] < Hmin) Hmin = m->H[q], xmin = m->xi[q];
+        m->invH[q] = 1.0 / m->H[q];
+    }
+    hs_jetroot jr;
+    if (hs_jetroot_solve(kc.H, kc.U, &jr)) return HS_EDOMAIN;
+    m->flow.H_c = kc.H;
+    m->flow.U_c = kc.U;
+    m->flow.u_c = kc.U / kc.H;
+    m->flow.c_dot = jr.c_dot;
+    m->flow.p_c = jr.p_c;
+    m->flow.h_j = jr.h_j;
+    m->flow.H_min = Hmin;
+    m->flow.x_min = xmin;
+
+    /* K_m = (2/(pi R)) [ (p_c + u_c^2/2) Phi_m(c) - (1/2) int u^2 cos(m x/R)
+     *                   - int U f_t Phi_m / H^2 ],   Phi_0 = xi, Phi_m = (R/m) sin(m xi/R). */
+    double sumA = 0.0, sumBx = 0.0;
+    for (size_t q = 0; q < Q; q++) {
+        const double u = m->U[q] * m->invH[q];
+        m->wA[q] = -0.5 * m->om[q] * u * u;
+        m->wB[q] = -m->om[q] * m->U[q] * m->ft[q] * m->invH[q] * m->invH[q];
+        sumA += m->wA[q];
+        sumBx += m->wB[q] * m->xi[q];
+    }
+    const double scale = 2.0 / (PI * R);
+    const double edge = jr.p_c + 0.5 * m->flow.u_c * m->flow.u_c;
+    m->K[0] = scale * (edge * c + sumA + sumBx);
+    const double thc = c / R, c1 = cos(thc), s1 = sin(thc);
+    double cn = 1.0, sn = 0.0;
+    for (size_t n = 1; n < nm; n++) {
+        const double cnew = cn * c1 - sn * s1;
+        sn = sn * c1 + cn * s1;
+        cn = cnew;
+        const double *ck = m->ctab + n * nq, *sk = m->stab + n * nq;
+        double sa = 0.0, sb = 0.0;
+        for (size_t q = 0; q < Q; q++) {
+            sa += m->wA[q] * ck[q];
+            sb += m->wB[q] * sk[q];
+        }
+        m->K[n] = scale * (edge * R / (double)n * sn + sa + R / (double)n * sb);
+    }
+    m->point = POINT_KINEMATICS;
+    return HS_SUCCESS;
+}
+
+/* G = diag(1/2, 1, ...) S (eq 22, notes), from the cosine moments C_k = int_0^c cos(k xi/R)/H,
+ * k = 0..2N, via sin a sin b = (cos(a - b) - cos(a + b))/2, and the row with xi:
+ *     G_mn = (R/(pi m n)) (C_|m-n| - C_{m+n})          m, n >= 1
+ *     G_m0 = G_0m = (1/(pi m)) int_0^c xi sin(m xi/R)/H
+ *     G_00 = (1/(2 pi R)) int_0^c xi^2/H. */
+static void build_added_mass(hs_model *m)
+{
+    const size_t nm = m->nm, Q = (size_t)m->Q, nq = m->nq, N = (size_t)m->N;
+    const double R = m->nd.R;
+    double g00 = 0.0;
+    for (size_t q = 0; q < Q; q++) {
+        m->wx[q] = m->om[q] * m->invH[q];
+        g00 += m->wx[q] * m->xi[q] * m->xi[q];
+    }
+    for (size_t k = 0; k <= N; k++) {
+        const double *ck = m->ctab + k * nq;
+        double s = 0.0;
+        for (size_t q = 0; q < Q; q++) s += m->wx[q] * ck[q];
+        m->moment[k] = s;
+    }
+    /* k = N+1..2N without storing rows: cos((k+1)t) = 2 cos t cos(kt) - cos((k-1)t). */
+    if (N >= 1) {
+        const double *c1 = m->ctab + nq;
+        memcpy(m->rprev, m->ctab + (N - 1) * nq, Q * sizeof(double));
+        memcpy(m->rcur, m->ctab + N * nq, Q * sizeof(double));
+        for (size_t k = N + 1; k <= 2 * N; k++) {
+            double s = 0.0;
+            for (size_t q = 0; q < Q; q++) {
+                const double next = 2.0 * c1[q] * m->rcur[q] - m->rprev[q];
+                m->rprev[q] = m->rcur[q];
+                m->rcur[q] = next;
+                s += m->wx[q] * next;
+            }
+            m->moment[k] = s;
+        }
+    }
+    double *G = m->G;
+    G[0] = g00 / (2.0 * PI * R);
+    for (size_t n = 1; n < nm; n++) {
+        const double *sk = m->stab + n * nq;
+        double s = 0.0;
+        for (size_t q = 0; q < Q; q++) s += m->wx[q] * m->xi[q] * sk[q];
+        G[n] = G[n * nm] = s / (PI * (double)n);
+    }
+    for (size_t i = 1; i < nm; i++)
+        for (size_t j = i; j < nm; j++) {
+            const double g =
+                R / (PI * (double)(i * j)) * (m->moment[j - i] - m->moment[i + j]);
+            G[i * nm + j] = G[j * nm + i] = g;
+        }
+}
+
+int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S)
+{
+    int s = evaluate_flow(m, t, y);
+    if (s) return s;
+    build_added_mass(m);
+    const size_t nm = m->nm;
+    if (K) memcpy(K, m->K, nm * sizeof *K);
+    if (S)
+        for (size_t i = 0; i < nm; i++)
+            for (size_t j = 0; j < nm; j++) S[i * nm + j] = (i == 0 ? 2.0 : 1.0) * m->G[i * nm + j];
+    return HS_SUCCESS;
+}
+
+/* Eqs (25)-(28). (I + gamma S) a'' = gamma K - D1 a + D2 b is solved in its symmetric form
+ *     (W^-1 + gamma G) a'' = W^-1 (gamma K - D1 a + D2 b),   S = W G, W = diag(2, 1, ...),
+ * whose matrix is positive definite, so a Cholesky factorisation suffices and fails exactly
+ * when the model does. With the descent imposed, a_1'' = -b_1'' is known and the system is
+ * solved for the other modes. */
+int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
+{
+    int s = evaluate_flow(m, t, y);
+    if (s) return s;
+    const hs_layout *l = &m->lay;
+    if (m->opt.structure == HS_STRUCTURE_RIGID) {
+        ydot[l->c] = m->flow.c_dot;
+        return HS_SUCCESS;
+    }
+    build_added_mass(m);
+    const size_t nm = m->nm;
+    const double gamma = m->nd.gamma;
+    double *L = m->L, *x = m->acc;
+    for (size_t i = 0; i < nm; i++) {
+        const double wi = i == 0 ? 0.5 : 1.0;
+        x[i] = wi * (gamma * m->K[i] - m->kaa[i] * m->a[i] - m->kab[i] * m->bcur[i]);
+        for (size_t j = 0; j <= i; j++) L[i * nm + j] = gamma * m->G[i * nm + j];
+        L[i * nm + i] += wi;
+    }
+    const int imposed = m->opt.motion == HS_MOTION_CONSTANT_VELOCITY;
+    double b1acc = 0.0;
+    if (imposed) {
+        b1acc = -(m->kab[1] * m->a[1] + m->kbb[1] * m->bcur[1]);
+        const double a1acc = -b1acc;
+        for (size_t i = 0; i < nm; i++) {
+            if (i == 1) continue;
+            x[i] -= m->G[i * nm + 1] * gamma * a1acc;
+        }
+        for (size_t j = 0; j < nm; j++) L[1 * nm + j] = 0.0;
+        for (size_t i = 2; i < nm; i++) L[i * nm + 1] = 0.0;
+        L[1 * nm + 1] = 1.0;
+        x[1] = a1acc;
+    }
+    s = hs_cholesky(nm, L);
+    if (s) {
+        m->point = POINT_NONE;
+        return s;
+    }
+    hs_cholesky_solve(nm, L, x);
+
+    memcpy(ydot + l->a, y + l->da, nm * sizeof *ydot);
+    memcpy(ydot + l->b, y + l->db, (nm - 1) * sizeof *ydot);
+    memcpy(ydot + l->da, x, nm * sizeof *ydot);
+    for (size_t n = 1; n < nm; n++)
+        ydot[l->db + n - 1] = -(m->kab[n] * m->a[n] + m->kbb[n] * m->bcur[n]);
+    ydot[l->c] = m->flow.c_dot;
+    m->point = POINT_ACCELERATION;
+    return HS_SUCCESS;
+}
+
+const hs_flow *hs_model_flow(const hs_model *m) { return &m->flow; }
+
+double hs_model_shape(const hs_model *m, double x)
+{
+    return kinematics_at(m, fabs(x), 0).H - 1.0;
+}
+
+double hs_model_velocity(const hs_model *m, double x)
+{
+    const point_kin k = kinematics_at(m, fabs(x), 0);
+    return copysign(k.U / k.H, x);
+}
+
+const double *hs_model_acceleration(const hs_model *m)
+{
+    if (m->opt.structure == HS_STRUCTURE_RIGID || m->point != POINT_ACCELERATION) return NULL;
+    return m->acc;
+}
+
+static int has_acceleration(const hs_model *m)
+{
+    return m->opt.structure == HS_STRUCTURE_RIGID ? m->point >= POINT_KINEMATICS
+                                                  : m->point == POINT_ACCELERATION;
+}
+
+/* Eq (10): p(x) = p_c + (u_c^2 - u(x)^2)/2 + int_x^c u_t, with
+ * u_t = U(xi; a'')/H - U(xi; a') f_t / H^2, the inner integral by the model's Gauss rule on
+ * [x, c]. */
+int hs_model_pressure(const hs_model *m, double x, double *p)
+{
+    if (!has_acceleration(m)) return HS_EINVAL;
+    const double c = m->flow.c, ax = fabs(x);
+    if (ax > c) {
+        *p = 0.0;
+        return HS_SUCCESS;
+    }
+    const point_kin kx = kinematics_at(m, ax, 0);
+    const double ux = kx.U / kx.H;
+    const double half = 0.5 * (c - ax);
+    double integral = 0.0;
+    for (int q = 0; q < m->Q; q++) {
+        const double xi = ax + half * (1.0 + m->z[q]);
+        const point_kin k = kinematics_at(m, xi, 1);
+        integral += half * m->w[q] * (k.Uacc / k.H - k.U * k.ft / (k.H * k.H));
+    }
+    *p = m->flow.p_c + 0.5 * (m->flow.u_c * m->flow.u_c - ux * ux) + integral;
+    return HS_SUCCESS;
+}
+
+/* Eq (19): p_m = K_m - sum_n S_mn a_n'', with S = W G. */
+int hs_model_modal_pressure(const hs_model *m, double *p)
+{
+    if (!has_acceleration(m)) return HS_EINVAL;
+    const size_t nm = m->nm;
+    const int rigid = m->opt.structure == HS_STRUCTURE_RIGID;
+    for (size_t i = 0; i < nm; i++) {
+        double s = 0.0;
+        if (!rigid)
+            for (size_t j = 0; j < nm; j++) s += m->G[i * nm + j] * m->acc[j];
+        p[i] = m->K[i] - (i == 0 ? 2.0 : 1.0) * s;
+    }
+    return HS_SUCCESS;
+}
+
+int hs_model_force(const hs_model *m, double *force)
+{
+    if (!has_acceleration(m)) return HS_EINVAL;
+    double s = 0.0;
+    if (m->opt.structure == HS_STRUCTURE_ELASTIC)
+        for (size_t j = 0; j < m->nm; j++) s += m->G[j] * m->acc[j];
+    *force = PI * m->nd.R * (m->K[0] - 2.0 * s);
+    return HS_SUCCESS;
+}

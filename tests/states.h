@@ -1,0 +1,31 @@
+/* Random but admissible shell states for the model tests (shared by several test programs). */
+#ifndef HS_TEST_STATES_H
+#define HS_TEST_STATES_H
+
+#include <math.h>
+
+#include "harness.h"
+#include "hydroshell/model.h"
+
+/* Fills y with a deformed, descending shell wetted up to c (c/R <= 0.6): a_1 = b_1 near half
+ * the circle's sag d at c, a_1' = b_1' near -1, the other coefficients random, of size d/10 and
+ * decaying with n, so that H > 0 on [0, c] and H_c > 1. */
+static inline void random_state(const hs_model *m, ht_rng *r, double c, double *y)
+{
+    const hs_layout l = hs_model_layout(m);
+    const int N = hs_model_nondim(m)->modes;
+    const double R = hs_model_nondim(m)->R, d = R - sqrt(R * R - c * c);
+    for (size_t i = 0; i < l.size; i++) y[i] = 0.0;
+    y[l.a] = ht_uniform(r, -0.1, 0.1) * d;
+    y[l.da] = ht_uniform(r, -0.5, 0.5);
+    for (int n = 1; n <= N; n++) {
+        const double n2 = (double)n * n;
+        y[l.a + n] = (n == 1 ? -0.5 * d : 0.0) + ht_uniform(r, -0.1, 0.1) * d / n2;
+        y[l.da + n] = (n == 1 ? -1.0 : 0.0) + ht_uniform(r, -0.5, 0.5) / n;
+        y[l.b + n - 1] = (n == 1 ? -0.5 * d : 0.0) + ht_uniform(r, -0.1, 0.1) * d / n2;
+        y[l.db + n - 1] = (n == 1 ? -1.0 : 0.0) + ht_uniform(r, -0.5, 0.5) / n;
+    }
+    y[l.c] = c;
+}
+
+#endif
