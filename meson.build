@@ -46,13 +46,19 @@ hydroshell_sources = files(
   'src/shell.c',
   'src/linalg.c',
   'src/model.c',
+  'src/strain.c',
+  'src/jacobian.c',
+  'src/events.c',
+  'src/run.c',
+  'src/integrate_cvode.c',
+  'src/integrate_rk4.c',
 )
 
 libhydroshell = static_library('hydroshell', hydroshell_sources,
   include_directories : inc,
-  dependencies : [m_dep])
+  dependencies : [m_dep, sundials_dep, klu_dep])
 hydroshell_dep = declare_dependency(link_with : libhydroshell, include_directories : inc,
-  dependencies : [m_dep])
+  dependencies : [m_dep, sundials_dep, klu_dep])
 
 executable('hydroshell-demo', 'src/demo/hydroshell_demo.c',
   dependencies : [hydroshell_dep, sundials_dep, klu_dep, hdf5_dep],

@@ -2,3 +2,6 @@ bench_rhs = executable('bench_rhs', 'bench_rhs.c', dependencies : [hydroshell_de
 benchmark('rhs', bench_rhs, timeout : 600)
 # CI only checks that the benchmark builds and runs on a tiny size.
 test('bench_rhs_tiny', bench_rhs, args : ['--tiny'], suite : 'bench')
+bench_run = executable('bench_run', 'bench_run.c', dependencies : [hydroshell_dep])
+benchmark('run', bench_run, timeout : 600)
+test('bench_run_tiny', bench_run, args : ['--tiny'], suite : 'bench')

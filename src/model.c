@@ -316,10 +316,8 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
         rigid_node_kinematics(m, t);
 
     const point_kin kc = kinematics_at(m, c, 0);
-    double Hmin = kc.H, xmin = c;
     for (size_t q = 0; q < Q; q++) {
         if (!(m->H[q] > 0.0)) return HS_EDOMAIN; /* also rejects NaN */
-        if (m->H[q] < Hmin) Hmin = m->H[q], xmin = m->xi[q];
         m->invH[q] = 1.0 / m->H[q];
     }
     hs_jetroot jr;
@@ -330,8 +328,6 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
     m->flow.c_dot = jr.c_dot;
     m->flow.p_c = jr.p_c;
     m->flow.h_j = jr.h_j;
-    m->flow.H_min = Hmin;
-    m->flow.x_min = xmin;
 
     /* K_m = (2/(pi R)) [ (p_c + u_c^2/2) Phi_m(c) - (1/2) int u^2 cos(m x/R)
      *                   - int U f_t Phi_m / H^2 ],   Phi_0 = xi, Phi_m = (R/m) sin(m xi/R). */
@@ -414,6 +410,63 @@ static void build_added_mass(hs_model *m)
                 R / (PI * (double)(i * j)) * (m->moment[j - i] - m->moment[i + j]);
             G[i * nm + j] = G[j * nm + i] = g;
         }
+}
+
+int hs_model_kinematics(hs_model *m, double t, const double *y) { return evaluate_flow(m, t, y); }
+
+/* H'(x) and H''(x) of eq (17) for the elastic ring. */
+static void gap_slope(const hs_model *m, double x, double *d1, double *d2)
+{
+    const double R = m->nd.R, r2 = (R - x) * (R + x), sq = sqrt(r2);
+    double g1 = x / sq, g2 = R * R / (r2 * sq);
+    const double th = x / R, c1 = cos(th), s1 = sin(th);
+    double cn = 1.0, sn = 0.0;
+    for (int n = 1; n <= m->N; n++) {
+        const double cnew = cn * c1 - sn * s1;
+        sn = sn * c1 + cn * s1;
+        cn = cnew;
+        const double k = n / R;
+        g1 -= m->a[n] * k * sn;
+        g2 -= m->a[n] * k * k * cn;
+    }
+    *d1 = g1;
+    *d2 = g2;
+}
+
+void hs_model_gap_minimum(const hs_model *m, double *xmin, double *Hmin)
+{
+    const double c = m->flow.c;
+    if (m->opt.structure == HS_STRUCTURE_RIGID) {
+        *xmin = 0.0;
+        *Hmin = 1.0 - m->flow.t;
+        return;
+    }
+    /* x = 0 is always stationary (symmetry); H(0) is evaluated exactly. */
+    const double H0 = kinematics_at(m, 0.0, 0).H;
+    double best_x = 0.0, best_H = H0;
+    if (m->flow.H_c < best_H) best_x = c, best_H = m->flow.H_c;
+    const int Q = m->Q;
+    for (int q = 0; q < Q; q++) {
+        const double lo = q > 0 ? m->xi[q - 1] : 0.0, hi = q + 1 < Q ? m->xi[q + 1] : c;
+        if (m->H[q] > (q > 0 ? m->H[q - 1] : H0) || (q + 1 < Q && m->H[q] > m->H[q + 1]))
+            continue; /* not a discrete local minimum */
+        double x = m->xi[q];
+        for (int it = 0; it < 20; it++) {
+            double d1, d2;
+            gap_slope(m, x, &d1, &d2);
+            if (!(d2 > 0.0)) break;
+            double xn = x - d1 / d2;
+            if (xn < lo) xn = 0.5 * (x + lo);
+            if (xn > hi) xn = 0.5 * (x + hi);
+            const int done = fabs(xn - x) <= 1e-14 * (1.0 + fabs(x));
+            x = xn;
+            if (done) break;
+        }
+        const double H = kinematics_at(m, x, 0).H;
+        if (H < best_H) best_x = x, best_H = H;
+    }
+    *xmin = best_x;
+    *Hmin = best_H;
 }
 
 int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S)

@@ -91,6 +91,7 @@ int hs_params_nondim(const hs_params *p, hs_nondim *nd, char *msg, size_t len)
                (12.0 * p->shell_density * R * R * R * R * V2 * plate);
     nd->gamma = p->water_density * p->depth / (p->shell_density * p->thickness);
     nd->modes = p->modes;
+    nd->thickness = h0_over_hp;
     nd->length_scale = p->depth;
     nd->time_scale = p->depth / p->velocity;
     nd->velocity_scale = p->velocity;

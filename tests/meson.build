@@ -10,6 +10,8 @@ unit_tests = {
   'convergence' : 'test_convergence.c',
   'rigid_start' : 'test_rigid_start.c',
   'model' : 'test_model.c',
+  'jacobian' : 'test_jacobian.c',
+  'strain' : 'test_strain.c',
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src,

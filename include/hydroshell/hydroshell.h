@@ -6,6 +6,9 @@
  *   jetroot.h     the jet root: conservation laws (11)-(15)
  *   quadrature.h  Gauss-Legendre rules
  *   model.h       one right-hand side of eqs (25)-(28) and the derived flow quantities
+ *   strain.h      strains and centre position (section 7, corrected)
+ *   jacobian.h    sparse Jacobian for KLU
+ *   run.h         a whole impact: CVODE or RK4, events, regimes
  *   error.h       status codes
  */
 #ifndef HYDROSHELL_H
@@ -14,10 +17,13 @@
 #define HS_VERSION "0.1.0"
 
 #include "hydroshell/error.h"
+#include "hydroshell/jacobian.h"
 #include "hydroshell/jetroot.h"
 #include "hydroshell/model.h"
 #include "hydroshell/params.h"
 #include "hydroshell/quadrature.h"
+#include "hydroshell/run.h"
 #include "hydroshell/shell.h"
+#include "hydroshell/strain.h"
 
 #endif

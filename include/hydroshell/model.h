@@ -67,8 +67,6 @@ typedef struct hs_flow {
     double c_dot; /* wetting speed, eq (15) */
     double p_c;   /* pressure at the turnover point, eq (15) */
     double h_j;   /* spray-jet thickness, eq (14) */
-    double H_min; /* smallest gap over the quadrature nodes and x = c */
-    double x_min; /* where H_min occurs */
 } hs_flow;
 
 typedef struct hs_model hs_model;
@@ -93,6 +91,10 @@ int hs_model_rigid_start(const hs_model *m, double t0, double *y);
  * on failure ydot is unspecified and the model holds no point. */
 int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot);
 
+/* Sets the current point to (t, y) without accelerations: the flow, the shape and the gap
+ * minimum (what the event functions need), at about the cost of half a right-hand side. */
+int hs_model_kinematics(hs_model *m, double t, const double *y);
+
 /* The paper's K (length N + 1, eq 20 after the order swap) and S (row-major (N+1) x (N+1),
  * S[m*(N+1) + n] = S_mn, eq 22 as corrected in the notes) at (t, y), such that the modal
  * pressure is p_m = K_m - sum_n S_mn a_n''. Also sets the current point (without a''). */
@@ -103,6 +105,10 @@ int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S)
 const hs_flow *hs_model_flow(const hs_model *m);
 double hs_model_shape(const hs_model *m, double x);    /* f(x), eq (17) */
 double hs_model_velocity(const hs_model *m, double x); /* u(x) = U/H, eq (18) */
+/* The smallest gap H = 1 + f over 0 <= x <= c at the current point and where it lies: the best
+ * quadrature node (or x = 0, or x = c), refined by Newton's method on H'(x) = 0 inside the
+ * neighbouring node interval. */
+void hs_model_gap_minimum(const hs_model *m, double *x, double *H);
 /* Shell accelerations a_0''..a_N'' from the last hs_model_rhs (NULL for the rigid circle, whose
  * acceleration is zero, or when no right-hand side has been evaluated). */
 const double *hs_model_acceleration(const hs_model *m);

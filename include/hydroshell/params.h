@@ -53,6 +53,7 @@ typedef struct hs_nondim {
     double beta;  /* E h0^2 / (12 rho0 R^4 V^2 h'^2 (1 - nu^2)) */
     double gamma; /* rho h' / (rho0 h0) */
     int modes;    /* N */
+    double thickness; /* h0/h', for the strains */
     double length_scale;   /* h' [m] */
     double time_scale;     /* h'/V [s] */
     double velocity_scale; /* V [m/s] */

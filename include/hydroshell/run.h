@@ -1,0 +1,124 @@
+/* A whole impact: from the rigid-body start state to the event that ends it, with CVODE or the
+ * fixed-step RK4 reference behind one interface, events located by root finding, and the
+ * regime the impact fell into. Times are nondimensional (units of h'/V). */
+#ifndef HYDROSHELL_RUN_H
+#define HYDROSHELL_RUN_H
+
+#include <stddef.h>
+
+#include "hydroshell/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum hs_integrator { HS_INTEGRATOR_CVODE = 0, HS_INTEGRATOR_RK4 = 1 } hs_integrator;
+typedef enum hs_method { HS_METHOD_BDF = 0, HS_METHOD_ADAMS = 1 } hs_method;
+typedef enum hs_linear_solver {
+    HS_LINSOL_DENSE = 0,      /* Newton, SUNDenseMatrix + SUNLinSol_Dense, DQ Jacobian */
+    HS_LINSOL_KLU = 1,        /* Newton, SUNSparseMatrix + SUNLinSol_KLU, hs_jacobian_sparse */
+    HS_LINSOL_FIXED_POINT = 2 /* no linear solver: fixed-point iteration (Adams only) */
+} hs_linear_solver;
+
+/* The event functions (CVODE root functions; the same ones in RK4). */
+enum hs_root {
+    HS_ROOT_REVERSAL = 0, /* U_c: the flux at c, falls through 0 when the wetting stops */
+    HS_ROOT_BOTTOM,       /* min over [0, c] of H, minus the contact gap */
+    HS_ROOT_JET,          /* H_c - 1: the jet root breaks down (c' -> infinity) */
+    HS_ROOT_VALIDITY,     /* c_max - c */
+    HS_NROOTS
+};
+
+typedef enum hs_event_kind {
+    HS_EVENT_NONE = 0,
+    HS_EVENT_REVERSAL,
+    HS_EVENT_BOTTOM,
+    HS_EVENT_JET_BREAKDOWN,
+    HS_EVENT_VALIDITY,
+    HS_EVENT_END_TIME,
+    HS_EVENT_FAILURE
+} hs_event_kind;
+
+typedef enum hs_regime {
+    HS_REGIME_BOTTOM_CENTRE = 0,
+    HS_REGIME_FLUID_CAPTURE,
+    HS_REGIME_REFLECTION,
+    HS_REGIME_NO_ENTRY,
+    HS_REGIME_VALIDITY_LIMIT,
+    HS_REGIME_TIME_LIMIT,
+    HS_REGIME_FAILED
+} hs_regime;
+
+const char *hs_event_name(hs_event_kind k);
+const char *hs_regime_name(hs_regime r);
+
+typedef struct hs_run_options {
+    hs_integrator integrator;
+    hs_method method;
+    hs_linear_solver linear_solver;
+    double rtol;
+    double atol_displacement; /* a, b */
+    double atol_velocity;     /* a', b' */
+    double atol_contact;      /* c */
+    int max_order;            /* 0: CVODE's default (5 BDF, 12 Adams) */
+    double max_step;          /* 0: unlimited */
+    int stability_limit_detection; /* BDF only; on by default */
+    long max_steps;           /* per run */
+    double rk4_step;          /* RK4 step (nondimensional) */
+    double event_tolerance;   /* RK4 event location, in time (nondimensional) */
+    double t0;                /* start time; 0 selects HS_T0_DEFAULT */
+    double t_end;             /* end time */
+    double max_contact_angle; /* theta_max [rad]: the run ends at c = R sin(theta_max) */
+    double contact_gap;       /* bottom contact when min H reaches this gap (units of h') */
+    double capture_angle;     /* theta* above this [rad] at bottom contact is fluid capture */
+} hs_run_options;
+
+/* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in
+ * the solution (docs/integration.md). */
+#define HS_T0_DEFAULT 1e-6
+
+hs_run_options hs_run_options_default(void);
+
+typedef struct hs_stats {
+    long steps, rhs_evals, rhs_evals_jacobian, jacobian_evals, linear_setups;
+    long nonlinear_iters, nonlinear_fails, error_test_fails, root_evals, stability_order_reductions;
+    double wall_seconds;
+} hs_stats;
+
+typedef struct hs_event {
+    hs_event_kind kind;
+    double t;      /* nondimensional time */
+    double x;      /* where (bottom contact: x* of the minimum gap; others: c) */
+    double theta;  /* x / R */
+} hs_event;
+
+typedef struct hs_run_result {
+    hs_event end;       /* the terminal event */
+    hs_regime regime;
+    hs_stats stats;
+    double t0;          /* the start time used */
+    char message[256];  /* solver message when failed, else a short description */
+} hs_run_result;
+
+/* Called at every sample time and once at the end: (t, y) and the model evaluated there
+ * (hs_model_rhs was called, so flow, pressure and accelerations are current). Returning
+ * nonzero stops the run (regime failed, message "stopped by observer"). */
+typedef int (*hs_observer)(void *ctx, double t, const double *y, hs_model *m);
+
+/* Runs one impact. y (size hs_model_layout(m).size) receives the final state. Samples are
+ * taken at t0 and at multiples of sample_interval (> 0; 0 disables them), then at the end.
+ * Returns HS_SUCCESS when the run was carried out (whatever regime it ended in, `failed`
+ * included: see result), HS_EINVAL for bad options, HS_ENOMEM. */
+int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_observer obs,
+           void *obs_ctx, double *y, hs_run_result *result);
+
+/* The event functions at (t, y), g[HS_NROOTS]; also sets the model's current point.
+ * Returns HS_EDOMAIN if the state is outside the model, HS_EINVAL if any g is NaN. */
+int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const double *y,
+                       double *g);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,157 @@
+/* The paper's method: classical fourth-order Runge-Kutta with a fixed step, kept as the
+ * reference. Events: a sign change of an event function over a step (falling through zero, as
+ * in CVODE) is located inside the step by bisection on the step length, each trial point being
+ * one RK4 step of that length from the step's start (so located states are as accurate as the
+ * steps themselves), to opt->event_tolerance in time.
+ * The start is singular (c ~ sqrt(t)), so no fixed step can leave t0 = 1e-6: the steps are
+ * RK4_RAMP * t until that reaches the user's step, then fixed. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hydroshell/error.h"
+#include "run_impl.h"
+
+#define RK4_RAMP 0.05
+
+typedef struct rk4_work {
+    hs_model *m;
+    size_t n;
+    double *k1, *k2, *k3, *k4, *tmp;
+    long rhs, roots;
+} rk4_work;
+
+/* y1 = RK4 step of length h from (t, y) with k1 = F(t, y) given. */
+static int rk4_step(rk4_work *w, double t, const double *y, const double *k1, double h, double *y1)
+{
+    const size_t n = w->n;
+    int s;
+    for (size_t i = 0; i < n; i++) w->tmp[i] = y[i] + 0.5 * h * k1[i];
+    if ((s = hs_model_rhs(w->m, t + 0.5 * h, w->tmp, w->k2))) return s;
+    for (size_t i = 0; i < n; i++) w->tmp[i] = y[i] + 0.5 * h * w->k2[i];
+    if ((s = hs_model_rhs(w->m, t + 0.5 * h, w->tmp, w->k3))) return s;
+    for (size_t i = 0; i < n; i++) w->tmp[i] = y[i] + h * w->k3[i];
+    if ((s = hs_model_rhs(w->m, t + h, w->tmp, w->k4))) return s;
+    w->rhs += 3;
+    for (size_t i = 0; i < n; i++)
+        y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * (w->k2[i] + w->k3[i]) + w->k4[i]);
+    return HS_SUCCESS;
+}
+
+static int roots_at(rk4_work *w, const hs_run_options *o, double t, const double *y, double *g)
+{
+    w->roots++;
+    return hs_event_functions(w->m, o, t, y, g);
+}
+
+/* Bisection for root r inside [0, h] of the step from (t, y): g_r(0) > 0 >= g_r(h). */
+static int locate(rk4_work *w, const hs_run_options *o, int r, double t, const double *y,
+                  const double *k1, double h, double *s_out, double *ys)
+{
+    double lo = 0.0, hi = h, g[HS_NROOTS];
+    while (hi - lo > o->event_tolerance * fmax(1.0, t)) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid <= lo || mid >= hi) break;
+        int s = rk4_step(w, t, y, k1, mid, ys);
+        if (!s) s = roots_at(w, o, t + mid, ys, g);
+        if (s) return s;
+        if (g[r] > 0.0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *s_out = hi;
+    return rk4_step(w, t, y, k1, hi, ys);
+}
+
+static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
+{
+    const hs_run_options *o = ctx->opt;
+    hs_run_result *res = ctx->res;
+    const size_t n = ctx->n;
+    rk4_work w = {ctx->m, n, NULL, NULL, NULL, NULL, NULL, 0, 0};
+    double *block = malloc(8 * n * sizeof *block);
+    if (block == NULL) return HS_ENOMEM;
+    w.k1 = block;
+    w.k2 = block + n;
+    w.k3 = block + 2 * n;
+    w.k4 = block + 3 * n;
+    w.tmp = block + 4 * n;
+    double *y1 = block + 5 * n, *ys = block + 6 * n, *ye = block + 7 * n;
+    double g0[HS_NROOTS], g1[HS_NROOTS];
+    double t = t0;
+    long steps = 0;
+    int s = hs_model_rhs(ctx->m, t, y, w.k1);
+    w.rhs++;
+    if (!s) s = roots_at(&w, o, t, y, g0);
+    res->end = (hs_event){HS_EVENT_FAILURE, t, 0.0, 0.0};
+    while (!s) {
+        if (steps >= o->max_steps) {
+            snprintf(res->message, sizeof res->message, "RK4: max_steps (%ld) reached at t = %.9g",
+                     o->max_steps, t);
+            break;
+        }
+        const double h = fmin(fmin(o->rk4_step, RK4_RAMP * t), o->t_end - t);
+        s = rk4_step(&w, t, y, w.k1, h, y1);
+        if (!s) s = roots_at(&w, o, t + h, y1, g1);
+        if (s) {
+            snprintf(res->message, sizeof res->message,
+                     "RK4: state left the model inside the step from t = %.9g (%s); reduce rk4_step", t,
+                     hs_strerror(s));
+            break;
+        }
+        /* earliest falling crossing inside the step */
+        double t_event = (double)INFINITY;
+        int found[HS_NROOTS] = {0};
+        for (int r = 0; r < HS_NROOTS; r++) {
+            if (!(g0[r] > 0.0 && g1[r] <= 0.0)) continue;
+            double sr;
+            if ((s = locate(&w, o, r, t, y, w.k1, h, &sr, ys))) break;
+            if (t + sr < t_event) {
+                t_event = t + sr;
+                memcpy(ye, ys, n * sizeof *ye);
+                memset(found, 0, sizeof found);
+            }
+            if (t + sr == t_event) found[r] = 1;
+        }
+        if (s) {
+            snprintf(res->message, sizeof res->message, "RK4: event location failed near t = %.9g", t);
+            break;
+        }
+        /* samples inside the step (before the event), each by one RK4 step from the start */
+        const double t_stop = fmin(t_event, t + h);
+        while (ctx->next_sample <= t_stop) {
+            if ((s = rk4_step(&w, t, y, w.k1, ctx->next_sample - t, ys))) break;
+            if (hs_run_sample(ctx, ctx->next_sample, ys)) {
+                s = HS_EINVAL;
+                break;
+            }
+            ctx->next_sample += ctx->sample_interval;
+        }
+        if (s) break;
+        steps++;
+        if (isfinite(t_event)) {
+            memcpy(y, ye, n * sizeof *y);
+            res->end = hs_run_event_from_roots(ctx, found, t_event, y);
+            break;
+        }
+        t += h;
+        memcpy(y, y1, n * sizeof *y);
+        memcpy(g0, g1, sizeof g0);
+        if (t >= o->t_end) {
+            res->end = (hs_event){HS_EVENT_END_TIME, t, 0.0, 0.0};
+            break;
+        }
+        s = hs_model_rhs(ctx->m, t, y, w.k1);
+        w.rhs++;
+    }
+    if (res->end.kind == HS_EVENT_FAILURE) res->end.t = t;
+    res->stats.steps = steps;
+    res->stats.rhs_evals = w.rhs;
+    res->stats.root_evals = w.roots;
+    free(block);
+    return HS_SUCCESS;
+}
+
+const hs_stepper_type hs_stepper_rk4 = {"rk4", run_rk4};

@@ -1,0 +1,39 @@
+/* Shared by the integrators (private): the run context, sampling and the stepper vtable. */
+#ifndef HYDROSHELL_RUN_IMPL_H
+#define HYDROSHELL_RUN_IMPL_H
+
+#include "hydroshell/run.h"
+
+typedef struct hs_run_ctx {
+    hs_model *m;
+    const hs_run_options *opt;
+    hs_observer obs;
+    void *obs_ctx;
+    double sample_interval;
+    double next_sample; /* next sample time after the last one taken */
+    size_t n;           /* state size */
+    double *work;       /* n doubles of scratch for the sampler */
+    hs_run_result *res;
+    int observer_stopped;
+} hs_run_ctx;
+
+/* One integrator: runs from (opt->t0 resolved, y) to the terminal event, filling res->end,
+ * res->stats and res->message; y receives the final state. Returns HS_SUCCESS when the run
+ * was carried out (whatever its ending) or HS_ENOMEM. */
+typedef struct hs_stepper_type {
+    const char *name;
+    int (*run)(hs_run_ctx *ctx, double t0, double *y);
+} hs_stepper_type;
+
+extern const hs_stepper_type hs_stepper_cvode;
+extern const hs_stepper_type hs_stepper_rk4;
+
+/* Evaluates the model at (t, y) and calls the observer; returns nonzero if the observer asked
+ * to stop (or the state could not be evaluated). */
+int hs_run_sample(hs_run_ctx *ctx, double t, const double *y);
+
+/* The terminal event among the roots flagged in found[] (priority: bottom, reversal, jet,
+ * validity), with x and theta from the current point of the model (set at (t, y) here). */
+hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, const double *y);
+
+#endif
