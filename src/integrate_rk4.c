@@ -4,7 +4,8 @@
  * one RK4 step of that length from the step's start (so located states are as accurate as the
  * steps themselves), to opt->event_tolerance in time.
  * The start is singular (c ~ sqrt(t)), so no fixed step can leave t0 = 1e-6: the steps are
- * RK4_RAMP * t until that reaches the user's step, then fixed. */
+ * kappa t until that reaches the user's step h, then fixed, with kappa = min(0.05, 50 h) so
+ * that the start's error also falls like h^4 and the method stays fourth order overall. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,8 +13,6 @@
 
 #include "hydroshell/error.h"
 #include "run_impl.h"
-
-#define RK4_RAMP 0.05
 
 typedef struct rk4_work {
     hs_model *m;
@@ -82,6 +81,7 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
     double g0[HS_NROOTS], g1[HS_NROOTS];
     double t = t0;
     long steps = 0;
+    const double kappa = fmin(0.05, 50.0 * o->rk4_step);
     int s = hs_model_rhs(ctx->m, t, y, w.k1);
     w.rhs++;
     if (!s) s = roots_at(&w, o, t, y, g0);
@@ -92,7 +92,7 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
                      o->max_steps, t);
             break;
         }
-        const double h = fmin(fmin(o->rk4_step, RK4_RAMP * t), o->t_end - t);
+        const double h = fmin(fmin(o->rk4_step, kappa * t), o->t_end - t);
         s = rk4_step(&w, t, y, w.k1, h, y1);
         if (!s) s = roots_at(&w, o, t + h, y1, g1);
         if (s) {

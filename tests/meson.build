@@ -19,3 +19,6 @@ foreach name, src : unit_tests
     link_with : reference_lib)
   test(name, exe, suite : 'unit', timeout : 300)
 endforeach
+
+integrate = executable('test_integrate', 'test_integrate.c', dependencies : [hydroshell_dep])
+test('integrate', integrate, suite : 'integration', timeout : 900)

@@ -1,0 +1,241 @@
+/* Whole impacts (issue 3's test list): integrator agreement, event times, the start, the
+ * jet-volume invariant, the rigid problem, the 50-mode case and regimes. Runs in the release
+ * build only (suite "integration"): the runs take seconds, not milliseconds. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "hydroshell/hydroshell.h"
+
+#define MAXS 4096
+
+typedef struct series {
+    int n;
+    double t[MAXS], c[MAXS], centre[MAXS], strain[MAXS], jet[MAXS], volume;
+} series;
+
+static int record(void *ctx, double t, const double *y, hs_model *m)
+{
+    series *s = ctx;
+    const hs_nondim *nd = hs_model_nondim(m);
+    const hs_layout l = hs_model_layout(m);
+    if (s->n >= MAXS) return 1;
+    const hs_flow *f = hs_model_flow(m);
+    s->t[s->n] = t;
+    s->c[s->n] = f->c;
+    s->jet[s->n] = f->h_j * f->c_dot;
+    if (hs_model_options_get(m)->structure == HS_STRUCTURE_ELASTIC) {
+        s->centre[s->n] = hs_centre_position(nd, &l, y);
+        s->strain[s->n] = hs_strain_at(nd, &l, y, 0.0).inner;
+    }
+    /* -int_0^c f dx by a 200-point Gauss rule */
+    double z[200], w[200], v = 0.0;
+    hs_gauss_legendre(200, z, w);
+    for (int q = 0; q < 200; q++) v -= 0.5 * f->c * w[q] * hs_model_shape(m, 0.5 * f->c * (1 + z[q]));
+    s->volume = v;
+    s->n++;
+    return 0;
+}
+
+static hs_run_result run(const hs_params *p, hs_model_options mo, hs_run_options o, double dt, series *s,
+                         double *yout)
+{
+    hs_nondim nd;
+    hs_params_nondim(p, &nd, NULL, 0);
+    hs_model *m = NULL;
+    hs_run_result r;
+    memset(&r, 0, sizeof r);
+    r.regime = HS_REGIME_FAILED;
+    if (hs_model_alloc(&nd, &mo, &m, NULL, 0)) return r;
+    double *y = calloc(hs_model_layout(m).size, sizeof *y);
+    if (s) s->n = 0;
+    if (y) hs_run(m, &o, dt, s ? record : NULL, s, y, &r);
+    if (yout && y) memcpy(yout, y, hs_model_layout(m).size * sizeof *y);
+    free(y);
+    hs_model_free(m);
+    return r;
+}
+
+static double series_err(const double *a, const double *b, int n)
+{
+    double e = 0.0, s = 0.0;
+    for (int i = 0; i < n; i++) {
+        e = fmax(e, fabs(a[i] - b[i]));
+        s = fmax(s, fabs(b[i]));
+    }
+    return e / s;
+}
+
+static hs_params gfp(double h0, double depth, double V, int modes)
+{
+    hs_params p = hs_params_steel_default();
+    const hs_material *g = hs_material_find("gfp");
+    p.youngs_modulus = g->youngs_modulus;
+    p.shell_density = g->density;
+    p.thickness = h0;
+    p.depth = depth;
+    p.velocity = V;
+    p.modes = modes;
+    return p;
+}
+
+static series s_ref, s_cmp;
+
+int main(void)
+{
+    ht t = {0, 0};
+    const hs_params steel = hs_params_steel_default();
+    const hs_model_options el = hs_model_options_default();
+
+    /* 1 and 3: CVODE (BDF dense, BDF KLU, Adams) against RK4 at a fine step, steel case */
+    hs_run_options rk = hs_run_options_default();
+    rk.integrator = HS_INTEGRATOR_RK4;
+    rk.rk4_step = 1e-5;
+    hs_run_result rr = run(&steel, el, rk, 0.01, &s_ref, NULL);
+    ht_check(&t, rr.end.kind == HS_EVENT_BOTTOM, "steel, RK4 1e-5: ends at bottom contact (%s, t = %.9g)",
+             hs_event_name(rr.end.kind), rr.end.t);
+    const struct {
+        const char *name;
+        hs_method me;
+        hs_linear_solver ls;
+    } cv[] = {{"BDF dense", HS_METHOD_BDF, HS_LINSOL_DENSE},
+              {"BDF KLU", HS_METHOD_BDF, HS_LINSOL_KLU},
+              {"Adams", HS_METHOD_ADAMS, HS_LINSOL_DENSE},
+              {"Adams fixed point", HS_METHOD_ADAMS, HS_LINSOL_FIXED_POINT}};
+    for (int i = 0; i < 4; i++) {
+        hs_run_options o = hs_run_options_default();
+        o.method = cv[i].me;
+        o.linear_solver = cv[i].ls;
+        o.rtol = 1e-10;
+        o.atol_displacement = 1e-13;
+        o.atol_velocity = 1e-11;
+        hs_run_result r = run(&steel, el, o, 0.01, &s_cmp, NULL);
+        const int n = s_cmp.n < s_ref.n ? s_cmp.n : s_ref.n;
+        ht_check(&t, s_cmp.n == s_ref.n, "%s: same number of samples (%d, %d)", cv[i].name, s_cmp.n, s_ref.n);
+        const int last = n - 1; /* the event samples differ in time; compare the grid */
+        ht_check(&t, series_err(s_cmp.c, s_ref.c, last) < 1e-5, "%s vs RK4: c(t) (rel %.2g)", cv[i].name,
+                 series_err(s_cmp.c, s_ref.c, last));
+        ht_check(&t, series_err(s_cmp.centre, s_ref.centre, last) < 1e-5, "%s vs RK4: centre position (rel %.2g)",
+                 cv[i].name, series_err(s_cmp.centre, s_ref.centre, last));
+        ht_check(&t, series_err(s_cmp.strain, s_ref.strain, last) < 1e-5, "%s vs RK4: inner strain at 0 (rel %.2g)",
+                 cv[i].name, series_err(s_cmp.strain, s_ref.strain, last));
+        ht_check(&t, r.end.kind == rr.end.kind && fabs(r.end.t - rr.end.t) < 1e-6 * rr.end.t,
+                 "%s vs RK4: event time %.10g vs %.10g (rel %.2g)", cv[i].name, r.end.t, rr.end.t,
+                 fabs(r.end.t - rr.end.t) / rr.end.t);
+        ht_check(&t, r.stats.steps > 0 && r.stats.rhs_evals > 0 && r.stats.root_evals > 0 && r.stats.wall_seconds > 0,
+                 "%s: statistics reported (%ld steps, %ld rhs, %ld jac, %ld setups, %ld g)", cv[i].name,
+                 r.stats.steps, r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.linear_setups, r.stats.root_evals);
+    }
+
+    /* the start: the default t0 = 1e-6 against 1e-8 changes the solution at t = 0.5 by < 1e-6 */
+    {
+        hs_run_options o = hs_run_options_default();
+        o.rtol = 1e-11;
+        o.atol_displacement = 1e-14;
+        o.atol_velocity = 1e-12;
+        o.atol_contact = 1e-12;
+        o.t_end = 0.5;
+        o.t0 = 1e-8;
+        run(&steel, el, o, 0.0, &s_ref, NULL);
+        o.t0 = 0.0; /* the default, 1e-6 */
+        run(&steel, el, o, 0.0, &s_cmp, NULL);
+        const int a = s_ref.n - 1, b = s_cmp.n - 1;
+        ht_check(&t, fabs(s_ref.c[a] - s_cmp.c[b]) < 1e-6 * s_ref.c[a], "t0 x100: c(0.5) changes by %.2g (rel)",
+                 fabs(s_ref.c[a] - s_cmp.c[b]) / s_ref.c[a]);
+        ht_check(&t, fabs(s_ref.centre[a] - s_cmp.centre[b]) < 1e-6 * fabs(s_ref.centre[a]),
+                 "t0 x100: centre position changes by %.2g (rel)",
+                 fabs(s_ref.centre[a] - s_cmp.centre[b]) / fabs(s_ref.centre[a]));
+        ht_check(&t, fabs(s_ref.strain[a] - s_cmp.strain[b]) < 1e-6 * fabs(s_ref.strain[a]),
+                 "t0 x100: strain changes by %.2g (rel)", fabs(s_ref.strain[a] - s_cmp.strain[b]) / fabs(s_ref.strain[a]));
+
+        /* 4: jet volume int_0^t h_j c' dt = -int_0^c f dx, Simpson over samples 0, 1e-3, ... */
+        o.t0 = 0.0;
+        o.t_end = 1.0;
+        run(&steel, el, o, 1e-3, &s_ref, NULL);
+        /* samples: t0, then k * 1e-3 for k = 1..1000 (the last at t_end); h_j c' -> 0 as t^1.5 */
+        double sum = 0.0;
+        const int K = 1000;
+        ht_check(&t, s_ref.n == K + 1, "jet volume: %d samples", s_ref.n);
+        for (int k = 0; k <= K && k < s_ref.n; k++) {
+            const double v = k == 0 ? 0.0 : s_ref.jet[k];
+            sum += v * (k == 0 || k == K ? 1.0 : (k % 2 ? 4.0 : 2.0));
+        }
+        sum *= 1e-3 / 3.0;
+        ht_close(&t, sum, s_ref.volume, 1e-6, 0, "jet volume identity at t = 1 (notes)");
+    }
+
+    /* 5: rigid circle at unit speed */
+    {
+        hs_model_options ro = hs_model_options_default();
+        ro.structure = HS_STRUCTURE_RIGID;
+        hs_run_options o = hs_run_options_default();
+        o.rtol = 1e-10;
+        o.atol_contact = 1e-12;
+        hs_nondim nd;
+        hs_params_nondim(&steel, &nd, NULL, 0);
+        o.t_end = 1e-3;
+        run(&steel, ro, o, 1e-4, &s_ref, NULL);
+        /* at t = 1e-4 (sample 1) c = sqrt(6 R t) (1 + O(t)) */
+        const double c_as = sqrt(6 * nd.R * s_ref.t[1]);
+        ht_check(&t, fabs(s_ref.c[1] / c_as - 1) < 3e-4, "rigid: c = sqrt(6 R t) at t = 1e-4 (rel %.2g)",
+                 fabs(s_ref.c[1] / c_as - 1));
+        o.t_end = 100.0;
+        hs_run_result r = run(&steel, ro, o, 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_BOTTOM_CENTRE, "rigid: regime %s", hs_regime_name(r.regime));
+        ht_close(&t, r.end.t, 1.0 - o.contact_gap, 1e-9, 0, "rigid: bottom at t = 1 - gap");
+        double ce[3];
+        const double tols[3] = {1e-6, 1e-8, 1e-10};
+        double cref;
+        o.t_end = 0.5;
+        o.rtol = 1e-12;
+        run(&steel, ro, o, 0.0, &s_cmp, NULL);
+        cref = s_cmp.c[s_cmp.n - 1];
+        for (int i = 0; i < 3; i++) {
+            o.rtol = tols[i];
+            run(&steel, ro, o, 0.0, &s_cmp, NULL);
+            ce[i] = fabs(s_cmp.c[s_cmp.n - 1] - cref) / cref;
+        }
+        ht_check(&t, ce[1] < ce[0] && ce[2] < ce[1] && ce[2] < 1e-9, "rigid: c(0.5) converges in rtol (%.2g %.2g %.2g)",
+                 ce[0], ce[1], ce[2]);
+        hs_run_options r4 = rk;
+        r4.t_end = 0.5;
+        r4.rk4_step = 1e-4;
+        run(&steel, ro, r4, 0.0, &s_cmp, NULL);
+        ht_check(&t, fabs(s_cmp.c[s_cmp.n - 1] - cref) < 1e-9 * cref, "rigid: RK4 1e-4 agrees with CVODE (rel %.2g)",
+                 fabs(s_cmp.c[s_cmp.n - 1] - cref) / cref);
+    }
+
+    /* 6: glass-fibre plastic, h0 2 mm, h' 10 mm, V 1.5 m/s: 50 modes completes in an event;
+     * 35 and 50 modes agree on the end time to 1 % */
+    {
+        hs_run_options o = hs_run_options_default();
+        o.linear_solver = HS_LINSOL_KLU;
+        o.rtol = 1e-6;
+        o.atol_displacement = 1e-9;
+        o.atol_velocity = 1e-8;
+        o.atol_contact = 1e-8;
+        const hs_params p50 = gfp(2e-3, 0.01, 1.5, 50), p35 = gfp(2e-3, 0.01, 1.5, 35);
+        hs_run_result r50 = run(&p50, el, o, 0.0, NULL, NULL);
+        hs_run_result r35 = run(&p35, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r50.end.kind != HS_EVENT_FAILURE && r50.end.kind != HS_EVENT_END_TIME,
+                 "gfp 50 modes ends in an event: %s at t = %.6g (%s), %ld steps, %.2f s", hs_event_name(r50.end.kind),
+                 r50.end.t, hs_regime_name(r50.regime), r50.stats.steps, r50.stats.wall_seconds);
+        ht_check(&t, fabs(r50.end.t - r35.end.t) < 0.01 * r50.end.t, "gfp 35 vs 50 modes: end time %.6g vs %.6g",
+                 r35.end.t, r50.end.t);
+    }
+
+    /* 7: regimes. Steel h0 5.1 mm, h' 25 mm reaches the bottom at the centre (Fig. 6). */
+    {
+        hs_run_result r = run(&steel, el, hs_run_options_default(), 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_BOTTOM_CENTRE, "steel 5.1 mm: %s (paper: reaches the bottom)",
+                 hs_regime_name(r.regime));
+        /* bottom-contact gap: the event time moves by about the gap change over the local
+         * descent speed, nothing more */
+        hs_run_options o = hs_run_options_default();
+        o.contact_gap = 1e-4;
+        hs_run_result r2 = run(&steel, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r2.regime == r.regime && fabs(r2.end.t - r.end.t) < 2e-3 * r.end.t,
+                 "contact gap 1e-3 -> 1e-4: bottom time %.7g -> %.7g", r.end.t, r2.end.t);
+    }
+    return ht_finish(&t, "integrate");
+}
