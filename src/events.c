@@ -2,6 +2,7 @@
 
 #include "hydroshell/error.h"
 #include "hydroshell/run.h"
+#include "run_impl.h"
 
 const char *hs_event_name(hs_event_kind k)
 {
@@ -33,11 +34,8 @@ const char *hs_regime_name(hs_regime r)
 
 /* Each function is smooth in (t, y), O(1) in the nondimensional variables, decreasing through
  * zero at its event, and never clamped, so CVODE's root finder can bracket it. */
-int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const double *y,
-                       double *g)
+int hs_event_values(const hs_model *m, const hs_run_options *opt, double *g)
 {
-    int s = hs_model_kinematics(m, t, y);
-    if (s) return s;
     const hs_flow *f = hs_model_flow(m);
     double xmin, Hmin;
     hs_model_gap_minimum(m, &xmin, &Hmin);
@@ -49,4 +47,11 @@ int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const d
     for (int i = 0; i < HS_NROOTS; i++)
         if (!isfinite(g[i])) return HS_EINVAL;
     return HS_SUCCESS;
+}
+
+int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const double *y,
+                       double *g)
+{
+    int s = hs_model_kinematics(m, t, y);
+    return s ? s : hs_event_values(m, opt, g);
 }

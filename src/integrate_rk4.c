@@ -70,21 +70,22 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
     hs_run_result *res = ctx->res;
     const size_t n = ctx->n;
     rk4_work w = {ctx->m, n, NULL, NULL, NULL, NULL, NULL, 0, 0};
-    double *block = malloc(8 * n * sizeof *block);
+    double *block = malloc(9 * n * sizeof *block);
     if (block == NULL) return HS_ENOMEM;
     w.k1 = block;
     w.k2 = block + n;
     w.k3 = block + 2 * n;
     w.k4 = block + 3 * n;
     w.tmp = block + 4 * n;
-    double *y1 = block + 5 * n, *ys = block + 6 * n, *ye = block + 7 * n;
+    double *y1 = block + 5 * n, *ys = block + 6 * n, *ye = block + 7 * n, *k1_next = block + 8 * n;
     double g0[HS_NROOTS], g1[HS_NROOTS];
     double t = t0;
     long steps = 0;
     const double kappa = fmin(0.05, 50.0 * o->rk4_step);
     int s = hs_model_rhs(ctx->m, t, y, w.k1);
     w.rhs++;
-    if (!s) s = roots_at(&w, o, t, y, g0);
+    w.roots++;
+    if (!s) s = hs_event_values(ctx->m, o, g0);
     res->end = (hs_event){HS_EVENT_FAILURE, t, 0.0, 0.0};
     while (!s) {
         if (steps >= o->max_steps) {
@@ -94,7 +95,13 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
         }
         const double h = fmin(fmin(o->rk4_step, kappa * t), o->t_end - t);
         s = rk4_step(&w, t, y, w.k1, h, y1);
-        if (!s) s = roots_at(&w, o, t + h, y1, g1);
+        /* F at the step's end is the next step's k1; the event functions reuse its kinematics */
+        if (!s) s = hs_model_rhs(ctx->m, t + h, y1, k1_next);
+        if (!s) {
+            w.rhs++;
+            w.roots++;
+            s = hs_event_values(ctx->m, o, g1);
+        }
         if (s) {
             snprintf(res->message, sizeof res->message,
                      "RK4: state left the model inside the step from t = %.9g (%s); reduce rk4_step", t,
@@ -139,12 +146,11 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
         t += h;
         memcpy(y, y1, n * sizeof *y);
         memcpy(g0, g1, sizeof g0);
+        memcpy(w.k1, k1_next, n * sizeof *w.k1);
         if (t >= o->t_end) {
             res->end = (hs_event){HS_EVENT_END_TIME, t, 0.0, 0.0};
             break;
         }
-        s = hs_model_rhs(ctx->m, t, y, w.k1);
-        w.rhs++;
     }
     if (res->end.kind == HS_EVENT_FAILURE) res->end.t = t;
     res->stats.steps = steps;

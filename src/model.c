@@ -14,7 +14,7 @@
 #define PI 3.14159265358979323846
 
 /* What the current point holds. */
-enum { POINT_NONE = 0, POINT_KINEMATICS = 1, POINT_ACCELERATION = 2 };
+enum { POINT_NONE = 0, POINT_FLOW = 1, POINT_PROJECTED = 2, POINT_ACCELERATION = 3 };
 
 struct hs_model {
     hs_nondim nd;
@@ -289,8 +289,8 @@ static void rigid_node_kinematics(hs_model *m, double t)
     }
 }
 
-/* Loads the state, builds the nodes and evaluates the kinematics, the jet root (eqs 14-15)
- * and K (eq 20 with the order of integration swapped, notes "Modal projection"). */
+/* Loads the state, builds the nodes and evaluates the kinematics and the jet root
+ * (eqs 14-15): everything the event functions need. */
 static int evaluate_flow(hs_model *m, double t, const double *y)
 {
     m->point = POINT_NONE;
@@ -298,7 +298,7 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
     const double c = y[m->lay.c];
     if (!(c > 0.0) || !(c < R) || !isfinite(t)) return HS_EDOMAIN;
     const int elastic = m->opt.structure == HS_STRUCTURE_ELASTIC;
-    const size_t nm = m->nm, Q = (size_t)m->Q, nq = m->nq;
+    const size_t nm = m->nm, Q = (size_t)m->Q;
 
     if (elastic) {
         memcpy(m->a, y + m->lay.a, nm * sizeof *m->a);
@@ -328,9 +328,18 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
     m->flow.c_dot = jr.c_dot;
     m->flow.p_c = jr.p_c;
     m->flow.h_j = jr.h_j;
+    m->point = POINT_FLOW;
+    return HS_SUCCESS;
+}
 
-    /* K_m = (2/(pi R)) [ (p_c + u_c^2/2) Phi_m(c) - (1/2) int u^2 cos(m x/R)
+/* K, eq (20) with the order of integration swapped (notes, "Modal projection"), at the point
+ * evaluate_flow set:
+ * K_m = (2/(pi R)) [ (p_c + u_c^2/2) Phi_m(c) - (1/2) int u^2 cos(m x/R)
      *                   - int U f_t Phi_m / H^2 ],   Phi_0 = xi, Phi_m = (R/m) sin(m xi/R). */
+static void build_projection(hs_model *m)
+{
+    const double R = m->nd.R, c = m->flow.c;
+    const size_t nm = m->nm, Q = (size_t)m->Q, nq = m->nq;
     double sumA = 0.0, sumBx = 0.0;
     for (size_t q = 0; q < Q; q++) {
         const double u = m->U[q] * m->invH[q];
@@ -340,7 +349,7 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
         sumBx += m->wB[q] * m->xi[q];
     }
     const double scale = 2.0 / (PI * R);
-    const double edge = jr.p_c + 0.5 * m->flow.u_c * m->flow.u_c;
+    const double edge = m->flow.p_c + 0.5 * m->flow.u_c * m->flow.u_c;
     m->K[0] = scale * (edge * c + sumA + sumBx);
     const double thc = c / R, c1 = cos(thc), s1 = sin(thc);
     double cn = 1.0, sn = 0.0;
@@ -356,8 +365,7 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
         }
         m->K[n] = scale * (edge * R / (double)n * sn + sa + R / (double)n * sb);
     }
-    m->point = POINT_KINEMATICS;
-    return HS_SUCCESS;
+    m->point = POINT_PROJECTED;
 }
 
 /* G = diag(1/2, 1, ...) S (eq 22, notes), from the cosine moments C_k = int_0^c cos(k xi/R)/H,
@@ -473,6 +481,7 @@ int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S)
 {
     int s = evaluate_flow(m, t, y);
     if (s) return s;
+    build_projection(m);
     build_added_mass(m);
     const size_t nm = m->nm;
     if (K) memcpy(K, m->K, nm * sizeof *K);
@@ -491,6 +500,7 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
 {
     int s = evaluate_flow(m, t, y);
     if (s) return s;
+    build_projection(m);
     const hs_layout *l = &m->lay;
     if (m->opt.structure == HS_STRUCTURE_RIGID) {
         ydot[l->c] = m->flow.c_dot;
@@ -558,7 +568,7 @@ const double *hs_model_acceleration(const hs_model *m)
 
 static int has_acceleration(const hs_model *m)
 {
-    return m->opt.structure == HS_STRUCTURE_RIGID ? m->point >= POINT_KINEMATICS
+    return m->opt.structure == HS_STRUCTURE_RIGID ? m->point >= POINT_PROJECTED
                                                   : m->point == POINT_ACCELERATION;
 }
 

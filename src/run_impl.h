@@ -32,6 +32,11 @@ extern const hs_stepper_type hs_stepper_rk4;
  * to stop (or the state could not be evaluated). */
 int hs_run_sample(hs_run_ctx *ctx, double t, const double *y);
 
+/* The event functions at the model's current point (set by hs_model_rhs or
+ * hs_model_kinematics), so an integrator that has just evaluated F there need not evaluate the
+ * kinematics again. HS_EINVAL if any is NaN. */
+int hs_event_values(const hs_model *m, const hs_run_options *opt, double *g);
+
 /* The terminal event among the roots flagged in found[] (priority: bottom, reversal, jet,
  * validity), with x and theta from the current point of the model (set at (t, y) here). */
 hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, const double *y);

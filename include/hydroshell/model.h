@@ -91,13 +91,14 @@ int hs_model_rigid_start(const hs_model *m, double t0, double *y);
  * on failure ydot is unspecified and the model holds no point. */
 int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot);
 
-/* Sets the current point to (t, y) without accelerations: the flow, the shape and the gap
- * minimum (what the event functions need), at about the cost of half a right-hand side. */
+/* Sets the current point to (t, y) with the flow, the shape and the gap minimum only (what the
+ * event functions need): no K, no S, no accelerations, so no pressure. */
 int hs_model_kinematics(hs_model *m, double t, const double *y);
 
 /* The paper's K (length N + 1, eq 20 after the order swap) and S (row-major (N+1) x (N+1),
  * S[m*(N+1) + n] = S_mn, eq 22 as corrected in the notes) at (t, y), such that the modal
- * pressure is p_m = K_m - sum_n S_mn a_n''. Also sets the current point (without a''). */
+ * pressure is p_m = K_m - sum_n S_mn a_n''. Also sets the current point (without a''; for
+ * the rigid circle, whose a'' is zero, pressures are then available). */
 int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S);
 
 /* Quantities at the current point. The functions taking x accept any |x| <= c (the flow is
