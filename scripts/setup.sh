@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages hydroshell needs, only those missing (apt-get needs root).
 set -euo pipefail
 packages=(gcc meson ninja-build pkg-config cmake python3
-          libsundials-dev libsuitesparse-dev libhdf5-dev)
+          libsundials-dev libsuitesparse-dev libhdf5-dev libconfig-dev libudunits2-dev
+          python3-h5py python3-numpy)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
