@@ -35,6 +35,10 @@ if not cc.has_header('klu.h', include_directories : include_directories('/usr/in
 endif
 # libsundials-dev pulls in the MPI build of HDF5, which a bare 'hdf5' would resolve to.
 hdf5_dep = dependency('hdf5-serial', required : true)
+# Debian names the serial high-level library (dimension scales) libhdf5_serial_hl.
+hdf5_hl_dep = cc.find_library('hdf5_serial_hl', required : true)
+libconfig_dep = dependency('libconfig', required : true)
+udunits_dep = dependency('udunits', required : true)
 
 inc = include_directories('include')
 
@@ -60,9 +64,19 @@ libhydroshell = static_library('hydroshell', hydroshell_sources,
 hydroshell_dep = declare_dependency(link_with : libhydroshell, include_directories : inc,
   dependencies : [m_dep, sundials_dep, klu_dep])
 
-executable('hydroshell-demo', 'src/demo/hydroshell_demo.c',
-  dependencies : [hydroshell_dep, sundials_dep, klu_dep, hdf5_dep],
-  install : true)
+version_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--abbrev=12'],
+  input : 'src/version.h.in', output : 'version.h', fallback : 'unknown')
+
+# Config files, results files and batches: the layer between the model library and the CLI.
+io_deps = [hydroshell_dep, libconfig_dep, udunits_dep, hdf5_dep, hdf5_hl_dep, sundials_dep]
+libhydroshell_io = static_library('hydroshell_io',
+  files('src/units.c', 'src/config_keys.c', 'src/config.c', 'src/output.c', 'src/batch.c'), version_h,
+  include_directories : inc, dependencies : io_deps)
+hydroshell_io_dep = declare_dependency(link_with : libhydroshell_io, include_directories : inc,
+  sources : version_h, dependencies : io_deps)
+
+hydroshell_exe = executable('hydroshell', 'src/cli/main.c', 'src/cli/info.c',
+  dependencies : [hydroshell_io_dep], install : true)
 
 subdir('tests')
 subdir('benchmarks')

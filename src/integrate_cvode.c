@@ -4,6 +4,7 @@
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -127,7 +128,7 @@ static int run_cvode(hs_run_ctx *ctx, double t0, double *y)
     status = HS_SUCCESS;
     double t = t0;
     for (;;) {
-        const double tout = fmin(ctx->next_sample, o->t_end);
+        const double tout = fmin(ctx->next_out, o->t_end);
         f = CVode(mem, tout, yv, &t, CV_NORMAL);
         double *yd = N_VGetArrayPointer(yv);
         if (f == CV_ROOT_RETURN) {
@@ -145,16 +146,17 @@ static int run_cvode(hs_run_ctx *ctx, double t0, double *y)
         if (f < 0) {
             memcpy(y, yd, ctx->n * sizeof *y);
             res->end = (hs_event){HS_EVENT_FAILURE, t, 0.0, 0.0};
+            char *flag = CVodeGetReturnFlagName(f); /* malloc'ed by SUNDIALS */
             snprintf(res->message, sizeof res->message, "CVODE failed (%s) at t = %.9g: %s",
-                     CVodeGetReturnFlagName(f), t, d.message[0] ? d.message : "no message");
+                     flag ? flag : "?", t, d.message[0] ? d.message : "no message");
+            free(flag);
             break;
         }
-        if (hs_run_sample(ctx, t, yd)) {
+        if (hs_run_output(ctx, t, yd)) {
             memcpy(y, yd, ctx->n * sizeof *y);
             res->end = (hs_event){HS_EVENT_FAILURE, t, 0.0, 0.0};
             break;
         }
-        ctx->next_sample += ctx->sample_interval;
     }
     hs_stats *st = &res->stats;
     long v;

@@ -128,13 +128,12 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
         }
         /* samples inside the step (before the event), each by one RK4 step from the start */
         const double t_stop = fmin(t_event, t + h);
-        while (ctx->next_sample <= t_stop) {
-            if ((s = rk4_step(&w, t, y, w.k1, ctx->next_sample - t, ys))) break;
-            if (hs_run_sample(ctx, ctx->next_sample, ys)) {
+        while (ctx->next_out <= t_stop) {
+            if ((s = rk4_step(&w, t, y, w.k1, ctx->next_out - t, ys))) break;
+            if (hs_run_output(ctx, ctx->next_out, ys)) {
                 s = HS_EINVAL;
                 break;
             }
-            ctx->next_sample += ctx->sample_interval;
         }
         if (s) break;
         steps++;

@@ -56,6 +56,11 @@ static int validate(const hs_model *m, const hs_run_options *o, char *msg, size_
         return hs_error(msg, len, HS_EINVAL, "contact_gap must lie in (0, 1) (units of h')");
     if (!(o->capture_angle > 0.0)) return hs_error(msg, len, HS_EINVAL, "capture_angle must be positive");
     if (o->max_steps < 1) return hs_error(msg, len, HS_EINVAL, "max_steps must be positive");
+    if (o->n_snapshot_times > 0 && o->snapshot_times == NULL)
+        return hs_error(msg, len, HS_EINVAL, "snapshot_times is NULL");
+    for (size_t i = 0; i < o->n_snapshot_times; i++)
+        if (!isfinite(o->snapshot_times[i]) || (i > 0 && !(o->snapshot_times[i] > o->snapshot_times[i - 1])))
+            return hs_error(msg, len, HS_EINVAL, "snapshot times must be finite and strictly ascending");
     return HS_SUCCESS;
 }
 
@@ -67,6 +72,33 @@ int hs_run_sample(hs_run_ctx *ctx, double t, const double *y)
         ctx->observer_stopped = 1;
         return 1;
     }
+    return 0;
+}
+
+static double snapshot_time(const hs_run_ctx *ctx)
+{
+    const hs_run_options *o = ctx->opt;
+    return ctx->next_snapshot < o->n_snapshot_times ? o->snapshot_times[ctx->next_snapshot]
+                                                     : (double)INFINITY;
+}
+
+int hs_run_output(hs_run_ctx *ctx, double t, const double *y)
+{
+    const int sample = t == ctx->next_sample_grid, snapshot = t == snapshot_time(ctx);
+    if (sample && hs_run_sample(ctx, t, y)) return 1;
+    if (snapshot && ctx->opt->snapshot_observer) {
+        if (hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
+        if (ctx->opt->snapshot_observer(ctx->obs_ctx, t, y, ctx->m)) {
+            ctx->observer_stopped = 1;
+            return 1;
+        }
+    }
+    if (sample) {
+        /* k * interval rather than repeated addition, so the grid does not drift */
+        ctx->next_sample_grid = (floor(t / ctx->sample_interval + 0.5) + 1.0) * ctx->sample_interval;
+    }
+    while (snapshot_time(ctx) <= t) ctx->next_snapshot++;
+    ctx->next_out = fmin(ctx->next_sample_grid, snapshot_time(ctx));
     return 0;
 }
 
@@ -138,8 +170,10 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     ctx.obs = obs;
     ctx.obs_ctx = obs_ctx;
     ctx.sample_interval = sample_interval;
-    ctx.next_sample = sample_interval > 0.0 ? (floor(t0 / sample_interval) + 1.0) * sample_interval
-                                            : (double)INFINITY;
+    ctx.next_sample_grid = sample_interval > 0.0 ? (floor(t0 / sample_interval) + 1.0) * sample_interval
+                                                 : (double)INFINITY;
+    while (snapshot_time(&ctx) <= t0) ctx.next_snapshot++;
+    ctx.next_out = fmin(ctx.next_sample_grid, snapshot_time(&ctx));
     ctx.n = hs_model_layout(m).size;
     ctx.res = res;
     ctx.work = malloc(ctx.n * sizeof *ctx.work);

@@ -10,7 +10,9 @@ typedef struct hs_run_ctx {
     hs_observer obs;
     void *obs_ctx;
     double sample_interval;
-    double next_sample; /* next sample time after the last one taken */
+    double next_sample_grid; /* the next multiple of sample_interval to sample at */
+    size_t next_snapshot;    /* index of the next snapshot time */
+    double next_out;         /* the next output time: min(next_sample_grid, next snapshot) */
     size_t n;           /* state size */
     double *work;       /* n doubles of scratch for the sampler */
     hs_run_result *res;
@@ -31,6 +33,10 @@ extern const hs_stepper_type hs_stepper_rk4;
 /* Evaluates the model at (t, y) and calls the observer; returns nonzero if the observer asked
  * to stop (or the state could not be evaluated). */
 int hs_run_sample(hs_run_ctx *ctx, double t, const double *y);
+
+/* Called by an integrator with the state at t = ctx->next_out: takes the sample and/or the
+ * snapshot due there and advances next_out. Nonzero as hs_run_sample. */
+int hs_run_output(hs_run_ctx *ctx, double t, const double *y);
 
 /* The event functions at the model's current point (set by hs_model_rhs or
  * hs_model_kinematics), so an integrator that has just evaluated F there need not evaluate the

@@ -22,3 +22,15 @@ endforeach
 
 integrate = executable('test_integrate', 'test_integrate.c', dependencies : [hydroshell_dep])
 test('integrate', integrate, suite : 'integration', timeout : 900)
+
+# Config files, results files, batches (the I/O layer; private headers from src/).
+src_inc = include_directories('../src')
+config_test = executable('test_config', 'test_config.c', dependencies : [hydroshell_io_dep],
+  include_directories : src_inc)
+test('config', config_test, args : [meson.project_source_root() / 'docs' / 'config.md'], suite : 'unit')
+output_test = executable('test_output', 'test_output.c', dependencies : [hydroshell_io_dep])
+test('output', output_test, suite : 'unit', timeout : 300)
+
+# The command line and crash behaviour (h5py from Debian's python3-h5py, hence /usr/bin).
+system_python = find_program('/usr/bin/python3', required : true)
+test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite : 'cli', timeout : 900)

@@ -52,6 +52,11 @@ typedef enum hs_regime {
 const char *hs_event_name(hs_event_kind k);
 const char *hs_regime_name(hs_regime r);
 
+/* Called at every sample time, once at the start and once at the end: (t, y) and the model evaluated there
+ * (hs_model_rhs was called, so flow, pressure and accelerations are current). Returning
+ * nonzero stops the run (regime failed, message "stopped by observer"). */
+typedef int (*hs_observer)(void *ctx, double t, const double *y, hs_model *m);
+
 typedef struct hs_run_options {
     hs_integrator integrator;
     hs_method method;
@@ -71,6 +76,12 @@ typedef struct hs_run_options {
     double max_contact_angle; /* theta_max [rad]: the run ends at c = R sin(theta_max) */
     double contact_gap;       /* bottom contact when min H reaches this gap (units of h') */
     double capture_angle;     /* theta* above this [rad] at bottom contact is fluid capture */
+    /* Snapshot times (nondimensional, ascending, not owned): snapshot_observer (with the
+     * observer's context) is called at each one the run reaches before its terminal event,
+     * with the state there, separately from the samples. NULL/0: none. */
+    const double *snapshot_times;
+    size_t n_snapshot_times;
+    hs_observer snapshot_observer;
 } hs_run_options;
 
 /* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in
@@ -100,10 +111,6 @@ typedef struct hs_run_result {
     char message[256];  /* solver message when failed, else a short description */
 } hs_run_result;
 
-/* Called at every sample time and once at the end: (t, y) and the model evaluated there
- * (hs_model_rhs was called, so flow, pressure and accelerations are current). Returning
- * nonzero stops the run (regime failed, message "stopped by observer"). */
-typedef int (*hs_observer)(void *ctx, double t, const double *y, hs_model *m);
 
 /* Runs one impact. y (size hs_model_layout(m).size) receives the final state. Samples are
  * taken at t0 and at multiples of sample_interval (> 0; 0 disables them), then at the end.

@@ -1,0 +1,66 @@
+/* Running a study into one results file: the runs in order, each recorded as it ends, a
+ * solver failure recorded in its run while the batch goes on (docs/output.md). */
+#ifndef HYDROSHELL_BATCH_H
+#define HYDROSHELL_BATCH_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "hydroshell/run.h"
+#include "hydroshell/study.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct hs_batch_run_info {
+    char name[HS_NAME_MAX];
+    const char *status; /* "completed", "failed", "interrupted", "skipped" (already completed) */
+    hs_regime regime;
+    hs_event_kind end_event;
+    double end_time;     /* [s] */
+    double wall_seconds;
+    char message[256];
+} hs_batch_run_info;
+
+typedef struct hs_progress {
+    size_t index, count; /* run index (0-based) among the selected runs */
+    const char *name;
+    double time;         /* simulated time [s] */
+    const hs_batch_run_info *done; /* non-NULL when the run has just ended */
+} hs_progress;
+
+typedef void (*hs_progress_fn)(void *ctx, const hs_progress *p);
+
+typedef struct hs_batch_options {
+    const char *output;  /* results file; written as output.partial, renamed when the batch ends */
+    int force;           /* replace an existing output (and output.partial) */
+    int resume;          /* continue output.partial (or output), skipping completed runs */
+    const char *const *only; /* run only these (NULL: all) */
+    size_t n_only;
+    hs_progress_fn progress;
+    void *progress_ctx;
+    /* Polled between samples; when it becomes nonzero the current run is stopped and marked
+     * "interrupted", and the batch ends, leaving output.partial for --resume. */
+    volatile sig_atomic_t *interrupt;
+} hs_batch_options;
+
+typedef struct hs_batch_summary {
+    size_t n;
+    hs_batch_run_info *runs; /* the selected runs, in order (those never reached: absent) */
+    size_t completed, failed, interrupted, skipped;
+    int partial; /* the batch did not end: results left in output.partial */
+} hs_batch_summary;
+
+/* HS_SUCCESS when the batch was carried out (failed and interrupted runs included: see sum);
+ * HS_EINVAL with msg for anything that stops it (existing output, unknown --only name, an
+ * unwritable or full disk), in which case results already flushed stay intact. */
+int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg,
+                 size_t msglen);
+void hs_batch_summary_free(hs_batch_summary *sum);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,79 @@
+/* Results files (HDF5, layout in docs/output.md): one file per batch, one group per run.
+ *
+ * Crash safety: a run is computed into a scratch file (hs_run_writer), streamed in chunks, and
+ * copied into the results file only when it ends, followed by a flush. The results file is
+ * therefore modified only in two short windows per run (marking it "running", committing it),
+ * and a batch killed at any other moment leaves it consistent, every completed run readable.
+ */
+#ifndef HYDROSHELL_OUTPUT_H
+#define HYDROSHELL_OUTPUT_H
+
+#include <stddef.h>
+
+#include "hydroshell/run.h"
+#include "hydroshell/study.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Silences HDF5's own error printing (process-wide); hydroshell reports errors itself. */
+void hs_output_quiet(void);
+
+typedef struct hs_output hs_output;
+
+/* Creates a results file at path (which must not exist) with the provenance attributes and
+ * the config text under /config. */
+int hs_output_create(const char *path, const hs_study *study, hs_output **out, char *msg, size_t msglen);
+/* Opens an existing results file for appending; HS_EINVAL if it is not a hydroshell file or
+ * its /config differs from study's text. */
+int hs_output_open(const char *path, const hs_study *study, hs_output **out, char *msg, size_t msglen);
+/* Flushes and closes (NULL allowed). */
+int hs_output_close(hs_output *o, char *msg, size_t msglen);
+
+/* The status attribute of /runs/<name> into status ("" if the run is not in the file). */
+int hs_output_run_status(hs_output *o, const char *name, char *status, size_t len);
+/* Creates /runs/<name> with status "pending" unless it exists (fixing the order of runs). */
+int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msglen);
+/* Empties /runs/<name> and marks it "running"; flushed. */
+int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen);
+
+/* What a run records at one sample time (SI). */
+typedef struct hs_sample {
+    double time, time_nd;
+    double contact_half_width, wetting_speed, contact_pressure, jet_thickness;
+    double centre_pressure, centre_position, lowest_position, lowest_x, force;
+    const double *strain_inner, *strain_outer, *strain_membrane; /* [n_probes] */
+    const double *modal_a; /* [modes + 1] (m) */
+    const double *modal_b; /* [modes] (m) */
+} hs_sample;
+
+typedef struct hs_run_writer hs_run_writer;
+
+/* A writer for one run of case c into the scratch file at path (replaced if it exists). The
+ * modal and strain series exist for the elastic structure only. */
+int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd, hs_run_writer **out,
+                        char *msg, size_t msglen);
+/* Appends one sample (dropped if its time does not follow the previous one's). */
+int hs_run_writer_sample(hs_run_writer *w, const hs_sample *s);
+/* Appends one snapshot: n points x (m), f (m), u (m/s), p (Pa) at time t (s). */
+int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, const double *f,
+                           const double *u, const double *p);
+/* Records how the run ended (events, solver settings and statistics, the final state) and
+ * closes the scratch file. */
+int hs_run_writer_finish(hs_run_writer *w, const hs_run_options *ro, const hs_run_result *res,
+                         const double *y, size_t ny, char *msg, size_t msglen);
+/* Removes the scratch file (NULL allowed). */
+void hs_run_writer_free(hs_run_writer *w);
+
+/* Copies the finished run into /runs/<name>, attaches the dimension scales, sets the run's
+ * attributes and flushes. w may be NULL (a run that failed before it started: attributes only). */
+int hs_output_run_commit(hs_output *o, const char *name, hs_run_writer *w, const char *status,
+                         const char *regime, const char *end_event, double end_time, const char *message,
+                         char *msg, size_t msglen);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

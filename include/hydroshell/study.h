@@ -1,0 +1,86 @@
+/* A study: the runs a config file describes (docs/config.md), expanded from its `defaults`,
+ * `runs` and `sweeps` into a flat, ordered table of cases with every setting resolved.
+ *
+ * Everything here is SI (times in s, lengths in m, angles in rad) except the names ending in
+ * _nd, which are in the paper's units (h'/V for times). hs_case_setup turns a case into the
+ * nondimensional parameters and run options the model and the integrators take.
+ */
+#ifndef HYDROSHELL_STUDY_H
+#define HYDROSHELL_STUDY_H
+
+#include <stddef.h>
+
+#include "hydroshell/model.h"
+#include "hydroshell/params.h"
+#include "hydroshell/run.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HS_NAME_MAX 64
+#define HS_PROBES_MAX 32
+#define HS_SNAPSHOTS_MAX 64
+
+typedef struct hs_case {
+    char name[HS_NAME_MAX]; /* unique in the study; [A-Za-z0-9_.-] */
+    char material[HS_NAME_MAX];
+    hs_params params;
+    hs_model_options model;
+    double max_contact_angle; /* [rad] */
+    double contact_gap;       /* [m]; 0: 1e-3 h' */
+    double capture_angle;     /* [rad] */
+    hs_integrator integrator;
+    hs_method method;
+    hs_linear_solver linear_solver;
+    double rtol;
+    double atol_displacement, atol_velocity, atol_contact; /* nondimensional, per state block */
+    double time_step, time_step_nd; /* RK4 step: exactly one is > 0 */
+    double end_time, end_time_nd;   /* at most one is > 0; none: 100 h'/V */
+    double start_time_nd;           /* t0; 0: HS_T0_DEFAULT */
+    long max_steps;
+    int max_order;
+    double sample_interval; /* [s] */
+    int n_probes;
+    double probe_angles[HS_PROBES_MAX]; /* [rad] */
+    int n_snapshots;
+    double snapshot_times[HS_SNAPSHOTS_MAX]; /* [s], ascending */
+    int snapshot_points;                     /* points over 0 <= x <= c in each snapshot */
+} hs_case;
+
+typedef struct hs_study {
+    char *path;         /* the config file as given */
+    char *text;         /* its bytes, verbatim (NUL-terminated) */
+    size_t text_len;
+    char *output_file;  /* output.file of `defaults`, or NULL */
+    size_t n;
+    hs_case *cases;     /* in expansion order: `runs` as written, then each sweep's product */
+} hs_study;
+
+/* Reads and validates path. On error *out is NULL and msg holds "file:line: message" (or
+ * "file: message" where no line applies); nothing else happens. HS_EINVAL for a bad config,
+ * HS_ENOMEM. */
+int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen);
+void hs_study_free(hs_study *s);
+
+/* The case named `name`, or NULL. */
+const hs_case *hs_study_find(const hs_study *s, const char *name);
+
+/* The nondimensional parameters and run options of a case; sample_interval_nd receives the
+ * sample interval and snapshots_nd (room for HS_SNAPSHOTS_MAX) the snapshot times in h'/V,
+ * to which ro->snapshot_times points (so it must outlive ro's use). */
+int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd,
+                  double *snapshots_nd, char *msg, size_t msglen);
+
+/* The default case: the paper's steel shell (hs_params_steel_default) with the solver
+ * defaults of hs_run_options_default, probes at 0, 10, 20 and 30 deg. */
+hs_case hs_case_default(void);
+
+/* The closest known key to `key` ("section.name") by edit distance, or NULL if none is close. */
+const char *hs_config_suggest(const char *key);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

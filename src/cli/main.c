@@ -1,0 +1,297 @@
+/* hydroshell: the command line (run, check, info, materials). Exit codes in usage(). */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "cli.h"
+#include "hydroshell/batch.h"
+#include "hydroshell/hydroshell.h"
+#include "hydroshell/output.h"
+#include "hydroshell/study.h"
+#include "version.h"
+
+enum { EXIT_OK = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_RUNS_FAILED = 3, EXIT_INTERRUPTED = 130 };
+
+/* The one piece of process-wide state: a signal handler can only reach a global. */
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "Usage: hydroshell COMMAND [OPTIONS]\n"
+            "Water impact of an elastic cylindrical shell on a thin layer (Korobkin's model).\n"
+            "\n"
+            "Commands:\n"
+            "  run FILE [-o OUT] [--only NAME]... [--resume] [--force] [--quiet]\n"
+            "        compute the runs of config FILE into the HDF5 file OUT (default: the\n"
+            "        config's output.file, else FILE's name with .h5 in the current directory).\n"
+            "        OUT is written as OUT.partial and renamed when the batch ends.\n"
+            "        --only NAME  run only NAME (repeatable)\n"
+            "        --resume     continue OUT.partial (or OUT), skipping completed runs\n"
+            "        --force      replace an existing OUT\n"
+            "        --quiet      no progress on stderr\n"
+            "  check FILE    validate FILE and print the expanded run table; computes nothing\n"
+            "  info OUT      table of the runs in results file OUT: status, regime, end event,\n"
+            "                peak inner strain at each probe\n"
+            "  materials     the material presets\n"
+            "  --help        this text;  --version  the version\n"
+            "\n"
+            "Exit status: 0 success; 1 error (bad config, unwritable output, ...); 2 bad usage;\n"
+            "3 some runs failed (recorded in OUT); 130 interrupted by SIGINT/SIGTERM (resume\n"
+            "with --resume).\n"
+            "Documentation: docs/config.md, docs/output.md.\n");
+}
+
+static int die_usage(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "hydroshell: ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\nTry 'hydroshell --help'.\n");
+    return EXIT_USAGE;
+}
+
+static int cmd_materials(void)
+{
+    printf("%-10s %14s %8s %12s\n", "material", "E [GPa]", "nu", "rho [kg/m3]");
+    for (size_t i = 0; i < hs_material_count(); i++) {
+        const hs_material *m = hs_material_get(i);
+        printf("%-10s %14.4g %8.3g %12.6g\n", m->name, m->youngs_modulus / 1e9, m->poisson_ratio, m->density);
+    }
+    return EXIT_OK;
+}
+
+static const char *enum_name(int v, const char *a, const char *b, const char *c)
+{
+    return v == 0 ? a : v == 1 ? b : c;
+}
+
+static int cmd_check(const char *path)
+{
+    hs_study *st;
+    char msg[1024];
+    if (hs_study_load(path, &st, msg, sizeof msg)) {
+        fprintf(stderr, "hydroshell: %s\n", msg);
+        return EXIT_ERROR;
+    }
+    printf("%s: %zu run%s\n", path, st->n, st->n == 1 ? "" : "s");
+    printf("%-20s %-9s %8s %8s %8s %6s %-7s %-12s %s\n", "run", "material", "h0[mm]", "h'[mm]", "V[m/s]",
+           "modes", "struct", "integrator", "tolerance/step");
+    for (size_t i = 0; i < st->n; i++) {
+        const hs_case *c = &st->cases[i];
+        char integ[32], tol[48];
+        if (c->integrator == HS_INTEGRATOR_RK4) {
+            snprintf(integ, sizeof integ, "rk4");
+            if (c->time_step > 0) snprintf(tol, sizeof tol, "step %.4g s", c->time_step);
+            else snprintf(tol, sizeof tol, "step %.4g h'/V", c->time_step_nd);
+        } else {
+            snprintf(integ, sizeof integ, "%s/%s", enum_name((int)c->method, "bdf", "adams", "?"),
+                     enum_name((int)c->linear_solver, "dense", "klu", "fp"));
+            snprintf(tol, sizeof tol, "rtol %.3g", c->rtol);
+        }
+        printf("%-20s %-9s %8.4g %8.4g %8.4g %6d %-7s %-12s %s\n", c->name, c->material, c->params.thickness * 1e3,
+               c->params.depth * 1e3, c->params.velocity, c->params.modes,
+               c->model.structure == HS_STRUCTURE_RIGID ? "rigid" : "elastic", integ, tol);
+    }
+    hs_study_free(st);
+    return EXIT_OK;
+}
+
+typedef struct progress_state {
+    int tty, quiet;
+    double start, last;
+    size_t done;
+} progress_state;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void progress(void *ctx, const hs_progress *p)
+{
+    progress_state *ps = ctx;
+    if (ps->quiet) return;
+    const double t = now();
+    if (p->done) {
+        ps->done++;
+        const hs_batch_run_info *d = p->done;
+        if (ps->tty) fprintf(stderr, "\r\033[K");
+        fprintf(stderr, "[%zu/%zu] %s: %s, %s at %.4g ms (%.2f s)\n", p->index + 1, p->count, d->name, d->status,
+                hs_regime_name(d->regime), d->end_time * 1e3, d->wall_seconds);
+        return;
+    }
+    if (!ps->tty || t - ps->last < 0.2) return;
+    ps->last = t;
+    const double elapsed = t - ps->start;
+    char eta[32] = "";
+    if (ps->done > 0) {
+        const double left = elapsed / (double)ps->done * (double)(p->count - p->index);
+        snprintf(eta, sizeof eta, ", ETA %.0f s", left);
+    }
+    fprintf(stderr, "\r\033[K[%zu/%zu] %s  t = %.4f ms%s", p->index + 1, p->count, p->name, p->time * 1e3, eta);
+}
+
+static void default_output(const hs_study *st, char *out, size_t len)
+{
+    if (st->output_file) {
+        snprintf(out, len, "%s", st->output_file);
+        return;
+    }
+    const char *base = strrchr(st->path, '/');
+    base = base ? base + 1 : st->path;
+    snprintf(out, len, "%s", base);
+    char *dot = strrchr(out, '.');
+    if (dot && dot != out) *dot = '\0';
+    strncat(out, ".h5", len - strlen(out) - 1);
+}
+
+static int cmd_run(int argc, char **argv)
+{
+    const char *file = NULL, *out = NULL;
+    int force = 0, resume = 0, quiet = 0;
+    const char **only = calloc((size_t)argc, sizeof *only);
+    size_t n_only = 0;
+    if (only == NULL) {
+        fprintf(stderr, "hydroshell: out of memory\n");
+        return EXIT_ERROR;
+    }
+    int rc = EXIT_OK;
+    for (int i = 0; i < argc && rc == EXIT_OK; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            if (i + 1 >= argc) rc = die_usage("%s needs a file name", a);
+            else out = argv[++i];
+        } else if (strcmp(a, "--only") == 0) {
+            if (i + 1 >= argc) rc = die_usage("%s needs a run name", a);
+            else only[n_only++] = argv[++i];
+        } else if (strcmp(a, "--resume") == 0) {
+            resume = 1;
+        } else if (strcmp(a, "--force") == 0) {
+            force = 1;
+        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+            quiet = 1;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            rc = die_usage("run: unknown option '%s'", a);
+        } else if (file) {
+            rc = die_usage("run: one config file only (extra '%s')", a);
+        } else {
+            file = a;
+        }
+    }
+    if (rc == EXIT_OK && file == NULL) rc = die_usage("%s", "run: no config file given");
+    if (rc == EXIT_OK && force && resume) rc = die_usage("%s", "run: --force and --resume exclude each other");
+    if (rc != EXIT_OK) {
+        free(only);
+        return rc;
+    }
+    hs_study *st;
+    char msg[1024];
+    if (hs_study_load(file, &st, msg, sizeof msg)) {
+        fprintf(stderr, "hydroshell: %s\n", msg);
+        free(only);
+        return EXIT_ERROR;
+    }
+    char outbuf[4096];
+    if (out == NULL) {
+        default_output(st, outbuf, sizeof outbuf);
+        out = outbuf;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    progress_state ps = {isatty(STDERR_FILENO), quiet, now(), 0.0, 0};
+    hs_batch_options bo = {out, force, resume, only, n_only, progress, &ps, &interrupted};
+    hs_batch_summary sum;
+    const int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
+    if (ps.tty && !quiet) fprintf(stderr, "\r\033[K");
+    printf("%-20s %-12s %-15s %-16s %12s %9s\n", "run", "status", "regime", "end event", "end [ms]", "wall [s]");
+    for (size_t i = 0; i < sum.n; i++) {
+        const hs_batch_run_info *r = &sum.runs[i];
+        if (strcmp(r->status, "skipped") == 0) {
+            printf("%-20s %-12s (completed earlier)\n", r->name, r->status);
+            continue;
+        }
+        printf("%-20s %-12s %-15s %-16s %12.6g %9.3f\n", r->name, r->status, hs_regime_name(r->regime),
+               hs_event_name(r->end_event), r->end_time * 1e3, r->wall_seconds);
+        if (strcmp(r->status, "failed") == 0) printf("    %s\n", r->message);
+    }
+    printf("%zu completed, %zu failed, %zu interrupted, %zu skipped -> %s%s\n", sum.completed, sum.failed,
+           sum.interrupted, sum.skipped, out, sum.partial ? ".partial" : "");
+    if (s) {
+        fprintf(stderr, "hydroshell: %s\n", msg);
+        rc = EXIT_ERROR;
+    } else if (sum.partial) {
+        fprintf(stderr, "hydroshell: interrupted; results so far in %s.partial (continue with --resume)\n", out);
+        rc = EXIT_INTERRUPTED;
+    } else if (sum.failed) {
+        rc = EXIT_RUNS_FAILED;
+    }
+    hs_batch_summary_free(&sum);
+    hs_study_free(st);
+    free(only);
+    return rc;
+}
+
+static int dispatch(int argc, char **argv);
+
+int main(int argc, char **argv)
+{
+    /* HDF5 1.10 crashes in its exit handler when a file's close failed (a full disk); the
+     * library is therefore closed here, and only after a batch that had no write error. */
+    H5dont_atexit();
+    hs_output_quiet();
+    const int rc = dispatch(argc, argv);
+    if (rc != EXIT_ERROR) H5close();
+    return rc;
+}
+
+static int dispatch(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        usage(stdout);
+        return EXIT_OK;
+    }
+    if (strcmp(cmd, "--version") == 0) {
+        printf("hydroshell %s (%s)\n", HS_VERSION, HS_GIT_COMMIT);
+        return EXIT_OK;
+    }
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0) {
+            usage(stdout);
+            return EXIT_OK;
+        }
+    if (strcmp(cmd, "run") == 0) return cmd_run(argc - 2, argv + 2);
+    if (strcmp(cmd, "check") == 0) {
+        if (argc != 3) return die_usage("%s", "check takes one config file");
+        return cmd_check(argv[2]);
+    }
+    if (strcmp(cmd, "info") == 0) {
+        if (argc != 3) return die_usage("%s", "info takes one results file");
+        return hs_cli_info(argv[2]) ? EXIT_ERROR : EXIT_OK;
+    }
+    if (strcmp(cmd, "materials") == 0) return cmd_materials();
+    return die_usage("unknown command '%s'", cmd);
+}

@@ -1,0 +1,221 @@
+#!/usr/bin/python3
+"""The command line as a user meets it: help, version, exit codes, errors on stderr, nothing
+written for a bad config, no silent overwrite, a failed run's exit code, and crashes: a real
+batch killed with SIGKILL keeps its completed runs readable and --resume completes it to the
+same numbers as a straight run; SIGTERM marks the current run interrupted (exit 130); a full
+disk (a file-size limit) gives a clear error. Prints PASS/FAIL lines.
+
+Usage: test_cli.py HYDROSHELL"""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+EXE = os.path.abspath(sys.argv[1])
+results = {"passed": 0, "failed": 0}
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    results["passed" if ok else "failed"] += 1
+    return ok
+
+
+def run(*args, cwd=None, **kw):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, cwd=cwd, timeout=600, **kw)
+
+
+STUDY = """
+defaults = {
+  model = { modes = 10; };
+  solver = { linear_solver = "klu"; };
+  output = { sample_interval = "0.02 ms"; };
+};
+sweeps = ( { name = "h0"; vary = "shell.thickness";
+             values = ["3 mm", "3.5 mm", "4 mm", "4.5 mm", "5 mm", "5.5 mm"]; } );
+"""
+
+SMALL = """
+defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; }; };
+runs = ( { name = "a"; }, { name = "b"; impact = { velocity = "2 m/s"; }; } );
+"""
+
+FAILING = """
+defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; }; };
+runs = ( { name = "ok"; }, { name = "bad"; solver = { max_steps = 2; }; } );
+"""
+
+
+def write(d, name, text):
+    p = os.path.join(d, name)
+    with open(p, "w") as f:
+        f.write(text)
+    return p
+
+
+def statuses(path):
+    with h5py.File(path, "r") as f:
+        return {k: f["runs"][k].attrs["status"] for k in f["runs"]}
+
+
+def datasets(path):
+    """Every dataset of every run except the wall time, as arrays."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset) and not name.endswith("wall_time"):
+                out[name] = obj[()]
+        f["runs"].visititems(visit)
+    return out
+
+
+def same(a, b):
+    if a.keys() != b.keys():
+        return False
+    for k in a:
+        x, y = a[k], b[k]
+        if isinstance(x, np.ndarray) and x.dtype.kind == "f":
+            if x.shape != y.shape or not np.array_equal(x, y, equal_nan=True):
+                print("  differs:", k)
+                return False
+        elif not np.array_equal(np.asarray(x), np.asarray(y)):
+            print("  differs:", k)
+            return False
+    return True
+
+
+def basics(d):
+    r = run("--help")
+    check(r.returncode == 0 and "Usage: hydroshell" in r.stdout and r.stderr == "", "--help on stdout, exit 0")
+    r = run("--version")
+    check(r.returncode == 0 and r.stdout.startswith("hydroshell 0.1.0"), "--version: " + r.stdout.strip())
+    r = run()
+    check(r.returncode == 2 and "Usage" in r.stderr, "no command: usage on stderr, exit 2")
+    r = run("frobnicate")
+    check(r.returncode == 2 and r.stderr.startswith("hydroshell: unknown command"), "unknown command: exit 2")
+    r = run("run", "x.cfg", "--bogus")
+    check(r.returncode == 2 and "--bogus" in r.stderr, "unknown option: exit 2")
+    r = run("materials")
+    check(r.returncode == 0 and all(m in r.stdout for m in ("steel", "aluminium", "gfp")), "materials lists the presets")
+    cfg = write(d, "small.cfg", SMALL)
+    r = run("check", cfg)
+    check(r.returncode == 0 and "2 runs" in r.stdout and "\na " in r.stdout, "check prints the run table")
+    bad = write(d, "bad.cfg", "defaults = {\n  shell = { thicknes = \"2 mm\"; };\n};\n")
+    r = run("check", bad)
+    check(r.returncode == 1 and f"{bad}:2:" in r.stderr and "shell.thickness" in r.stderr,
+          "check of a bad config: file:line and the suggestion on stderr, exit 1")
+    before = set(os.listdir(d))
+    r = run("run", bad, "-o", os.path.join(d, "bad.h5"), cwd=d)
+    check(r.returncode == 1 and set(os.listdir(d)) == before, "run of a bad config writes nothing")
+    r = run("run", os.path.join(d, "missing.cfg"))
+    check(r.returncode == 1 and "missing.cfg: cannot open" in r.stderr, "missing config: " + r.stderr.strip())
+    out = os.path.join(d, "small.h5")
+    r = run("run", cfg, "-o", out)
+    check(r.returncode == 0 and os.path.exists(out) and "2 completed, 0 failed" in r.stdout,
+          "run: exit 0, summary table on stdout")
+    check(statuses(out) == {"a": "completed", "b": "completed"}, "both runs completed in the file")
+    r = run("info", out)
+    check(r.returncode == 0 and "\na " in r.stdout and "time_limit" in r.stdout and "0:" in r.stdout,
+          "info prints the run table with peak strains")
+    mtime = os.stat(out).st_mtime_ns
+    r = run("run", cfg, "-o", out)
+    check(r.returncode == 1 and "exists" in r.stderr and os.stat(out).st_mtime_ns == mtime,
+          "an existing output is not overwritten without --force")
+    r = run("run", cfg, "-o", out, "--force")
+    check(r.returncode == 0 and os.stat(out).st_mtime_ns != mtime, "--force replaces it")
+    r = run("run", write(d, "failing.cfg", FAILING), "-o", os.path.join(d, "failing.h5"))
+    check(r.returncode == 3 and "1 failed" in r.stdout, "a failed run: the batch ends with exit 3")
+    check(statuses(os.path.join(d, "failing.h5")) == {"ok": "completed", "bad": "failed"}, "failed run recorded")
+    r = run("run", cfg, "-o", "/nonexistent/dir/x.h5")
+    check(r.returncode == 1 and "/nonexistent/dir/x.h5" in r.stderr, "unwritable output: " + r.stderr.strip())
+
+
+def wait_for(proc, marker, limit=300):
+    """Reads the batch's stderr (plain progress lines: not a terminal) until marker appears."""
+    t0 = time.time()
+    seen = ""
+    while time.time() - t0 < limit:
+        line = proc.stderr.readline()
+        if not line:
+            break
+        seen += line
+        if marker in line:
+            return True
+    return False
+
+
+def crashes(d):
+    cfg = write(d, "study.cfg", STUDY)
+    straight = os.path.join(d, "straight.h5")
+    r = run("run", cfg, "-o", straight, "--quiet")
+    check(r.returncode == 0, "the straight study runs")
+    ref = datasets(straight)
+
+    out = os.path.join(d, "killed.h5")
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    ok = wait_for(p, "[2/6]")
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    check(ok and p.returncode == -signal.SIGKILL, "a real batch killed with SIGKILL after its second run")
+    partial = out + ".partial"
+    try:
+        st = statuses(partial)
+        readable = True
+        with h5py.File(partial, "r") as f:
+            for k, v in st.items():
+                if v == "completed":
+                    t = f["runs"][k]["series"]["time"][()]
+                    readable = readable and t.size > 10 and np.all(np.isfinite(f["runs"][k]["series"]["strain_inner"][()]))
+    except OSError as e:
+        st, readable = {}, False
+        print("  cannot read:", e)
+    done = [k for k, v in st.items() if v == "completed"]
+    check(readable and len(done) >= 2 and not os.path.exists(out),
+          f"the killed file is readable, its {len(done)} completed runs intact: {st}")
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 0 and os.path.exists(out) and not os.path.exists(partial), "--resume completes the study")
+    check(all(v == "completed" for v in statuses(out).values()), "every run completed after the resume")
+    check(same(ref, datasets(out)), "the resumed study equals the straight one, dataset by dataset")
+
+    out = os.path.join(d, "term.h5")
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    ok = wait_for(p, "[1/6]")
+    time.sleep(0.1)  # into the second run (about 0.3 s); between runs nothing is interrupted
+    p.send_signal(signal.SIGTERM)
+    so, se = p.communicate(timeout=300)
+    st = statuses(out + ".partial")
+    check(ok and p.returncode == 130 and "--resume" in se, "SIGTERM: exit 130, resume advice on stderr")
+    # the C test `output` interrupts a run deterministically; here the signal may also land
+    # between two runs, when there is no current run to mark
+    check(st.get("h0_000") == "completed" and st.get("h0_001") in ("interrupted", "pending")
+          and "running" not in st.values(), f"SIGTERM: earlier run intact, the current one interrupted: {st}")
+
+    out = os.path.join(d, "full.h5")
+    # a file-size limit stands in for a full disk (EFBIG instead of ENOSPC, same write path)
+    sh = f"trap '' XFSZ; ulimit -f 40; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"
+    r = subprocess.run(["bash", "-c", sh], capture_output=True, text=True, timeout=600)
+    check(r.returncode == 1 and r.stderr.startswith("hydroshell: ") and ("too large" in r.stderr or "disk" in r.stderr),
+          "full disk: a clear error, exit 1: " + r.stderr.strip().splitlines()[-1] if r.stderr else "no message")
+    try:
+        with h5py.File(out + ".partial", "r") as f:
+            intact = "runs" in f and "config" in f
+    except OSError:
+        intact = False
+    check(intact, "full disk: the results file is still readable")
+
+
+def main():
+    with tempfile.TemporaryDirectory() as d:
+        basics(d)
+        crashes(d)
+    print(f"cli: {results['passed']} passed, {results['failed']} failed")
+    return 1 if results["failed"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
