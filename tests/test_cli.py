@@ -209,7 +209,19 @@ def crashes(d):
     check(intact, "full disk: the results file is still readable")
 
 
+def shipped_configs():
+    """Every config file the repository ships validates (they are documentation too)."""
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config")
+    for dirpath, _, names in sorted(os.walk(root)):
+        for n in sorted(names):
+            if n.endswith(".cfg"):
+                r = run("check", os.path.join(dirpath, n))
+                check(r.returncode == 0, f"shipped config {os.path.relpath(os.path.join(dirpath, n), root)} "
+                      f"validates: {(r.stdout.splitlines() or [r.stderr])[0]}")
+
+
 def main():
+    shipped_configs()
     with tempfile.TemporaryDirectory() as d:
         basics(d)
         crashes(d)
