@@ -3,8 +3,9 @@
 set -euo pipefail
 packages=(gcc meson ninja-build pkg-config cmake python3
           libsundials-dev libsuitesparse-dev libhdf5-dev libconfig-dev libudunits2-dev
-          python3-h5py python3-numpy)
-# python3-h5py is for the tests (tests/test_cli.py) and tools/; they run with /usr/bin/python3.
+          python3-h5py python3-numpy netcdf-bin)
+# python3-h5py and netcdf-bin (ncdump) are for the tests (tests/test_cli.py) and tools/; they run
+# with /usr/bin/python3.
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

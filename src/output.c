@@ -487,6 +487,14 @@ int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, c
             w->snap_ds[i] = extendable(w->snap_group, names[i], i ? (hsize_t)n : 0, 8);
             if (w->snap_ds[i] < 0 || attr_str(w->snap_ds[i], "units", units[i])) return HS_EINVAL;
         }
+        /* the point index: a scale for dimension 1, without which netCDF-4 cannot map the
+         * (time x point) datasets onto dimensions */
+        double *k = malloc((size_t)n * sizeof *k);
+        if (k == NULL) return HS_ENOMEM;
+        for (int j = 0; j < n; j++) k[j] = j;
+        const int s = ds_vector(w->snap_group, "point", (size_t)n, k, "1");
+        free(k);
+        if (s) return HS_EINVAL;
     }
     const double *data[5] = {&t, x, f, u, p};
     for (int i = 0; i < 5; i++)
@@ -654,9 +662,9 @@ static int scales(hid_t run)
     }
     if (!s && H5Lexists(run, "snapshots", H5P_DEFAULT) > 0) {
         hid_t g = H5Gopen2(run, "snapshots", H5P_DEFAULT);
-        s = g < 0 || make_scale(g, "time");
+        s = g < 0 || make_scale(g, "time") || make_scale(g, "point");
         static const char *const snaps[] = {"x", "shape", "velocity", "pressure"};
-        for (size_t i = 0; !s && i < 4; i++) s = attach(g, snaps[i], "time", 0);
+        for (size_t i = 0; !s && i < 4; i++) s = attach(g, snaps[i], "time", 0) || attach(g, snaps[i], "point", 1);
         if (g >= 0) H5Gclose(g);
     }
     return s;

@@ -41,7 +41,8 @@ sweeps = ( { name = "h0"; vary = "shell.thickness";
 """
 
 SMALL = """
-defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; }; };
+defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; };
+             output = { snapshot_times = ["0.2 ms", "0.4 ms"]; }; };
 runs = ( { name = "a"; }, { name = "b"; impact = { velocity = "2 m/s"; }; } );
 """
 
@@ -119,6 +120,9 @@ def basics(d):
     check(r.returncode == 0 and os.path.exists(out) and "2 completed, 0 failed" in r.stdout,
           "run: exit 0, summary table on stdout")
     check(statuses(out) == {"a": "completed", "b": "completed"}, "both runs completed in the file")
+    nc = subprocess.run(["ncdump", "-h", out], capture_output=True, text=True)
+    check(nc.returncode == 0 and "time = UNLIMITED" in nc.stdout and "strain_inner(time, probe_angle)" in nc.stdout,
+          "netCDF-4 reads the file with named dimensions (ncdump -h) " + nc.stderr.strip())
     r = run("info", out)
     check(r.returncode == 0 and "\na " in r.stdout and "time_limit" in r.stdout and "0:" in r.stdout,
           "info prints the run table with peak strains")
