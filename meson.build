@@ -39,6 +39,10 @@ hdf5_dep = dependency('hdf5-serial', required : true)
 hdf5_hl_dep = cc.find_library('hdf5_serial_hl', required : true)
 libconfig_dep = dependency('libconfig', required : true)
 udunits_dep = dependency('udunits', required : true)
+# MPI spreads batches over processes (hydroshell run under mpirun); without it the command
+# runs serially and says so when launched by mpirun.
+mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
+mpi_args = mpi_dep.found() ? ['-DHS_HAVE_MPI=1'] : []
 
 inc = include_directories('include')
 
@@ -70,10 +74,10 @@ version_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--abbr
 # Config files, results files and batches: the layer between the model library and the CLI.
 io_deps = [hydroshell_dep, libconfig_dep, udunits_dep, hdf5_dep, hdf5_hl_dep, sundials_dep]
 libhydroshell_io = static_library('hydroshell_io',
-  files('src/units.c', 'src/config_keys.c', 'src/config.c', 'src/output.c', 'src/batch.c'), version_h,
-  include_directories : inc, dependencies : io_deps)
+  files('src/units.c', 'src/config_keys.c', 'src/config.c', 'src/output.c', 'src/batch.c', 'src/batch_mpi.c'),
+  version_h, include_directories : inc, dependencies : io_deps + [mpi_dep], c_args : mpi_args)
 hydroshell_io_dep = declare_dependency(link_with : libhydroshell_io, include_directories : inc,
-  sources : version_h, dependencies : io_deps)
+  sources : version_h, dependencies : io_deps + [mpi_dep])
 
 hydroshell_exe = executable('hydroshell', 'src/cli/main.c', 'src/cli/info.c',
   dependencies : [hydroshell_io_dep], install : true)

@@ -12,6 +12,7 @@
 #include "hydroshell/error.h"
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/output.h"
+#include "batch_impl.h"
 
 /* What the observer needs to turn the model's point into a sample. */
 typedef struct recorder {
@@ -90,15 +91,16 @@ static int exists(const char *path)
     return stat(path, &sb) == 0;
 }
 
-/* Opens or creates output.partial as the options say. */
-static int open_output(const hs_study *st, const hs_batch_options *opt, const char *partial, hs_output **o,
-                       char *msg, size_t msglen)
+int hs_batch_open(const hs_study *st, const hs_batch_options *opt, const hs_selection *sel, const char *partial,
+                  hs_output **o, char *msg, size_t msglen)
 {
     const char *out = opt->output;
+    const char *shard = sel->shard[0] ? sel->shard : NULL;
+    int s = -1;
     if (opt->resume) {
         if (!exists(partial) && exists(out) && rename(out, partial))
             return hs_error(msg, msglen, HS_EINVAL, "%s: cannot rename to %s: %s", out, partial, strerror(errno));
-        if (exists(partial)) return hs_output_open(partial, st, o, msg, msglen);
+        if (exists(partial)) s = hs_output_open(partial, st, sel->names, sel->n_table, shard, o, msg, msglen);
     } else if (exists(out) || exists(partial)) {
         if (!opt->force)
             return hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it or --resume to continue it",
@@ -106,30 +108,38 @@ static int open_output(const hs_study *st, const hs_batch_options *opt, const ch
         if ((exists(out) && unlink(out)) || (exists(partial) && unlink(partial)))
             return hs_error(msg, msglen, HS_EINVAL, "cannot remove the old %s: %s", out, strerror(errno));
     }
-    /* a plain open first, for an error message the OS words (no directory, no permission) */
-    const int fd = open(partial, O_WRONLY | O_CREAT | O_EXCL, 0644);
-    if (fd < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: cannot create: %s", partial, strerror(errno));
-    close(fd);
-    unlink(partial);
-    return hs_output_create(partial, st, o, msg, msglen);
+    if (s < 0) {
+        /* a plain open first, for an error message the OS words (no directory, no permission) */
+        const int fd = open(partial, O_WRONLY | O_CREAT | O_EXCL, 0644);
+        if (fd < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: cannot create: %s", partial, strerror(errno));
+        close(fd);
+        unlink(partial);
+        s = hs_output_create(partial, st, sel->names, sel->n_table, shard, o, msg, msglen);
+    }
+    for (size_t i = 0; !s && i < sel->n; i++) s = hs_output_run_declare(*o, sel->runs[i]->name, msg, msglen);
+    if (!s && opt->resume && !shard) s = hs_output_update_table(*o, msg, msglen);
+    if (s && *o) {
+        char m2[256];
+        hs_output_close(*o, m2, sizeof m2);
+        *o = NULL;
+    }
+    return s;
 }
 
-static const char *status_of(const hs_run_result *r, int interrupted)
+const char *hs_batch_status_name(int status)
 {
-    if (interrupted) return "interrupted";
-    return r->regime == HS_REGIME_FAILED ? "failed" : "completed";
+    static const char *const names[] = {"completed", "failed", "interrupted", "skipped"};
+    return status >= 0 && status <= HS_RUN_SKIPPED ? names[status] : "failed";
 }
 
-/* One run: computed into the scratch file and committed. Returns nonzero only for a write
- * failure, which ends the batch. */
-static int one_run(hs_output *o, const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index,
-                   size_t count, hs_batch_run_info *info, char *msg, size_t msglen)
+int hs_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
+                     hs_batch_run_info *info, int *has_data, char *msg, size_t msglen)
 {
     memset(info, 0, sizeof *info);
     snprintf(info->name, sizeof info->name, "%s", c->name);
     info->regime = HS_REGIME_FAILED;
     info->end_event = HS_EVENT_FAILURE;
-    if (hs_output_run_begin(o, c->name, msg, msglen)) return HS_EINVAL;
+    *has_data = 0;
     hs_nondim nd;
     memset(&nd, 0, sizeof nd);
     hs_run_options ro;
@@ -167,37 +177,49 @@ static int one_run(hs_output *o, const hs_case *c, const char *scratch, const hs
             hs_error(msg, msglen, HS_EINVAL, "%s: cannot write the scratch file (disk full?)", scratch);
         } else if (hs_run_writer_finish(w, &ro, &res, y, hs_model_layout(m).size, msg, msglen)) {
             write_error = 1;
+        } else {
+            *has_data = 1;
         }
     }
-    info->status = status_of(&res, r.interrupted);
+    info->status = hs_batch_status_name(r.interrupted ? HS_RUN_INTERRUPTED
+                                        : res.regime == HS_REGIME_FAILED ? HS_RUN_FAILED : HS_RUN_COMPLETED);
     info->regime = res.regime;
     info->end_event = res.end.kind;
     info->end_time = res.end.t * nd.time_scale;
     info->wall_seconds = res.stats.wall_seconds;
     snprintf(info->message, sizeof info->message, "%s", r.interrupted ? "interrupted by a signal" : res.message);
-    if (!write_error) {
-        /* a run that could not start (bad parameters) is recorded with its attributes only */
-        if (hs_output_run_commit(o, c->name, m && w ? w : NULL, info->status, hs_regime_name(res.regime),
-                                 hs_event_name(res.end.kind), info->end_time, info->message, msg, msglen))
-            write_error = 1;
-    }
     hs_run_writer_free(w);
     free(y);
     free(buf);
     hs_model_free(m);
-    if (!write_error && opt->progress) {
-        hs_progress p = {index, count, c->name, info->end_time, info};
-        opt->progress(opt->progress_ctx, &p);
-    }
     return write_error ? HS_EINVAL : HS_SUCCESS;
 }
 
-static int select_runs(const hs_study *st, const hs_batch_options *opt, const hs_case ***sel, size_t *n, char *msg,
-                       size_t msglen)
+int hs_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
+                    size_t msglen)
 {
-    *sel = calloc(st->n ? st->n : 1, sizeof **sel);
-    if (*sel == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    *n = 0;
+    /* a run that could not start (bad parameters) is recorded with its attributes only */
+    return hs_output_run_commit(o, info->name, has_data ? scratch : NULL, info->status, hs_regime_name(info->regime),
+                                hs_event_name(info->end_event), info->end_time, info->message, msg, msglen);
+}
+
+int hs_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info)
+{
+    sum->runs[sum->n++] = *info;
+    if (strcmp(info->status, "completed") == 0) sum->completed++;
+    else if (strcmp(info->status, "failed") == 0) sum->failed++;
+    else if (strcmp(info->status, "skipped") == 0) sum->skipped++;
+    else {
+        sum->interrupted++;
+        sum->partial = 1;
+        return 1;
+    }
+    return 0;
+}
+
+int hs_batch_select(const hs_study *st, const hs_batch_options *opt, hs_selection *sel, char *msg, size_t msglen)
+{
+    memset(sel, 0, sizeof *sel);
     for (size_t j = 0; j < opt->n_only; j++) {
         if (hs_study_find(st, opt->only[j])) continue;
         const char *best = NULL;
@@ -206,74 +228,108 @@ static int select_runs(const hs_study *st, const hs_batch_options *opt, const hs
             const size_t d = hs_edit_distance(opt->only[j], st->cases[i].name);
             if (d < bd) bd = d, best = st->cases[i].name;
         }
-        free(*sel);
-        *sel = NULL;
         if (best) return hs_error(msg, msglen, HS_EINVAL, "--only %s: no such run in %s (did you mean %s?)", opt->only[j], st->path, best);
         return hs_error(msg, msglen, HS_EINVAL, "--only %s: no such run in %s", opt->only[j], st->path);
+    }
+    if (opt->shard_count < 0 || (opt->shard_count > 0 && (opt->shard_index < 0 || opt->shard_index >= opt->shard_count)))
+        return hs_error(msg, msglen, HS_EINVAL, "--shard %d/%d: want 0 <= i < n", opt->shard_index, opt->shard_count);
+    const size_t cap = st->n ? st->n : 1;
+    sel->table = calloc(cap, sizeof *sel->table);
+    sel->runs = calloc(cap, sizeof *sel->runs);
+    sel->names = calloc(cap, sizeof *sel->names);
+    if (!sel->table || !sel->runs || !sel->names) {
+        hs_batch_selection_free(sel);
+        return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     for (size_t i = 0; i < st->n; i++) {
         int take = opt->n_only == 0;
         for (size_t j = 0; j < opt->n_only && !take; j++) take = strcmp(opt->only[j], st->cases[i].name) == 0;
-        if (take) (*sel)[(*n)++] = &st->cases[i];
+        if (!take) continue;
+        const size_t k = sel->n_table++;
+        sel->table[k] = &st->cases[i];
+        sel->names[k] = st->cases[i].name;
+        if (opt->shard_count == 0 || (int)(k % (size_t)opt->shard_count) == opt->shard_index)
+            sel->runs[sel->n++] = &st->cases[i];
     }
+    if (opt->shard_count > 0) snprintf(sel->shard, sizeof sel->shard, "%d/%d", opt->shard_index, opt->shard_count);
     return HS_SUCCESS;
+}
+
+void hs_batch_selection_free(hs_selection *sel)
+{
+    free(sel->table);
+    free(sel->runs);
+    free(sel->names);
+    memset(sel, 0, sizeof *sel);
+}
+
+int hs_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
+                   char *msg, size_t msglen)
+{
+    char m2[512];
+    if (o && hs_output_close(o, m2, sizeof m2) && !status) status = hs_error(msg, msglen, HS_EINVAL, "%s", m2);
+    if (status && o) sum->partial = 1;
+    if (!status && !sum->partial && rename(partial, opt->output))
+        status = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", partial, opt->output, strerror(errno));
+    return status;
+}
+
+static char *suffixed(const char *path, const char *suffix)
+{
+    const size_t n = strlen(path) + strlen(suffix) + 1;
+    char *p = malloc(n);
+    if (p) snprintf(p, n, "%s%s", path, suffix);
+    return p;
 }
 
 int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
     memset(sum, 0, sizeof *sum);
-    const hs_case **sel;
-    size_t n;
-    if (select_runs(st, opt, &sel, &n, msg, msglen)) return HS_EINVAL;
-    const size_t len = strlen(opt->output);
-    char *partial = malloc(len + 16), *scratch = malloc(len + 16);
-    sum->runs = calloc(n ? n : 1, sizeof *sum->runs);
+    hs_selection sel;
+    if (hs_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
+    char *partial = suffixed(opt->output, ".partial"), *scratch = suffixed(opt->output, ".scratch");
+    sum->runs = calloc(sel.n ? sel.n : 1, sizeof *sum->runs);
     if (partial == NULL || scratch == NULL || sum->runs == NULL) {
-        free(partial), free(scratch), free(sel);
+        free(partial), free(scratch);
         free(sum->runs), sum->runs = NULL;
+        hs_batch_selection_free(&sel);
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
-    snprintf(partial, len + 16, "%s.partial", opt->output);
-    snprintf(scratch, len + 16, "%s.scratch", opt->output);
     hs_output *o = NULL;
-    int s = open_output(st, opt, partial, &o, msg, msglen);
-    for (size_t i = 0; !s && i < n; i++) s = hs_output_run_declare(o, sel[i]->name, msg, msglen);
-    for (size_t i = 0; !s && i < n; i++) {
+    int s = hs_batch_open(st, opt, &sel, partial, &o, msg, msglen);
+    for (size_t i = 0; !s && i < sel.n; i++) {
         if (opt->interrupt && *opt->interrupt) {
             sum->partial = 1;
             break;
         }
-        hs_batch_run_info *info = &sum->runs[sum->n];
+        const hs_case *c = sel.runs[i];
+        hs_batch_run_info info;
         char status[32];
-        hs_output_run_status(o, sel[i]->name, status, sizeof status);
+        hs_output_run_status(o, c->name, status, sizeof status);
         if (opt->resume && strcmp(status, "completed") == 0) {
-            memset(info, 0, sizeof *info);
-            snprintf(info->name, sizeof info->name, "%s", sel[i]->name);
-            info->status = "skipped";
-            info->regime = HS_REGIME_FAILED;
-            sum->n++, sum->skipped++;
+            memset(&info, 0, sizeof info);
+            snprintf(info.name, sizeof info.name, "%s", c->name);
+            info.status = hs_batch_status_name(HS_RUN_SKIPPED);
+            info.regime = HS_REGIME_FAILED;
+            hs_batch_tally(sum, &info);
             continue;
         }
-        s = one_run(o, sel[i], scratch, opt, i, n, info, msg, msglen);
+        int has_data;
+        s = hs_output_run_begin(o, c->name, msg, msglen);
+        if (!s) s = hs_batch_compute(c, scratch, opt, i, sel.n, &info, &has_data, msg, msglen);
+        if (!s) s = hs_batch_commit(o, &info, scratch, has_data, msg, msglen);
         if (s) break;
-        sum->n++;
-        if (strcmp(info->status, "completed") == 0) sum->completed++;
-        else if (strcmp(info->status, "failed") == 0) sum->failed++;
-        else {
-            sum->interrupted++;
-            sum->partial = 1;
-            break;
+        if (opt->progress) {
+            hs_progress p = {i, sel.n, c->name, info.end_time, &info};
+            opt->progress(opt->progress_ctx, &p);
         }
+        if (hs_batch_tally(sum, &info)) break;
     }
-    char m2[512];
-    if (o && hs_output_close(o, m2, sizeof m2) && !s) s = hs_error(msg, msglen, HS_EINVAL, "%s", m2);
-    if (s && o) sum->partial = 1;
-    if (!s && !sum->partial && rename(partial, opt->output))
-        s = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", partial, opt->output, strerror(errno));
+    s = hs_batch_close(opt, o, partial, sum, s, msg, msglen);
     unlink(scratch);
     free(partial);
     free(scratch);
-    free(sel);
+    hs_batch_selection_free(&sel);
     return s;
 }
 

@@ -119,7 +119,42 @@ static void iso_time(char *buf, size_t len)
     strftime(buf, len, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
-int hs_output_create(const char *path, const hs_study *study, hs_output **out, char *msg, size_t msglen)
+static int write_names(hid_t loc, const char *name, const char *const *names, size_t n)
+{
+    hid_t t = str_type();
+    const hsize_t dims[1] = {n};
+    hid_t sp = H5Screate_simple(1, dims, NULL);
+    hid_t d = H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int s = d < 0 || (n > 0 && H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, names) < 0) || attr_str(d, "units", "1");
+    if (d >= 0) H5Dclose(d);
+    H5Sclose(sp);
+    H5Tclose(t);
+    return s ? -1 : 0;
+}
+
+/* 1 if the string dataset `name` holds exactly names[0..n), 0 if not, -1 if unreadable. */
+static int names_equal(hid_t loc, const char *name, const char *const *names, size_t n)
+{
+    if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) return -1;
+    hid_t d = H5Dopen2(loc, name, H5P_DEFAULT), sp = H5Dget_space(d), t = str_type();
+    const hssize_t m = H5Sget_simple_extent_npoints(sp);
+    int eq = -1;
+    char **v = m >= 0 ? calloc((size_t)m + 1, sizeof *v) : NULL;
+    if (v && (m == 0 || H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0)) {
+        eq = (size_t)m == n;
+        for (size_t i = 0; eq && i < n; i++) eq = v[i] && strcmp(v[i], names[i]) == 0;
+        for (hssize_t i = 0; i < m; i++)
+            if (v[i]) H5free_memory(v[i]);
+    }
+    free(v);
+    H5Tclose(t);
+    H5Sclose(sp);
+    H5Dclose(d);
+    return eq;
+}
+
+int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n,
+                     const char *shard, hs_output **out, char *msg, size_t msglen)
 {
     *out = NULL;
     hs_output *o = calloc(1, sizeof *o);
@@ -145,7 +180,8 @@ int hs_output_create(const char *path, const hs_study *study, hs_output **out, c
     iso_time(when, sizeof when);
     int s = attr_str(o->file, "program", "hydroshell") || attr_str(o->file, "version", HS_VERSION) ||
             attr_str(o->file, "git_commit", HS_GIT_COMMIT) || attr_str(o->file, "created", when) ||
-            attr_str(o->file, "hdf5_version", hdf5v) || attr_str(o->file, "sundials_version", sunv);
+            attr_str(o->file, "hdf5_version", hdf5v) || attr_str(o->file, "sundials_version", sunv) ||
+            (shard && attr_str(o->file, "shard", shard)) || write_names(o->file, "run_table", names, n);
     if (!s) {
         hid_t t = str_type(), sp = H5Screate(H5S_SCALAR);
         hid_t d = H5Dcreate2(o->file, "config", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -177,7 +213,8 @@ int hs_output_create(const char *path, const hs_study *study, hs_output **out, c
     return HS_SUCCESS;
 }
 
-int hs_output_open(const char *path, const hs_study *study, hs_output **out, char *msg, size_t msglen)
+int hs_output_open(const char *path, const hs_study *study, const char *const *names, size_t n,
+                   const char *shard, hs_output **out, char *msg, size_t msglen)
 {
     *out = NULL;
     hs_output *o = calloc(1, sizeof *o);
@@ -205,6 +242,15 @@ int hs_output_open(const char *path, const hs_study *study, hs_output **out, cha
         if (text) H5free_memory(text);
         if (d >= 0) H5Dclose(d);
         H5Tclose(t);
+        char have[64];
+        read_attr_str(o->file, "shard", have, sizeof have);
+        /* a shard's run table is what merge relies on; a plain batch may be resumed with
+         * another --only selection, its table then follows the runs it holds */
+        if (!s && shard && names_equal(o->file, "run_table", names, n) != 1)
+            s = hs_error(msg, msglen, HS_EINVAL, "%s holds another selection of runs (--only/--shard) than this batch", path);
+        if (!s && strcmp(have, shard ? shard : "") != 0)
+            s = hs_error(msg, msglen, HS_EINVAL, "%s is shard \"%s\", this batch is shard \"%s\"", path,
+                         have[0] ? have : "none", shard ? shard : "none");
         if (!s && (o->runs = H5Gopen2(o->file, "runs", H5P_DEFAULT)) < 0)
             s = hs_error(msg, msglen, HS_EINVAL, "%s: has no /runs group", path);
     }
@@ -250,6 +296,21 @@ int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msgl
     const int s = g < 0 || attr_str(g, "status", "pending");
     if (g >= 0) H5Gclose(g);
     return s ? h5_fail(msg, msglen, "cannot create a run group", o->path) : HS_SUCCESS;
+}
+
+static herr_t collect_name(hid_t g, const char *name, const H5L_info_t *info, void *data);
+
+int hs_output_update_table(hs_output *o, char *msg, size_t msglen)
+{
+    char **names = calloc(1, sizeof *names);
+    int s = names == NULL || H5Literate(o->runs, H5_INDEX_CRT_ORDER, H5_ITER_INC, NULL, collect_name, &names) < 0;
+    size_t n = 0;
+    while (!s && names[n]) n++;
+    if (!s && H5Lexists(o->file, "run_table", H5P_DEFAULT) > 0) s = H5Ldelete(o->file, "run_table", H5P_DEFAULT) < 0;
+    if (!s) s = write_names(o->file, "run_table", (const char *const *)names, n);
+    for (size_t i = 0; names && names[i]; i++) free(names[i]);
+    free(names);
+    return s ? h5_fail(msg, msglen, "cannot write the run table", o->path) : HS_SUCCESS;
 }
 
 static herr_t collect_name(hid_t g, const char *name, const H5L_info_t *info, void *data)
@@ -611,7 +672,6 @@ void hs_run_writer_free(hs_run_writer *w)
     if (w->snap_group >= 0) H5Gclose(w->snap_group);
     if (w->series >= 0) H5Gclose(w->series);
     if (w->file >= 0) H5Fclose(w->file);
-    unlink(w->path);
     free(w->path);
     free(w);
 }
@@ -670,15 +730,15 @@ static int scales(hid_t run)
     return s;
 }
 
-int hs_output_run_commit(hs_output *o, const char *name, hs_run_writer *w, const char *status,
+int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, const char *status,
                          const char *regime, const char *end_event, double end_time, const char *message,
                          char *msg, size_t msglen)
 {
     errno = 0;
     hid_t run = H5Gopen2(o->runs, name, H5P_DEFAULT);
     int s = run < 0;
-    if (!s && w) {
-        hid_t src = H5Fopen(w->path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (!s && scratch) {
+        hid_t src = H5Fopen(scratch, H5F_ACC_RDONLY, H5P_DEFAULT);
         hid_t root = src < 0 ? -1 : H5Gopen2(src, "/", H5P_DEFAULT);
         s = root < 0 || H5Literate(root, H5_INDEX_NAME, H5_ITER_NATIVE, NULL, copy_child, &run) < 0;
         if (root >= 0) H5Gclose(root);
@@ -692,4 +752,176 @@ int hs_output_run_commit(hs_output *o, const char *name, hs_run_writer *w, const
     if (run >= 0) H5Gclose(run);
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     return s ? h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
+}
+
+/* ---- merging shards ---- */
+
+/* The dimension-scale attributes of a copied run point into the file it came from: dropped,
+ * then made again in the destination by scales(). */
+static herr_t strip_one(hid_t obj, const char *name, const H5O_info_t *info, void *data)
+{
+    (void)data;
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    hid_t d = H5Dopen2(obj, name, H5P_DEFAULT);
+    if (d < 0) return -1;
+    static const char *const attrs[] = {"DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"};
+    int s = 0;
+    for (size_t i = 0; !s && i < 4; i++)
+        if (H5Aexists(d, attrs[i]) > 0) s = H5Adelete(d, attrs[i]) < 0;
+    H5Dclose(d);
+    return s ? -1 : 0;
+}
+
+typedef struct merge_input {
+    const char *path;
+    hid_t file, runs;
+    int shard_i, shard_n;
+} merge_input;
+
+static int read_text_dataset(hid_t f, const char *name, char **out)
+{
+    *out = NULL;
+    if (H5Lexists(f, name, H5P_DEFAULT) <= 0) return -1;
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT), t = str_type();
+    char *v = NULL;
+    const int s = H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0;
+    H5Tclose(t);
+    H5Dclose(d);
+    if (s || v == NULL) return -1;
+    *out = strdup(v);
+    H5free_memory(v);
+    return *out ? 0 : -1;
+}
+
+static char **read_names(hid_t f, size_t *n)
+{
+    *n = 0;
+    if (H5Lexists(f, "run_table", H5P_DEFAULT) <= 0) return NULL;
+    hid_t d = H5Dopen2(f, "run_table", H5P_DEFAULT), sp = H5Dget_space(d), t = str_type();
+    const hssize_t m = H5Sget_simple_extent_npoints(sp);
+    char **v = m >= 0 ? calloc((size_t)m + 1, sizeof *v) : NULL;
+    if (v && m > 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
+        free(v);
+        v = NULL;
+    }
+    if (v) *n = (size_t)m;
+    H5Tclose(t);
+    H5Sclose(sp);
+    H5Dclose(d);
+    return v;
+}
+
+static void free_names(char **v, size_t n)
+{
+    for (size_t i = 0; v && i < n; i++)
+        if (v[i]) H5free_memory(v[i]);
+    free(v);
+}
+
+int hs_output_merge(const char *out, const char *const *inputs, size_t n, int force, char *msg, size_t msglen)
+{
+    if (n == 0) return hs_error(msg, msglen, HS_EINVAL, "merge: no input files");
+    merge_input *in = calloc(n, sizeof *in);
+    if (in == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    for (size_t i = 0; i < n; i++) in[i].file = in[i].runs = -1;
+    char *config = NULL, *cfg_path = NULL, **names = NULL;
+    size_t nnames = 0;
+    int s = HS_SUCCESS;
+    for (size_t i = 0; !s && i < n; i++) {
+        in[i].path = inputs[i];
+        in[i].file = H5Fopen(inputs[i], H5F_ACC_RDONLY, H5P_DEFAULT);
+        char program[32] = "", shard[64] = "";
+        if (in[i].file < 0) {
+            s = h5_fail(msg, msglen, "cannot open as an HDF5 file", inputs[i]);
+            break;
+        }
+        read_attr_str(in[i].file, "program", program, sizeof program);
+        read_attr_str(in[i].file, "shard", shard, sizeof shard);
+        char *text = NULL;
+        size_t nn = 0;
+        char **nm = NULL;
+        if (strcmp(program, "hydroshell") || read_text_dataset(in[i].file, "config", &text) ||
+            (nm = read_names(in[i].file, &nn)) == NULL || (in[i].runs = H5Gopen2(in[i].file, "runs", H5P_DEFAULT)) < 0) {
+            s = hs_error(msg, msglen, HS_EINVAL, "%s: not a hydroshell results file", inputs[i]);
+        } else if (sscanf(shard, "%d/%d", &in[i].shard_i, &in[i].shard_n) != 2) {
+            s = hs_error(msg, msglen, HS_EINVAL, "%s is not a shard (written without --shard i/n)", inputs[i]);
+        } else if (i == 0) {
+            config = text, text = NULL;
+            names = nm, nnames = nn, nm = NULL;
+            char where[4096];
+            hid_t d = H5Dopen2(in[0].file, "config", H5P_DEFAULT);
+            read_attr_str(d, "path", where, sizeof where);
+            H5Dclose(d);
+            cfg_path = strdup(where);
+        } else if (strcmp(text, config) != 0) {
+            s = hs_error(msg, msglen, HS_EINVAL, "%s and %s were written from different configs", inputs[0], inputs[i]);
+        } else if (nn != nnames || in[i].shard_n != in[0].shard_n) {
+            s = hs_error(msg, msglen, HS_EINVAL, "%s and %s are shards of different batches", inputs[0], inputs[i]);
+        } else {
+            for (size_t k = 0; !s && k < nn; k++)
+                if (strcmp(nm[k], names[k]) != 0)
+                    s = hs_error(msg, msglen, HS_EINVAL, "%s and %s are shards of different batches", inputs[0],
+                                 inputs[i]);
+            for (size_t j = 0; !s && j < i; j++)
+                if (in[j].shard_i == in[i].shard_i)
+                    s = hs_error(msg, msglen, HS_EINVAL, "%s and %s are the same shard %d/%d", in[j].path, inputs[i],
+                                 in[i].shard_i, in[i].shard_n);
+        }
+        free(text);
+        free_names(nm, nn);
+    }
+    /* each run in at most one input */
+    int *owner = s ? NULL : calloc(nnames ? nnames : 1, sizeof *owner);
+    if (!s && owner == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    for (size_t k = 0; !s && k < nnames; k++) {
+        owner[k] = -1;
+        for (size_t i = 0; !s && i < n; i++) {
+            if (H5Lexists(in[i].runs, names[k], H5P_DEFAULT) <= 0) continue;
+            if (owner[k] >= 0)
+                s = hs_error(msg, msglen, HS_EINVAL, "run %s is in both %s and %s", names[k], in[owner[k]].path,
+                             in[i].path);
+            owner[k] = (int)i;
+        }
+    }
+    hs_output *o = NULL;
+    if (!s) {
+        if (!force && access(out, F_OK) == 0)
+            s = hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it", out);
+        else if (force && access(out, F_OK) == 0 && unlink(out))
+            s = hs_error(msg, msglen, HS_EINVAL, "cannot remove %s: %s", out, strerror(errno));
+    }
+    if (!s) {
+        hs_study st = {cfg_path, config, strlen(config), NULL, 0, NULL};
+        s = hs_output_create(out, &st, (const char *const *)names, nnames, NULL, &o, msg, msglen);
+    }
+    for (size_t k = 0; !s && k < nnames; k++) {
+        if (owner[k] < 0) {
+            s = hs_output_run_declare(o, names[k], msg, msglen);
+            continue;
+        }
+        hid_t src = in[owner[k]].runs;
+        if (H5Ocopy(src, names[k], o->runs, names[k], H5P_DEFAULT, H5P_DEFAULT) < 0) {
+            s = h5_fail(msg, msglen, "cannot copy a run", out);
+            break;
+        }
+        hid_t g = H5Gopen2(o->runs, names[k], H5P_DEFAULT);
+        s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || scales(g);
+        if (g >= 0) H5Gclose(g);
+        if (s) s = h5_fail(msg, msglen, "cannot copy a run", out);
+    }
+    if (o) {
+        char m2[256];
+        if (hs_output_close(o, m2, sizeof m2) && !s) s = hs_error(msg, msglen, HS_EINVAL, "%s", m2);
+        if (s) unlink(out);
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (in[i].runs >= 0) H5Gclose(in[i].runs);
+        if (in[i].file >= 0) H5Fclose(in[i].file);
+    }
+    free(in);
+    free(owner);
+    free(config);
+    free(cfg_path);
+    free_names(names, nnames);
+    return s;
 }

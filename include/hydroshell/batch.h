@@ -38,6 +38,8 @@ typedef struct hs_batch_options {
     int resume;          /* continue output.partial (or output), skipping completed runs */
     const char *const *only; /* run only these (NULL: all) */
     size_t n_only;
+    int shard_index, shard_count; /* shard_count > 0: only the runs i, i + n, i + 2n, ... of
+                                     the selection (hydroshell run --shard i/n) */
     hs_progress_fn progress;
     void *progress_ctx;
     /* Polled between samples; when it becomes nonzero the current run is stopped and marked
@@ -58,6 +60,18 @@ typedef struct hs_batch_summary {
 int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg,
                  size_t msglen);
 void hs_batch_summary_free(hs_batch_summary *sum);
+
+/* 1 if this process was started by an MPI launcher (mpirun/mpiexec), with or without MPI
+ * support in this build (hs_batch_mpi_init then fails). */
+int hs_batch_mpi_launched(void);
+/* hs_batch_run spread over the processes of MPI_COMM_WORLD with dynamic load balancing; rank 0
+ * writes the file (the same file hs_batch_run writes) and fills sum, the other ranks compute.
+ * Call between MPI_Init and MPI_Finalize (hs_batch_mpi_init / _finalize); every rank returns
+ * the same status. HS_EINVAL without MPI support. */
+int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg,
+                     size_t msglen);
+int hs_batch_mpi_init(int *argc, char ***argv, int *rank, int *size);
+void hs_batch_mpi_finalize(void);
 
 #ifdef __cplusplus
 }

@@ -22,12 +22,15 @@ void hs_output_quiet(void);
 
 typedef struct hs_output hs_output;
 
-/* Creates a results file at path (which must not exist) with the provenance attributes and
- * the config text under /config. */
-int hs_output_create(const char *path, const hs_study *study, hs_output **out, char *msg, size_t msglen);
-/* Opens an existing results file for appending; HS_EINVAL if it is not a hydroshell file or
- * its /config differs from study's text. */
-int hs_output_open(const char *path, const hs_study *study, hs_output **out, char *msg, size_t msglen);
+/* Creates a results file at path (which must not exist) with the provenance attributes, the
+ * config text under /config and the batch's run table (the names of its n runs, in order,
+ * under /run_table). shard is "i/n" for a shard of a batch (a root attribute), else NULL. */
+int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n,
+                     const char *shard, hs_output **out, char *msg, size_t msglen);
+/* Opens an existing results file for appending; HS_EINVAL if it is not a hydroshell file, or
+ * its /config differs from study's text, or its run table or shard from names and shard. */
+int hs_output_open(const char *path, const hs_study *study, const char *const *names, size_t n,
+                   const char *shard, hs_output **out, char *msg, size_t msglen);
 /* Flushes and closes (NULL allowed). */
 int hs_output_close(hs_output *o, char *msg, size_t msglen);
 
@@ -35,6 +38,8 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen);
 int hs_output_run_status(hs_output *o, const char *name, char *status, size_t len);
 /* Creates /runs/<name> with status "pending" unless it exists (fixing the order of runs). */
 int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msglen);
+/* Rewrites /run_table as the runs the file holds, in order (after a resume that added some). */
+int hs_output_update_table(hs_output *o, char *msg, size_t msglen);
 /* Empties /runs/<name> and marks it "running"; flushed. */
 int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen);
 
@@ -63,14 +68,21 @@ int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, c
  * closes the scratch file. */
 int hs_run_writer_finish(hs_run_writer *w, const hs_run_options *ro, const hs_run_result *res,
                          const double *y, size_t ny, char *msg, size_t msglen);
-/* Removes the scratch file (NULL allowed). */
+/* Frees the writer (NULL allowed); the scratch file stays, for hs_output_run_commit. */
 void hs_run_writer_free(hs_run_writer *w);
 
-/* Copies the finished run into /runs/<name>, attaches the dimension scales, sets the run's
- * attributes and flushes. w may be NULL (a run that failed before it started: attributes only). */
-int hs_output_run_commit(hs_output *o, const char *name, hs_run_writer *w, const char *status,
+/* Copies the finished run in the scratch file at `scratch` into /runs/<name>, attaches the
+ * dimension scales, sets the run's attributes and flushes. scratch may be NULL (a run that
+ * failed before it started: attributes only). */
+int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, const char *status,
                          const char *regime, const char *end_event, double end_time, const char *message,
                          char *msg, size_t msglen);
+
+/* Combines shard files (hydroshell run --shard i/n) into out: the same groups, data and order
+ * as one batch would have written. Refuses inputs from different configs or run tables, a
+ * shard given twice and a run present in two inputs. Runs in no input are left "pending".
+ * out must not exist unless force. */
+int hs_output_merge(const char *out, const char *const *inputs, size_t n, int force, char *msg, size_t msglen);
 
 #ifdef __cplusplus
 }

@@ -35,15 +35,21 @@ static void usage(FILE *f)
             "Water impact of an elastic cylindrical shell on a thin layer (Korobkin's model).\n"
             "\n"
             "Commands:\n"
-            "  run FILE [-o OUT] [--only NAME]... [--resume] [--force] [--quiet]\n"
+            "  run FILE [-o OUT] [--only NAME]... [--shard I/N] [--resume] [--force] [--quiet]\n"
             "        compute the runs of config FILE into the HDF5 file OUT (default: the\n"
             "        config's output.file, else FILE's name with .h5 in the current directory).\n"
             "        OUT is written as OUT.partial and renamed when the batch ends.\n"
             "        --only NAME  run only NAME (repeatable)\n"
+            "        --shard I/N  run only the runs I, I+N, I+2N, ... (0 <= I < N) of the\n"
+            "                     selection, for job arrays; combine with `merge`\n"
             "        --resume     continue OUT.partial (or OUT), skipping completed runs\n"
             "        --force      replace an existing OUT\n"
             "        --quiet      no progress on stderr\n"
             "  check FILE    validate FILE and print the expanded run table; computes nothing\n"
+            "        Under mpirun (mpirun -n K hydroshell run ...) the runs are spread over the\n"
+            "        K processes; the file is the same as a serial run's.\n"
+            "  merge OUT SHARD... [--force]\n"
+            "                combine the shard files of one batch into OUT\n"
             "  info OUT      table of the runs in results file OUT: status, regime, end event,\n"
             "                peak inner strain at each probe\n"
             "  materials     the material presets\n"
@@ -160,10 +166,10 @@ static void default_output(const hs_study *st, char *out, size_t len)
     strncat(out, ".h5", len - strlen(out) - 1);
 }
 
-static int cmd_run(int argc, char **argv)
+static int cmd_run(int argc, char **argv, int rank, int size)
 {
     const char *file = NULL, *out = NULL;
-    int force = 0, resume = 0, quiet = 0;
+    int force = 0, resume = 0, quiet = rank != 0, shard_i = 0, shard_n = 0;
     const char **only = calloc((size_t)argc, sizeof *only);
     size_t n_only = 0;
     if (only == NULL) {
@@ -179,6 +185,12 @@ static int cmd_run(int argc, char **argv)
         } else if (strcmp(a, "--only") == 0) {
             if (i + 1 >= argc) rc = die_usage("%s needs a run name", a);
             else only[n_only++] = argv[++i];
+        } else if (strcmp(a, "--shard") == 0) {
+            char tail;
+            if (i + 1 >= argc || sscanf(argv[i + 1], "%d/%d%c", &shard_i, &shard_n, &tail) != 2 || shard_n < 1 ||
+                shard_i < 0 || shard_i >= shard_n)
+                rc = die_usage("--shard needs I/N with 0 <= I < N (got '%s')", i + 1 < argc ? argv[i + 1] : "");
+            i++;
         } else if (strcmp(a, "--resume") == 0) {
             resume = 1;
         } else if (strcmp(a, "--force") == 0) {
@@ -202,7 +214,7 @@ static int cmd_run(int argc, char **argv)
     hs_study *st;
     char msg[1024];
     if (hs_study_load(file, &st, msg, sizeof msg)) {
-        fprintf(stderr, "hydroshell: %s\n", msg);
+        if (rank == 0) fprintf(stderr, "hydroshell: %s\n", msg);
         free(only);
         return EXIT_ERROR;
     }
@@ -218,9 +230,18 @@ static int cmd_run(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     progress_state ps = {isatty(STDERR_FILENO), quiet, now(), 0.0, 0};
-    hs_batch_options bo = {out, force, resume, only, n_only, progress, &ps, &interrupted};
+    hs_batch_options bo = {.output = out, .force = force, .resume = resume, .only = only, .n_only = n_only,
+                           .shard_index = shard_i, .shard_count = shard_n, .progress = progress,
+                           .progress_ctx = &ps, .interrupt = &interrupted};
     hs_batch_summary sum;
-    const int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
+    const int s = size > 1 ? hs_batch_run_mpi(st, &bo, &sum, msg, sizeof msg) : hs_batch_run(st, &bo, &sum, msg, sizeof msg);
+    if (rank != 0) {
+        /* the other ranks computed; rank 0 reports */
+        hs_batch_summary_free(&sum);
+        hs_study_free(st);
+        free(only);
+        return s ? EXIT_ERROR : EXIT_OK;
+    }
     if (ps.tty && !quiet) fprintf(stderr, "\r\033[K");
     printf("%-20s %-12s %-15s %-16s %12s %9s\n", "run", "status", "regime", "end event", "end [ms]", "wall [s]");
     for (size_t i = 0; i < sum.n; i++) {
@@ -250,7 +271,37 @@ static int cmd_run(int argc, char **argv)
     return rc;
 }
 
-static int dispatch(int argc, char **argv);
+static int cmd_merge(int argc, char **argv)
+{
+    int force = 0;
+    const char **in = calloc((size_t)argc + 1, sizeof *in);
+    const char *out = NULL;
+    size_t n = 0;
+    if (in == NULL) return EXIT_ERROR;
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--force") == 0) force = 1;
+        else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            free(in);
+            return die_usage("merge: unknown option '%s'", argv[i]);
+        } else if (out == NULL) out = argv[i];
+        else in[n++] = argv[i];
+    }
+    if (out == NULL || n == 0) {
+        free(in);
+        return die_usage("%s", "merge needs OUT and at least one shard file");
+    }
+    char msg[1024];
+    const int s = hs_output_merge(out, in, n, force, msg, sizeof msg);
+    free(in);
+    if (s) {
+        fprintf(stderr, "hydroshell: %s\n", msg);
+        return EXIT_ERROR;
+    }
+    printf("merged %zu shard%s into %s\n", n, n == 1 ? "" : "s", out);
+    return EXIT_OK;
+}
+
+static int dispatch(int argc, char **argv, int rank, int size);
 
 int main(int argc, char **argv)
 {
@@ -258,13 +309,23 @@ int main(int argc, char **argv)
      * library is therefore closed here, and only after a batch that had no write error. */
     H5dont_atexit();
     hs_output_quiet();
-    const int rc = dispatch(argc, argv);
+    int rank = 0, size = 1;
+    const int mpi = hs_batch_mpi_launched();
+    if (mpi && hs_batch_mpi_init(&argc, &argv, &rank, &size)) {
+        fprintf(stderr, "hydroshell: started by an MPI launcher, but %s\n",
+                "this build has no MPI support (or MPI_Init failed)");
+        return EXIT_ERROR;
+    }
+    const int rc = dispatch(argc, argv, rank, size);
     if (rc != EXIT_ERROR) H5close();
+    if (mpi) hs_batch_mpi_finalize();
     return rc;
 }
 
-static int dispatch(int argc, char **argv)
+static int dispatch(int argc, char **argv, int rank, int size)
 {
+    /* under mpirun only `run` uses the other ranks; everything else is rank 0's */
+    if (rank != 0 && !(argc > 1 && strcmp(argv[1], "run") == 0)) return EXIT_OK;
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;
@@ -283,7 +344,8 @@ static int dispatch(int argc, char **argv)
             usage(stdout);
             return EXIT_OK;
         }
-    if (strcmp(cmd, "run") == 0) return cmd_run(argc - 2, argv + 2);
+    if (strcmp(cmd, "run") == 0) return cmd_run(argc - 2, argv + 2, rank, size);
+    if (strcmp(cmd, "merge") == 0) return cmd_merge(argc - 2, argv + 2);
     if (strcmp(cmd, "check") == 0) {
         if (argc != 3) return die_usage("%s", "check takes one config file");
         return cmd_check(argv[2]);
