@@ -11,7 +11,7 @@
 
 typedef struct series {
     int n;
-    double t[MAXS], c[MAXS], centre[MAXS], strain[MAXS], jet[MAXS], volume;
+    double t[MAXS], c[MAXS], centre[MAXS], strain[MAXS], a2[MAXS], jet[MAXS], volume;
 } series;
 
 static int record(void *ctx, double t, const double *y, hs_model *m)
@@ -27,6 +27,7 @@ static int record(void *ctx, double t, const double *y, hs_model *m)
     if (hs_model_options_get(m)->structure == HS_STRUCTURE_ELASTIC) {
         s->centre[s->n] = hs_centre_position(nd, &l, y);
         s->strain[s->n] = hs_strain_at(nd, &l, y, 0.0).inner;
+        s->a2[s->n] = y[l.a + 2];
     }
     /* -int_0^c f dx by a 200-point Gauss rule */
     double z[200], w[200], v = 0.0;
@@ -79,7 +80,15 @@ static hs_params gfp(double h0, double depth, double V, int modes)
     return p;
 }
 
-static series s_ref, s_cmp;
+/* max over the samples of |a - b| (absolute: the Richardson differences of the RK4 test) */
+static double max_diff(const double *a, const double *b, int n)
+{
+    double e = 0.0;
+    for (int i = 0; i < n; i++) e = fmax(e, fabs(a[i] - b[i]));
+    return e;
+}
+
+static series s_ref, s_cmp, s_rk[4];
 
 int main(void)
 {
@@ -125,6 +134,49 @@ int main(void)
         ht_check(&t, r.stats.steps > 0 && r.stats.rhs_evals > 0 && r.stats.root_evals > 0 && r.stats.wall_seconds > 0,
                  "%s: statistics reported (%ld steps, %ld rhs, %ld jac, %ld setups, %ld g)", cv[i].name,
                  r.stats.steps, r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.linear_setups, r.stats.root_evals);
+    }
+
+    /* 2: RK4 is fourth order. Richardson differences e(h) = max over the samples (t0, 0.005,
+     * ..., 0.5) of |y_h - y_{h/2}|, steel case, h = 2e-4, 1e-4, 5e-5, 2.5e-5; the ratio
+     * e(h)/e(h/2) is 16 for a fourth-order method. Why this window (docs/integration.md, "RK4
+     * convergence"): with h >= 2e-4 the fastest membrane modes (omega about 3600 h'/V at 15
+     * modes, h omega >= 0.7) are not yet in RK4's asymptotic range; the round-off floor (about
+     * 4e-13 in c, 1e-13 in the centre position, 1e-14 in a_2) is reached at h = 5e-5 in c, so c
+     * is only taken from the first pair; the inner strain at theta = 0 is dominated by the
+     * membrane modes and settles only from h = 1e-4, so it is taken from the second; and single
+     * sample times are not used, since the error oscillates in time and a sample near one of
+     * its zeros gives any ratio (the origin of the earlier 7.7 / 1.8 at t = 0.3 alone). */
+    {
+        const double h[4] = {2e-4, 1e-4, 5e-5, 2.5e-5};
+        hs_run_options o = rk;
+        o.t_end = 0.5;
+        for (int k = 0; k < 4; k++) {
+            o.rk4_step = h[k];
+            run(&steel, el, o, 0.005, &s_rk[k], NULL);
+        }
+        const int n = s_rk[0].n;
+        int same = n == 101;
+        for (int k = 1; k < 4; k++) same = same && s_rk[k].n == n;
+        ht_check(&t, same, "RK4 order: 101 samples in every run (%d)", n);
+        double ec[3], ece[3], ea[3], es[3];
+        for (int k = 0; k < 3; k++) {
+            ec[k] = max_diff(s_rk[k].c, s_rk[k + 1].c, n);
+            ece[k] = max_diff(s_rk[k].centre, s_rk[k + 1].centre, n);
+            ea[k] = max_diff(s_rk[k].a2, s_rk[k + 1].a2, n);
+            es[k] = max_diff(s_rk[k].strain, s_rk[k + 1].strain, n);
+        }
+        const struct {
+            const char *what;
+            double r;
+        } q[] = {{"c, h = 2e-4 / 1e-4", ec[0] / ec[1]},
+                 {"centre position, h = 2e-4 / 1e-4", ece[0] / ece[1]},
+                 {"centre position, h = 1e-4 / 5e-5", ece[1] / ece[2]},
+                 {"a_2, h = 2e-4 / 1e-4", ea[0] / ea[1]},
+                 {"a_2, h = 1e-4 / 5e-5", ea[1] / ea[2]},
+                 {"inner strain at 0, h = 1e-4 / 5e-5", es[1] / es[2]}};
+        for (size_t i = 0; i < sizeof q / sizeof q[0]; i++)
+            ht_check(&t, q[i].r > 12.0 && q[i].r < 20.0, "RK4 order: error ratio %.2f for %s (16 +- 25 %%)",
+                     q[i].r, q[i].what);
     }
 
     /* the start: the default t0 = 1e-6 against 1e-8 changes the solution at t = 0.5 by < 1e-6 */
