@@ -40,6 +40,9 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
                  s == HS_EINVAL ? "not finite" : "outside the model", t);
         return -1;
     }
+    /* CVODE evaluates g at every step's end, so the gap is noted at the steps (and at most one
+     * step past a terminal root, a difference of one step's descent) */
+    hs_run_note_gap(d->ctx, g);
     return 0;
 }
 

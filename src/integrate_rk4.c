@@ -146,6 +146,7 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
         t += h;
         memcpy(y, y1, n * sizeof *y);
         memcpy(g0, g1, sizeof g0);
+        hs_run_note_gap(ctx, g0);
         memcpy(w.k1, k1_next, n * sizeof *w.k1);
         if (t >= o->t_end) {
             res->end = (hs_event){HS_EVENT_END_TIME, t, 0.0, 0.0};

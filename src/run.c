@@ -27,6 +27,7 @@ hs_run_options hs_run_options_default(void)
     o.max_contact_angle = 80.0 * 3.14159265358979323846 / 180.0;
     o.contact_gap = 1e-3;
     o.capture_angle = 1e-4;
+    o.entry_depth = 0.3;
     return o;
 }
 
@@ -55,6 +56,8 @@ static int validate(const hs_model *m, const hs_run_options *o, char *msg, size_
     if (!(o->contact_gap > 0.0 && o->contact_gap < 1.0))
         return hs_error(msg, len, HS_EINVAL, "contact_gap must lie in (0, 1) (units of h')");
     if (!(o->capture_angle > 0.0)) return hs_error(msg, len, HS_EINVAL, "capture_angle must be positive");
+    if (!(o->entry_depth > 0.0 && o->entry_depth < 1.0))
+        return hs_error(msg, len, HS_EINVAL, "entry_depth must lie in (0, 1) (units of h')");
     if (o->max_steps < 1) return hs_error(msg, len, HS_EINVAL, "max_steps must be positive");
     return HS_SUCCESS;
 }
@@ -68,6 +71,12 @@ int hs_run_sample(hs_run_ctx *ctx, double t, const double *y)
         return 1;
     }
     return 0;
+}
+
+void hs_run_note_gap(hs_run_ctx *ctx, const double *g)
+{
+    const double H = g[HS_ROOT_BOTTOM] + ctx->opt->contact_gap;
+    if (H < ctx->min_gap) ctx->min_gap = H;
 }
 
 hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, const double *y)
@@ -87,23 +96,25 @@ hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, co
         }
     const double R = hs_model_nondim(ctx->m)->R;
     if (hs_model_kinematics(ctx->m, t, y) == HS_SUCCESS) {
-        if (e.kind == HS_EVENT_BOTTOM) {
-            double H;
-            hs_model_gap_minimum(ctx->m, &e.x, &H);
-        } else {
-            e.x = hs_model_flow(ctx->m)->c;
-        }
+        double xm, H;
+        hs_model_gap_minimum(ctx->m, &xm, &H);
+        if (H < ctx->min_gap) ctx->min_gap = H;
+        e.x = e.kind == HS_EVENT_BOTTOM ? xm : hs_model_flow(ctx->m)->c;
     }
     e.theta = e.x / R;
     return e;
 }
 
-static hs_regime classify(const hs_run_options *o, const hs_event *e)
+/* The paper's regimes (abstract, section 7): the wetting stops (U_c falls through 0) both when
+ * the shell "does not enter the water" and when it "penetrates the liquid, but the size of the
+ * contact region decreases before the shell reaches the bottom"; what tells them apart is how
+ * deep the shell got, 1 - min_gap (docs/integration.md, "Regimes against the paper"). */
+static hs_regime classify(const hs_run_options *o, const hs_event *e, double min_gap)
 {
     switch (e->kind) {
     case HS_EVENT_BOTTOM:
         return e->theta > o->capture_angle ? HS_REGIME_FLUID_CAPTURE : HS_REGIME_BOTTOM_CENTRE;
-    case HS_EVENT_REVERSAL: return HS_REGIME_REFLECTION;
+    case HS_EVENT_REVERSAL: return 1.0 - min_gap < o->entry_depth ? HS_REGIME_NO_ENTRY : HS_REGIME_REFLECTION;
     case HS_EVENT_JET_BREAKDOWN: return HS_REGIME_NO_ENTRY;
     case HS_EVENT_VALIDITY: return HS_REGIME_VALIDITY_LIMIT;
     case HS_EVENT_END_TIME: return HS_REGIME_TIME_LIMIT;
@@ -142,9 +153,12 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
                                             : (double)INFINITY;
     ctx.n = hs_model_layout(m).size;
     ctx.res = res;
+    ctx.min_gap = (double)INFINITY;
     ctx.work = malloc(ctx.n * sizeof *ctx.work);
     if (ctx.work == NULL) return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
     hs_model_rigid_start(m, t0, y);
+    double g0[HS_NROOTS];
+    if (hs_event_functions(m, &o, t0, y, g0) == HS_SUCCESS) hs_run_note_gap(&ctx, g0);
     const hs_stepper_type *st = o.integrator == HS_INTEGRATOR_RK4 ? &hs_stepper_rk4 : &hs_stepper_cvode;
     const double w0 = wall_now();
     if (hs_run_sample(&ctx, t0, y)) {
@@ -160,7 +174,8 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
         res->end.kind = HS_EVENT_FAILURE;
         hs_error(res->message, sizeof res->message, 0, "stopped by observer");
     }
-    res->regime = classify(&o, &res->end);
+    res->min_gap = ctx.min_gap;
+    res->regime = classify(&o, &res->end, ctx.min_gap);
     if (res->end.kind != HS_EVENT_FAILURE && !ctx.observer_stopped) {
         /* the final sample: the state at the terminal event */
         hs_run_sample(&ctx, res->end.t, y);

@@ -15,6 +15,7 @@ typedef struct hs_run_ctx {
     double *work;       /* n doubles of scratch for the sampler */
     hs_run_result *res;
     int observer_stopped;
+    double min_gap;     /* smallest min over [0, c] of H noted so far (hs_run_note_gap) */
 } hs_run_ctx;
 
 /* One integrator: runs from (opt->t0 resolved, y) to the terminal event, filling res->end,
@@ -37,8 +38,13 @@ int hs_run_sample(hs_run_ctx *ctx, double t, const double *y);
  * kinematics again. HS_EINVAL if any is NaN. */
 int hs_event_values(const hs_model *m, const hs_run_options *opt, double *g);
 
+/* Notes the gap min_x H from event values g (at an accepted step) for the penetration record
+ * that tells no_entry from reflection. */
+void hs_run_note_gap(hs_run_ctx *ctx, const double *g);
+
 /* The terminal event among the roots flagged in found[] (priority: bottom, reversal, jet,
- * validity), with x and theta from the current point of the model (set at (t, y) here). */
+ * validity), with x and theta from the current point of the model (set at (t, y) here); the
+ * gap at (t, y) is noted too. */
 hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, const double *y);
 
 #endif

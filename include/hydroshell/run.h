@@ -71,6 +71,8 @@ typedef struct hs_run_options {
     double max_contact_angle; /* theta_max [rad]: the run ends at c = R sin(theta_max) */
     double contact_gap;       /* bottom contact when min H reaches this gap (units of h') */
     double capture_angle;     /* theta* above this [rad] at bottom contact is fluid capture */
+    double entry_depth;       /* a wetting reversal before the shell's lowest point has ever been
+                                 this deep (units of h') is no_entry, after it reflection */
 } hs_run_options;
 
 /* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in
@@ -97,6 +99,8 @@ typedef struct hs_run_result {
     hs_regime regime;
     hs_stats stats;
     double t0;          /* the start time used */
+    double min_gap;     /* smallest min over [0, c] of H seen at the steps and at the end
+                           (units of h'; 1 - min_gap is the deepest penetration) */
     char message[256];  /* solver message when failed, else a short description */
 } hs_run_result;
 
