@@ -289,5 +289,37 @@ int main(void)
         ht_check(&t, r2.regime == r.regime && fabs(r2.end.t - r.end.t) < 2e-3 * r.end.t,
                  "contact gap 1e-3 -> 1e-4: bottom time %.7g -> %.7g", r.end.t, r2.end.t);
     }
+
+    /* 7, continued: the section 7 cases where hydroshell and the paper agree (the table and the
+     * cases that disagree are in docs/integration.md, "Regimes against the paper"; those are
+     * not asserted here). CVODE BDF KLU, default tolerances. */
+    {
+        hs_run_options o = hs_run_options_default();
+        o.linear_solver = HS_LINSOL_KLU;
+        const double ms = 1e3 * 0.025 / 3.5;
+        /* Fig. 6: the steel shells from 1.25 to 5.1 mm reach the bottom (1.25 mm: at 22.5 ms,
+         * the wetting flux U_c/c never below 0.11 of its rigid value 1) */
+        hs_params p = steel;
+        p.thickness = 1.25e-3;
+        hs_run_result r = run(&p, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_BOTTOM_CENTRE, "steel 1.25 mm: %s at %.2f ms (paper: reaches the bottom)",
+                 hs_regime_name(r.regime), r.end.t * ms);
+        /* Fig. 10: glass-fibre plastic 1 mm, h' 10 mm, V 3.5 m/s, 30 modes "does not enter the
+         * water": the wetting stops at 24.0 ms (c' = 94 mm) with the lowest point never deeper
+         * than 0.17 h' */
+        const hs_params g1 = gfp(1e-3, 0.01, 3.5, 30);
+        r = run(&g1, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_NO_ENTRY && r.end.kind == HS_EVENT_REVERSAL && 1.0 - r.min_gap < 0.2,
+                 "gfp 1 mm, V 3.5: %s (%s) at %.2f ms, deepest penetration %.3f h' (paper: does not enter)",
+                 hs_regime_name(r.regime), hs_event_name(r.end.kind), r.end.t * 1e3 * 0.01 / 3.5, 1.0 - r.min_gap);
+        /* "below 0.75 m/s ... reflected before reaching the bottom", for "relatively deep water"
+         * (section 8; Fig. 11's caption gives h' 25 mm): gfp 2 mm, h' 25 mm, V 0.7 m/s, 20 modes
+         * (35 modes: the same end to 2e-4) reverses at 149.6 ms after entering to 0.74 h' */
+        const hs_params g2 = gfp(2e-3, 0.025, 0.7, 20);
+        r = run(&g2, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_REFLECTION && 1.0 - r.min_gap > o.entry_depth,
+                 "gfp 2 mm, h' 25 mm, V 0.7: %s at %.1f ms, deepest penetration %.3f h' (paper: reflection)",
+                 hs_regime_name(r.regime), r.end.t * 1e3 * 0.025 / 0.7, 1.0 - r.min_gap);
+    }
     return ht_finish(&t, "integrate");
 }
