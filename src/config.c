@@ -307,6 +307,8 @@ static int finish(reader *r, builder *b, hs_case *out)
         return key_fail(r, b, "solver.linear_solver", "the KLU Jacobian exists for the elastic structure only");
     if (c->contact_gap > 0.0 && !(c->contact_gap < c->params.depth))
         return key_fail(r, b, "model.contact_gap", "contact_gap must be smaller than the water depth");
+    if (c->entry_depth > 0.0 && !(c->entry_depth < c->params.depth))
+        return key_fail(r, b, "model.entry_depth", "entry_depth must be smaller than the water depth");
     *out = *c;
     return HS_SUCCESS;
 }
@@ -737,6 +739,7 @@ int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *s
     ro->max_contact_angle = c->max_contact_angle;
     if (c->contact_gap > 0.0) ro->contact_gap = c->contact_gap / L;
     ro->capture_angle = c->capture_angle;
+    if (c->entry_depth > 0.0) ro->entry_depth = c->entry_depth / L;
     *sample_interval_nd = c->sample_interval / T;
     for (int i = 0; i < c->n_snapshots; i++) snapshots_nd[i] = c->snapshot_times[i] / T;
     ro->snapshot_times = c->n_snapshots ? snapshots_nd : NULL;

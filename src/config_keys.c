@@ -20,6 +20,7 @@ REAL_SETTER(set_velocity, params.velocity)
 REAL_SETTER(set_max_angle, max_contact_angle)
 REAL_SETTER(set_contact_gap, contact_gap)
 REAL_SETTER(set_capture_angle, capture_angle)
+REAL_SETTER(set_entry_depth, entry_depth)
 REAL_SETTER(set_rtol, rtol)
 REAL_SETTER(set_atol_d, atol_displacement)
 REAL_SETTER(set_atol_v, atol_velocity)
@@ -92,6 +93,7 @@ static const hs_key keys[] = {
     R("model.max_contact_angle", "rad", 0, PI / 2, 1, 1, set_max_angle),
     R("model.contact_gap", "m", 0, INFINITY, 1, 1, set_contact_gap),
     R("model.capture_angle", "rad", 0, PI / 2, 1, 1, set_capture_angle),
+    R("model.entry_depth", "m", 0, INFINITY, 1, 1, set_entry_depth),
     E("solver.integrator", integrator_names, set_integrator),
     E("solver.method", method_names, set_method),
     E("solver.linear_solver", linsol_names, set_linsol),

@@ -583,7 +583,8 @@ static int write_solver(hid_t file, const hs_run_options *ro, const hs_run_resul
             ds_double(g, "start_time", res->t0 * T, "s") ||
             ds_double(g, "max_contact_angle", ro->max_contact_angle, "rad") ||
             ds_double(g, "contact_gap", ro->contact_gap * L, "m") ||
-            ds_double(g, "capture_angle", ro->capture_angle, "rad") || ds_long(g, "max_steps", ro->max_steps, "1");
+            ds_double(g, "capture_angle", ro->capture_angle, "rad") || ds_double(g, "entry_depth", ro->entry_depth * L, "m") ||
+            ds_long(g, "max_steps", ro->max_steps, "1");
     hid_t st = s ? -1 : H5Gcreate2(g, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (st < 0) s = 1;
     const hs_stats *x = &res->stats;
@@ -649,7 +650,8 @@ int hs_run_writer_finish(hs_run_writer *w, const hs_run_options *ro, const hs_ru
         H5Gclose(g);
     }
     int s = flush_rows(w) || write_solver(w->file, ro, res, T, L) || write_events(w->file, res, T, L) ||
-            ds_vector(w->file, "final_state", ny, y, "1");
+            ds_vector(w->file, "final_state", ny, y, "1") ||
+            ds_double(w->file, "max_penetration", (1.0 - res->min_gap) * L, "m");
     for (int i = 0; i < NCOL; i++)
         if (w->col[i].ds >= 0) H5Dclose(w->col[i].ds), w->col[i].ds = -1;
     for (int i = 0; w->snap_group >= 0 && i < 5; i++) H5Dclose(w->snap_ds[i]);

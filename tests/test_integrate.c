@@ -11,7 +11,7 @@
 
 typedef struct series {
     int n;
-    double t[MAXS], c[MAXS], centre[MAXS], strain[MAXS], jet[MAXS], volume;
+    double t[MAXS], c[MAXS], centre[MAXS], strain[MAXS], a2[MAXS], jet[MAXS], volume;
 } series;
 
 static int record(void *ctx, double t, const double *y, hs_model *m)
@@ -27,6 +27,7 @@ static int record(void *ctx, double t, const double *y, hs_model *m)
     if (hs_model_options_get(m)->structure == HS_STRUCTURE_ELASTIC) {
         s->centre[s->n] = hs_centre_position(nd, &l, y);
         s->strain[s->n] = hs_strain_at(nd, &l, y, 0.0).inner;
+        s->a2[s->n] = y[l.a + 2];
     }
     /* -int_0^c f dx by a 200-point Gauss rule */
     double z[200], w[200], v = 0.0;
@@ -79,7 +80,15 @@ static hs_params gfp(double h0, double depth, double V, int modes)
     return p;
 }
 
-static series s_ref, s_cmp;
+/* max over the samples of |a - b| (absolute: the Richardson differences of the RK4 test) */
+static double max_diff(const double *a, const double *b, int n)
+{
+    double e = 0.0;
+    for (int i = 0; i < n; i++) e = fmax(e, fabs(a[i] - b[i]));
+    return e;
+}
+
+static series s_ref, s_cmp, s_rk[4];
 
 int main(void)
 {
@@ -125,6 +134,49 @@ int main(void)
         ht_check(&t, r.stats.steps > 0 && r.stats.rhs_evals > 0 && r.stats.root_evals > 0 && r.stats.wall_seconds > 0,
                  "%s: statistics reported (%ld steps, %ld rhs, %ld jac, %ld setups, %ld g)", cv[i].name,
                  r.stats.steps, r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.linear_setups, r.stats.root_evals);
+    }
+
+    /* 2: RK4 is fourth order. Richardson differences e(h) = max over the samples (t0, 0.005,
+     * ..., 0.5) of |y_h - y_{h/2}|, steel case, h = 2e-4, 1e-4, 5e-5, 2.5e-5; the ratio
+     * e(h)/e(h/2) is 16 for a fourth-order method. Why this window (docs/integration.md, "RK4
+     * convergence"): with h >= 2e-4 the fastest membrane modes (omega about 3600 h'/V at 15
+     * modes, h omega >= 0.7) are not yet in RK4's asymptotic range; the round-off floor (about
+     * 4e-13 in c, 1e-13 in the centre position, 1e-14 in a_2) is reached at h = 5e-5 in c, so c
+     * is only taken from the first pair; the inner strain at theta = 0 is dominated by the
+     * membrane modes and settles only from h = 1e-4, so it is taken from the second; and single
+     * sample times are not used, since the error oscillates in time and a sample near one of
+     * its zeros gives any ratio (the origin of the earlier 7.7 / 1.8 at t = 0.3 alone). */
+    {
+        const double h[4] = {2e-4, 1e-4, 5e-5, 2.5e-5};
+        hs_run_options o = rk;
+        o.t_end = 0.5;
+        for (int k = 0; k < 4; k++) {
+            o.rk4_step = h[k];
+            run(&steel, el, o, 0.005, &s_rk[k], NULL);
+        }
+        const int n = s_rk[0].n;
+        int same = n == 101;
+        for (int k = 1; k < 4; k++) same = same && s_rk[k].n == n;
+        ht_check(&t, same, "RK4 order: 101 samples in every run (%d)", n);
+        double ec[3], ece[3], ea[3], es[3];
+        for (int k = 0; k < 3; k++) {
+            ec[k] = max_diff(s_rk[k].c, s_rk[k + 1].c, n);
+            ece[k] = max_diff(s_rk[k].centre, s_rk[k + 1].centre, n);
+            ea[k] = max_diff(s_rk[k].a2, s_rk[k + 1].a2, n);
+            es[k] = max_diff(s_rk[k].strain, s_rk[k + 1].strain, n);
+        }
+        const struct {
+            const char *what;
+            double r;
+        } q[] = {{"c, h = 2e-4 / 1e-4", ec[0] / ec[1]},
+                 {"centre position, h = 2e-4 / 1e-4", ece[0] / ece[1]},
+                 {"centre position, h = 1e-4 / 5e-5", ece[1] / ece[2]},
+                 {"a_2, h = 2e-4 / 1e-4", ea[0] / ea[1]},
+                 {"a_2, h = 1e-4 / 5e-5", ea[1] / ea[2]},
+                 {"inner strain at 0, h = 1e-4 / 5e-5", es[1] / es[2]}};
+        for (size_t i = 0; i < sizeof q / sizeof q[0]; i++)
+            ht_check(&t, q[i].r > 12.0 && q[i].r < 20.0, "RK4 order: error ratio %.2f for %s (16 +- 25 %%)",
+                     q[i].r, q[i].what);
     }
 
     /* the start: the default t0 = 1e-6 against 1e-8 changes the solution at t = 0.5 by < 1e-6 */
@@ -236,6 +288,38 @@ int main(void)
         hs_run_result r2 = run(&steel, el, o, 0.0, NULL, NULL);
         ht_check(&t, r2.regime == r.regime && fabs(r2.end.t - r.end.t) < 2e-3 * r.end.t,
                  "contact gap 1e-3 -> 1e-4: bottom time %.7g -> %.7g", r.end.t, r2.end.t);
+    }
+
+    /* 7, continued: the section 7 cases where hydroshell and the paper agree (the table and the
+     * cases that disagree are in docs/integration.md, "Regimes against the paper"; those are
+     * not asserted here). CVODE BDF KLU, default tolerances. */
+    {
+        hs_run_options o = hs_run_options_default();
+        o.linear_solver = HS_LINSOL_KLU;
+        const double ms = 1e3 * 0.025 / 3.5;
+        /* Fig. 6: the steel shells from 1.25 to 5.1 mm reach the bottom (1.25 mm: at 22.5 ms,
+         * the wetting flux U_c/c never below 0.11 of its rigid value 1) */
+        hs_params p = steel;
+        p.thickness = 1.25e-3;
+        hs_run_result r = run(&p, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_BOTTOM_CENTRE, "steel 1.25 mm: %s at %.2f ms (paper: reaches the bottom)",
+                 hs_regime_name(r.regime), r.end.t * ms);
+        /* Fig. 10: glass-fibre plastic 1 mm, h' 10 mm, V 3.5 m/s, 30 modes "does not enter the
+         * water": the wetting stops at 24.0 ms (c' = 94 mm) with the lowest point never deeper
+         * than 0.17 h' */
+        const hs_params g1 = gfp(1e-3, 0.01, 3.5, 30);
+        r = run(&g1, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_NO_ENTRY && r.end.kind == HS_EVENT_REVERSAL && 1.0 - r.min_gap < 0.2,
+                 "gfp 1 mm, V 3.5: %s (%s) at %.2f ms, deepest penetration %.3f h' (paper: does not enter)",
+                 hs_regime_name(r.regime), hs_event_name(r.end.kind), r.end.t * 1e3 * 0.01 / 3.5, 1.0 - r.min_gap);
+        /* "below 0.75 m/s ... reflected before reaching the bottom", for "relatively deep water"
+         * (section 8; Fig. 11's caption gives h' 25 mm): gfp 2 mm, h' 25 mm, V 0.7 m/s, 20 modes
+         * (35 modes: the same end to 2e-4) reverses at 149.6 ms after entering to 0.74 h' */
+        const hs_params g2 = gfp(2e-3, 0.025, 0.7, 20);
+        r = run(&g2, el, o, 0.0, NULL, NULL);
+        ht_check(&t, r.regime == HS_REGIME_REFLECTION && 1.0 - r.min_gap > o.entry_depth,
+                 "gfp 2 mm, h' 25 mm, V 0.7: %s at %.1f ms, deepest penetration %.3f h' (paper: reflection)",
+                 hs_regime_name(r.regime), r.end.t * 1e3 * 0.025 / 0.7, 1.0 - r.min_gap);
     }
     return ht_finish(&t, "integrate");
 }

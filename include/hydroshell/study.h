@@ -30,6 +30,7 @@ typedef struct hs_case {
     double max_contact_angle; /* [rad] */
     double contact_gap;       /* [m]; 0: 1e-3 h' */
     double capture_angle;     /* [rad] */
+    double entry_depth;       /* [m]; 0: 0.3 h' */
     hs_integrator integrator;
     hs_method method;
     hs_linear_solver linear_solver;
