@@ -69,6 +69,7 @@ static int validate(const hs_model *m, const hs_run_options *o, char *msg, size_
 
 int hs_run_sample(hs_run_ctx *ctx, double t, const double *y)
 {
+    ctx->last_sample = t;
     if (ctx->obs == NULL) return 0;
     if (hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
     if (ctx->obs(ctx->obs_ctx, t, y, ctx->m)) {
@@ -211,8 +212,8 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     res->min_gap = ctx.min_gap;
     res->regime = classify(&o, &res->end, ctx.min_gap);
     if (res->end.kind != HS_EVENT_FAILURE && !ctx.observer_stopped) {
-        /* the final sample: the state at the terminal event */
-        hs_run_sample(&ctx, res->end.t, y);
+        /* the final sample: the state at the terminal event (unless a grid sample was there) */
+        if (res->end.t != ctx.last_sample) hs_run_sample(&ctx, res->end.t, y);
         if (res->message[0] == '\0')
             hs_error(res->message, sizeof res->message, 0, "%s at t = %.9g", hs_event_name(res->end.kind),
                      res->end.t);

@@ -13,6 +13,7 @@ typedef struct hs_run_ctx {
     double next_sample_grid; /* the next multiple of sample_interval to sample at */
     size_t next_snapshot;    /* index of the next snapshot time */
     double next_out;         /* the next output time: min(next_sample_grid, next snapshot) */
+    double last_sample;      /* time of the last sample taken */
     size_t n;           /* state size */
     double *work;       /* n doubles of scratch for the sampler */
     hs_run_result *res;

@@ -34,3 +34,9 @@ test('output', output_test, suite : 'unit', timeout : 300)
 # The command line and crash behaviour (h5py from Debian's python3-h5py, hence /usr/bin).
 system_python = find_program('/usr/bin/python3', required : true)
 test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+
+# Batches over MPI, shards and merge (needs the MPI build and mpirun).
+mpirun = find_program('mpirun', required : false)
+if mpi_dep.found() and mpirun.found()
+  test('mpi', system_python, args : [files('test_mpi.py'), hydroshell_exe], suite : 'mpi', timeout : 900)
+endif

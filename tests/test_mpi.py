@@ -1,0 +1,175 @@
+#!/usr/bin/python3
+"""Batches over MPI and shards: `mpirun -n 3` writes the serial batch's file (same runs, same
+order, the same data bit for bit, provenance and wall times apart) for a study whose runs
+differ in cost; shards merged equal it too; merge refuses mismatched inputs; an MPI batch
+killed with SIGKILL leaves a file that --resume completes to the same numbers.
+Prints PASS/FAIL lines. Usage: test_mpi.py HYDROSHELL"""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+EXE = os.path.abspath(sys.argv[1])
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+results = {"passed": 0, "failed": 0}
+
+# Costs from 0.01 s (rigid) to about 1 s (30 modes, thin wall): the dynamic schedule matters.
+STUDY = """
+defaults = {
+  solver = { linear_solver = "klu"; };
+  output = { sample_interval = "0.02 ms"; snapshot_times = ["2 ms"]; };
+};
+runs = (
+  { name = "thin30"; shell = { thickness = "2.5 mm"; }; model = { modes = 30; }; },
+  { name = "rigid"; model = { structure = "rigid"; }; solver = { linear_solver = "dense"; }; },
+  { name = "short"; solver = { end_time = "1 ms"; }; },
+  { name = "fails"; solver = { max_steps = 3; }; }
+);
+sweeps = ( { name = "h0"; vary = "shell.thickness"; values = ["3 mm", "4 mm", "5.1 mm"]; } );
+"""
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    results["passed" if ok else "failed"] += 1
+    return ok
+
+
+def hydro(*args, mpi=0, **kw):
+    cmd = ([ "mpirun", "-n", str(mpi)] if mpi else []) + [EXE, *args]
+    return subprocess.run(cmd, capture_output=True, text=True, env=ENV, timeout=600, **kw)
+
+
+def content(path):
+    """Everything a run holds except wall times, with the run order and the run table."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        out["run_table"] = [s.decode() if isinstance(s, bytes) else s for s in f["run_table"][()]]
+        for name in f["runs"]:
+            g = f["runs"][name]
+            for k, v in g.attrs.items():
+                out[f"{name}@{k}"] = v
+
+            def visit(sub, obj, name=name):
+                if isinstance(obj, h5py.Dataset) and not sub.endswith("wall_time"):
+                    out[f"{name}/{sub}"] = obj[()]
+            g.visititems(visit)
+    return out
+
+
+def order(path):
+    """Run names in the file's creation order (what `hydroshell info` lists)."""
+    r = hydro("info", path)
+    return [line.split()[0] for line in r.stdout.splitlines()[1:] if line.strip()]
+
+
+def same(a, b):
+    if a.keys() != b.keys():
+        print("  keys differ:", sorted(set(a) ^ set(b))[:5])
+        return False
+    for k in a:
+        x, y = np.asarray(a[k]), np.asarray(b[k])
+        if x.dtype.kind == "f":
+            eq = x.shape == y.shape and np.array_equal(x, y, equal_nan=True)
+        else:
+            eq = x.shape == y.shape and np.all(x == y)
+        if not eq:
+            print("  differs:", k)
+            return False
+    return True
+
+
+def main():
+    with tempfile.TemporaryDirectory() as d:
+        cfg = os.path.join(d, "study.cfg")
+        with open(cfg, "w") as f:
+            f.write(STUDY)
+        serial = os.path.join(d, "serial.h5")
+        t0 = time.time()
+        r = hydro("run", cfg, "-o", serial, "--quiet")
+        ts = time.time() - t0
+        check(r.returncode == 3, f"serial study: exit 3 (one run fails on purpose), {ts:.1f} s")
+        ref = content(serial)
+
+        par = os.path.join(d, "mpi.h5")
+        t0 = time.time()
+        r = hydro("run", cfg, "-o", par, mpi=3)
+        tp = time.time() - t0
+        check(r.returncode == 3 and r.stdout.count("completed") >= 6,
+              f"mpirun -n 3: exit 3, the summary printed once, {tp:.1f} s" + (" " + r.stderr[-300:] if r.returncode != 3 else ""))
+        check(r.stdout.count("6 completed, 1 failed") == 1, "one summary line, from rank 0")
+        check(os.path.exists(par) and not [n for n in os.listdir(d) if ".scratch" in n or n.endswith(".partial")],
+              "the file is complete; no scratch or partial file left")
+        check(same(ref, content(par)), "mpirun -n 3 gives the serial file, run by run and dataset by dataset")
+        check(order(par) == order(serial) == ["thin30", "rigid", "short", "fails", "h0_000", "h0_001", "h0_002"],
+              f"the same order of runs: {order(par)}")
+
+        one = os.path.join(d, "one.h5")
+        r = hydro("run", cfg, "-o", one, "--quiet", mpi=1)
+        check(r.returncode == 3 and same(ref, content(one)), "mpirun -n 1 gives the serial file")
+
+        shards = []
+        for i in range(3):
+            s = os.path.join(d, f"shard.{i}.h5")
+            r = hydro("run", cfg, "--shard", f"{i}/3", "-o", s, "--quiet")
+            shards.append(s)
+        with h5py.File(shards[1], "r") as f:
+            check(sorted(f["runs"]) == ["h0_000", "rigid"] and f.attrs["shard"] == "1/3",
+                  f"shard 1/3 holds every third run: {sorted(f['runs'])}")
+        merged = os.path.join(d, "merged.h5")
+        r = hydro("merge", merged, *shards)
+        check(r.returncode == 0, "merge of the three shards " + r.stderr.strip())
+        check(same(ref, content(merged)) and order(merged) == order(serial), "shards + merge give the serial file")
+
+        r = hydro("merge", os.path.join(d, "dup.h5"), shards[0], shards[0], shards[1])
+        check(r.returncode == 1 and "same shard" in r.stderr, "merge refuses a shard given twice: " + r.stderr.strip())
+        other_cfg = os.path.join(d, "other.cfg")
+        with open(other_cfg, "w") as f:
+            f.write(STUDY.replace('"5.1 mm"', '"5.2 mm"'))
+        other = os.path.join(d, "other.2.h5")
+        hydro("run", other_cfg, "--shard", "2/3", "-o", other, "--quiet")
+        r = hydro("merge", os.path.join(d, "mix.h5"), shards[0], shards[1], other)
+        check(r.returncode == 1 and "different configs" in r.stderr, "merge refuses mismatched configs: " + r.stderr.strip())
+        r = hydro("merge", os.path.join(d, "plain.h5"), serial)
+        check(r.returncode == 1 and "not a shard" in r.stderr, "merge refuses a file that is not a shard")
+        r = hydro("merge", merged, *shards)
+        check(r.returncode == 1 and "exists" in r.stderr, "merge does not overwrite without --force")
+
+        killed = os.path.join(d, "killed.h5")
+        p = subprocess.Popen(["mpirun", "-n", "2", EXE, "run", cfg, "-o", killed], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, text=True, env=ENV, start_new_session=True)
+        seen, t0 = False, time.time()
+        while time.time() - t0 < 300:
+            line = p.stderr.readline()
+            if not line:
+                break
+            if line.startswith("[") and "completed" in line:
+                seen = True
+                break
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        time.sleep(0.5)  # the ranks die with the process group
+        try:
+            with h5py.File(killed + ".partial", "r") as f:
+                st = {k: f["runs"][k].attrs["status"] for k in f["runs"]}
+        except OSError as e:
+            st = {}
+            print("  cannot read:", e)
+        done = [k for k, v in st.items() if v == "completed"]
+        check(seen and len(done) >= 1 and not os.path.exists(killed),
+              f"an MPI batch killed with SIGKILL leaves a readable file, {len(done)} runs completed: {st}")
+        r = hydro("run", cfg, "-o", killed, "--resume", "--quiet", mpi=2)
+        check(r.returncode == 3 and os.path.exists(killed), "--resume under mpirun completes it")
+        check(same(ref, content(killed)), "the resumed MPI study equals the serial one")
+    print(f"mpi: {results['passed']} passed, {results['failed']} failed")
+    return 1 if results["failed"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
