@@ -3,8 +3,8 @@
 set -euo pipefail
 packages=(gcc meson ninja-build pkg-config cmake python3
           libsundials-dev libsuitesparse-dev libhdf5-dev libconfig-dev libudunits2-dev
-          libopenmpi-dev openmpi-bin python3-h5py python3-numpy netcdf-bin)
-# python3-h5py and netcdf-bin (ncdump) are for the tests (tests/test_cli.py) and tools/; they run
+          libopenmpi-dev openmpi-bin python3-h5py python3-numpy python3-matplotlib netcdf-bin)
+# python3-h5py, python3-matplotlib and netcdf-bin (ncdump) are for tools/ and the tests; they run
 # with /usr/bin/python3.
 missing=()
 for p in "${packages[@]}"; do
