@@ -5,3 +5,7 @@ test('bench_rhs_tiny', bench_rhs, args : ['--tiny'], suite : 'bench')
 bench_run = executable('bench_run', 'bench_run.c', dependencies : [hydroshell_dep])
 benchmark('run', bench_run, timeout : 600)
 test('bench_run_tiny', bench_run, args : ['--tiny'], suite : 'bench')
+bench_batch = executable('bench_batch', 'bench_batch.c', dependencies : [hydroshell_io_dep])
+test('bench_batch_tiny', bench_batch,
+  args : [meson.project_source_root() / 'benchmarks' / 'sweep200.cfg', meson.current_build_dir() / 'bench_batch_tiny.h5',
+          '--limit', '2'], suite : 'bench')

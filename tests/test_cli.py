@@ -224,10 +224,27 @@ def shipped_configs():
                       f"validates: {(r.stdout.splitlines() or [r.stderr])[0]}")
 
 
+def rigid_report(d):
+    """The rigid-body rows of docs/validation.md, through the whole pipeline: config/paper/rigid.cfg
+    run by the CLI, read back by tools/validation_report (c = sqrt(6 R' V t), p(0) = 3 rho V^2 R'/h')."""
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    res = os.path.join(d, "paper")
+    os.makedirs(res)
+    r = run("run", os.path.join(root, "config", "paper", "rigid.cfg"), "-o", os.path.join(res, "rigid.h5"), "--quiet")
+    out = os.path.join(d, "validation.md")
+    v = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "validation_report"), res, out],
+                       capture_output=True, text=True)
+    text = open(out).read() if os.path.exists(out) else ""
+    rows = [l for l in text.splitlines() if l.startswith("| Rigid circle")]
+    check(r.returncode == 0 and v.returncode == 0 and len(rows) == 2 and all("| agree |" in l for l in rows),
+          "validation_report: both rigid-body limits agree " + v.stderr.strip())
+
+
 def main():
     shipped_configs()
     with tempfile.TemporaryDirectory() as d:
         basics(d)
+        rigid_report(d)
         crashes(d)
     print(f"cli: {results['passed']} passed, {results['failed']} failed")
     return 1 if results["failed"] else 0
