@@ -732,6 +732,7 @@ int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *s
     ro->atol_contact = c->atol_contact;
     ro->max_order = c->max_order;
     ro->max_steps = c->max_steps;
+    ro->max_step = c->max_step / T;
     ro->rk4_step = c->time_step > 0.0 ? c->time_step / T : c->time_step_nd;
     if (c->end_time > 0.0) ro->t_end = c->end_time / T;
     else if (c->end_time_nd > 0.0) ro->t_end = c->end_time_nd;

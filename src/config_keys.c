@@ -27,6 +27,7 @@ REAL_SETTER(set_atol_v, atol_velocity)
 REAL_SETTER(set_atol_c, atol_contact)
 REAL_SETTER(set_start_nd, start_time_nd)
 REAL_SETTER(set_sample, sample_interval)
+REAL_SETTER(set_max_step, max_step)
 
 static void set_atol(hs_case *c, double v) { c->atol_displacement = c->atol_velocity = c->atol_contact = v; }
 /* A time step (or end time) in seconds replaces one given in h'/V and vice versa: the later
@@ -109,6 +110,7 @@ static const hs_key keys[] = {
     R("solver.start_time_nd", "1", 0, 1e-2, 1, 0, set_start_nd),
     I("solver.max_steps", 1, 1000000000L, set_max_steps),
     I("solver.max_order", 1, 12, set_max_order),
+    R("solver.max_step", "s", 0, INFINITY, 1, 1, set_max_step),
     {"output.file", HS_KEY_STRING, NULL, 0, 0, 0, 0, 1, NULL, NULL, NULL, NULL, NULL, 0},
     R("output.sample_interval", "s", 0, INFINITY, 1, 1, set_sample),
     L("output.probe_angles", "rad", -PI, PI, set_probes, HS_PROBES_MAX),

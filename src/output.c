@@ -415,6 +415,7 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
             ds_double(g, "poisson_ratio", p->poisson_ratio, "1") ||
             ds_double(g, "shell_density", p->shell_density, "kg/m3") ||
             ds_double(g, "water_density", p->water_density, "kg/m3") || ds_long(g, "modes", p->modes, "1") ||
+            ds_long(g, "quadrature_nodes", c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : HS_QUADRATURE_DEFAULT, "1") ||
             ds_double(g, "R", nd->R, "1") || ds_double(g, "alpha", nd->alpha, "1") ||
             ds_double(g, "beta", nd->beta, "1") || ds_double(g, "gamma", nd->gamma, "1") ||
             ds_double(g, "time_scale", nd->time_scale, "s") ||
@@ -584,7 +585,8 @@ static int write_solver(hid_t file, const hs_run_options *ro, const hs_run_resul
             ds_double(g, "max_contact_angle", ro->max_contact_angle, "rad") ||
             ds_double(g, "contact_gap", ro->contact_gap * L, "m") ||
             ds_double(g, "capture_angle", ro->capture_angle, "rad") || ds_double(g, "entry_depth", ro->entry_depth * L, "m") ||
-            ds_long(g, "max_steps", ro->max_steps, "1");
+            ds_long(g, "max_steps", ro->max_steps, "1") || ds_double(g, "max_step", ro->max_step * T, "s") ||
+            ds_long(g, "max_order", ro->max_order, "1");
     hid_t st = s ? -1 : H5Gcreate2(g, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (st < 0) s = 1;
     const hs_stats *x = &res->stats;

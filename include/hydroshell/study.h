@@ -41,6 +41,7 @@ typedef struct hs_case {
     double start_time_nd;           /* t0; 0: HS_T0_DEFAULT */
     long max_steps;
     int max_order;
+    double max_step;        /* [s]; 0: unlimited */
     double sample_interval; /* [s] */
     int n_probes;
     double probe_angles[HS_PROBES_MAX]; /* [rad] */
