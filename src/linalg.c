@@ -4,39 +4,53 @@
 
 #include "hydroshell/error.h"
 
-/* Row-oriented (Cholesky-Crout) so that each inner product runs over two contiguous rows:
- * the compiler vectorises it, and at N <= 100 an unblocked loop beats a library call. */
+/* sum_{k<n} a[k] b[k] with four partial sums, so that the additions do not form one serial
+ * dependency chain (the compiler may not reassociate floating-point sums itself). */
+static inline double dot(const double *restrict a, const double *restrict b, size_t n)
+{
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    size_t k = 0;
+    for (; k + 4 <= n; k += 4) {
+        s0 += a[k] * b[k];
+        s1 += a[k + 1] * b[k + 1];
+        s2 += a[k + 2] * b[k + 2];
+        s3 += a[k + 3] * b[k + 3];
+    }
+    for (; k < n; k++) s0 += a[k] * b[k];
+    return (s0 + s2) + (s1 + s3);
+}
+
+/* Row-oriented (Cholesky-Crout) so that each inner product runs over two contiguous rows;
+ * at N <= 100 an unblocked loop beats a library call. */
 int hs_cholesky(size_t n, double *a)
 {
     for (size_t j = 0; j < n; j++) {
         double *rj = a + j * n;
-        double d = rj[j];
-        for (size_t k = 0; k < j; k++) d -= rj[k] * rj[k];
+        const double d = rj[j] - dot(rj, rj, j);
         if (!(d > 0.0) || !isfinite(d)) return HS_ESINGULAR;
         const double ljj = sqrt(d);
         rj[j] = ljj;
         const double inv = 1.0 / ljj;
         for (size_t i = j + 1; i < n; i++) {
             double *ri = a + i * n;
-            double s = ri[j];
-            for (size_t k = 0; k < j; k++) s -= ri[k] * rj[k];
-            ri[j] = s * inv;
+            ri[j] = (ri[j] - dot(ri, rj, j)) * inv;
         }
     }
     return HS_SUCCESS;
 }
 
+/* Forward substitution by rows (inner products), back substitution by columns of L^T, i.e.
+ * rows of L (contiguous updates, no reduction). */
 void hs_cholesky_solve(size_t n, const double *l, double *b)
 {
     for (size_t i = 0; i < n; i++) {
         const double *ri = l + i * n;
-        double s = b[i];
-        for (size_t k = 0; k < i; k++) s -= ri[k] * b[k];
-        b[i] = s / ri[i];
+        b[i] = (b[i] - dot(ri, b, i)) / ri[i];
     }
     for (size_t i = n; i-- > 0;) {
-        double s = b[i];
-        for (size_t k = i + 1; k < n; k++) s -= l[k * n + i] * b[k];
-        b[i] = s / l[i * n + i];
+        const double *ri = l + i * n;
+        const double xi = b[i] / ri[i];
+        b[i] = xi;
+        for (size_t k = 0; k < i; k++) b[k] -= ri[k] * xi;
     }
 }

@@ -30,7 +30,7 @@ struct hs_model {
     double *ctab, *stab; /* cos(k xi/R), sin(k xi/R) for k = 0..N, row k at k*nq */
     double *rprev, *rcur; /* rolling rows of the cosine recurrence for k = N+1..2N */
     double *H, *invH, *ft, *U; /* gap, 1/H, f_t, U(xi; a') at the nodes */
-    double *wA, *wB, *wx; /* node weights of the K and S moments */
+    double *wA, *wB, *wx, *wxx; /* node weights of the K and S moments (wxx = wx xi) */
     double *moment; /* C_k = int_0^c cos(k xi/R)/H, k = 0..2N */
     double *kaa, *kab, *kbb; /* stiffness blocks, eqs (23)-(24) */
     double *K;   /* eq (20) */
@@ -39,6 +39,7 @@ struct hs_model {
     double *acc; /* a'' */
     double *a, *da; /* a and a' of the current point */
     double *bcur;   /* b of the current point, b_n at n (b_0 = 0) */
+    double *rinv;   /* 1/n, n = 1..N (rinv[0] = 0) */
 
     hs_flow flow;
     int point;
@@ -51,6 +52,17 @@ hs_model_options hs_model_options_default(void)
 }
 
 static size_t round8(size_t n) { return (n + 7u) & ~(size_t)7u; }
+
+/* sum_q a[q] b[q] over n, a multiple of 8 (the padded row length nq; every table is zero in its
+ * padding). Eight partial sums: the compiler keeps them in vector registers, where a single
+ * running sum would serialise every addition (floating-point addition is not reassociated). */
+static inline double dot8(const double *restrict a, const double *restrict b, size_t n)
+{
+    double s[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (size_t q = 0; q < n; q += 8)
+        for (size_t j = 0; j < 8; j++) s[j] += a[q + j] * b[q + j];
+    return ((s[0] + s[4]) + (s[1] + s[5])) + ((s[2] + s[6]) + (s[3] + s[7]));
+}
 
 int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
                    size_t msglen)
@@ -99,12 +111,12 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     const size_t total = 4 * nq                 /* z, w, xi, om */
                          + 2 * nm * nq          /* ctab, stab */
                          + 2 * nq               /* rprev, rcur */
-                         + 7 * nq               /* H, invH, ft, U, wA, wB, wx */
+                         + 8 * nq               /* H, invH, ft, U, wA, wB, wx, wxx */
                          + round8(2 * N + 1)    /* moment */
                          + 3 * r8nm             /* kaa, kab, kbb */
                          + r8nm                 /* K */
                          + 2 * nm * nm + 8      /* G, L */
-                         + 4 * r8nm;            /* acc, a, da, bcur */
+                         + 5 * r8nm;            /* acc, a, da, bcur, rinv */
     m->block = aligned_alloc(64, round8(total) * sizeof(double));
     if (m->block == NULL) {
         free(m);
@@ -129,6 +141,7 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     CARVE(m->wA, nq);
     CARVE(m->wB, nq);
     CARVE(m->wx, nq);
+    CARVE(m->wxx, nq);
     CARVE(m->moment, round8(2 * N + 1));
     CARVE(m->kaa, r8nm);
     CARVE(m->kab, r8nm);
@@ -140,6 +153,7 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     CARVE(m->a, r8nm);
     CARVE(m->da, r8nm);
     CARVE(m->bcur, r8nm);
+    CARVE(m->rinv, r8nm);
 #undef CARVE
 
     int s = hs_gauss_legendre(m->Q, m->z, m->w);
@@ -147,6 +161,7 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
         hs_model_free(m);
         return hs_error(msg, msglen, s, "cannot build the %d-point Gauss-Legendre rule", m->Q);
     }
+    for (size_t n = 1; n < nm; n++) m->rinv[n] = 1.0 / (double)n;
     for (size_t n = 0; n < nm; n++) {
         hs_stiffness k = hs_shell_stiffness(nd, (int)n);
         m->kaa[n] = k.k_aa;
@@ -357,13 +372,10 @@ static void build_projection(hs_model *m)
         const double cnew = cn * c1 - sn * s1;
         sn = sn * c1 + cn * s1;
         cn = cnew;
-        const double *ck = m->ctab + n * nq, *sk = m->stab + n * nq;
-        double sa = 0.0, sb = 0.0;
-        for (size_t q = 0; q < Q; q++) {
-            sa += m->wA[q] * ck[q];
-            sb += m->wB[q] * sk[q];
-        }
-        m->K[n] = scale * (edge * R / (double)n * sn + sa + R / (double)n * sb);
+        const double sa = dot8(m->wA, m->ctab + n * nq, nq);
+        const double sb = dot8(m->wB, m->stab + n * nq, nq);
+        const double Rn = R * m->rinv[n];
+        m->K[n] = scale * (edge * Rn * sn + sa + Rn * sb);
     }
     m->point = POINT_PROJECTED;
 }
@@ -377,47 +389,39 @@ static void build_added_mass(hs_model *m)
 {
     const size_t nm = m->nm, Q = (size_t)m->Q, nq = m->nq, N = (size_t)m->N;
     const double R = m->nd.R;
-    double g00 = 0.0;
     for (size_t q = 0; q < Q; q++) {
         m->wx[q] = m->om[q] * m->invH[q];
-        g00 += m->wx[q] * m->xi[q] * m->xi[q];
+        m->wxx[q] = m->wx[q] * m->xi[q];
     }
-    for (size_t k = 0; k <= N; k++) {
-        const double *ck = m->ctab + k * nq;
-        double s = 0.0;
-        for (size_t q = 0; q < Q; q++) s += m->wx[q] * ck[q];
-        m->moment[k] = s;
-    }
+    const double g00 = dot8(m->wxx, m->xi, nq);
+    for (size_t k = 0; k <= N; k++) m->moment[k] = dot8(m->wx, m->ctab + k * nq, nq);
     /* k = N+1..2N without storing rows: cos((k+1)t) = 2 cos t cos(kt) - cos((k-1)t). */
     if (N >= 1) {
         const double *c1 = m->ctab + nq;
-        memcpy(m->rprev, m->ctab + (N - 1) * nq, Q * sizeof(double));
-        memcpy(m->rcur, m->ctab + N * nq, Q * sizeof(double));
+        double *restrict rp = m->rprev, *restrict rc = m->rcur;
+        memcpy(rp, m->ctab + (N - 1) * nq, nq * sizeof(double));
+        memcpy(rc, m->ctab + N * nq, nq * sizeof(double));
         for (size_t k = N + 1; k <= 2 * N; k++) {
-            double s = 0.0;
-            for (size_t q = 0; q < Q; q++) {
-                const double next = 2.0 * c1[q] * m->rcur[q] - m->rprev[q];
-                m->rprev[q] = m->rcur[q];
-                m->rcur[q] = next;
-                s += m->wx[q] * next;
+            for (size_t q = 0; q < nq; q++) {
+                const double next = 2.0 * c1[q] * rc[q] - rp[q];
+                rp[q] = rc[q];
+                rc[q] = next;
             }
-            m->moment[k] = s;
+            m->moment[k] = dot8(m->wx, rc, nq);
         }
     }
     double *G = m->G;
     G[0] = g00 / (2.0 * PI * R);
-    for (size_t n = 1; n < nm; n++) {
-        const double *sk = m->stab + n * nq;
-        double s = 0.0;
-        for (size_t q = 0; q < Q; q++) s += m->wx[q] * m->xi[q] * sk[q];
-        G[n] = G[n * nm] = s / (PI * (double)n);
+    const double *rinv = m->rinv;
+    for (size_t n = 1; n < nm; n++)
+        G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nq) * rinv[n] * (1.0 / PI);
+    const double Rpi = R / PI;
+    for (size_t i = 1; i < nm; i++) {
+        const double ri = Rpi * rinv[i];
+        double *Gi = G + i * nm;
+        for (size_t j = i; j < nm; j++) Gi[j] = ri * rinv[j] * (m->moment[j - i] - m->moment[i + j]);
+        for (size_t j = i + 1; j < nm; j++) G[j * nm + i] = Gi[j];
     }
-    for (size_t i = 1; i < nm; i++)
-        for (size_t j = i; j < nm; j++) {
-            const double g =
-                R / (PI * (double)(i * j)) * (m->moment[j - i] - m->moment[i + j]);
-            G[i * nm + j] = G[j * nm + i] = g;
-        }
 }
 
 int hs_model_kinematics(hs_model *m, double t, const double *y) { return evaluate_flow(m, t, y); }
