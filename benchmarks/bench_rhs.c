@@ -13,7 +13,8 @@
  * 2. Near the bottom: states of a steel run (N = 15 and N = 50) where the minimum gap first
  *    falls below 1e-1 and 1e-2, and the contact state at 1e-3; error of K and S against Q, and
  *    the time per evaluation at the Q those need.
- * 3. Whole steel runs (N = 15) at several Q: what the quadrature does to the outcome.
+ * 3. Whole steel runs (N = 15, RK4 at h = 2e-5) at several Q: what the quadrature does to the
+ *    outcome.
  * `--tiny` runs a smoke-sized version of 1 (N = 15, Q = 32, one M) and skips 2 and 3. */
 #include <math.h>
 #include <stdio.h>
@@ -474,9 +475,9 @@ static int section_runs(void)
 {
     const int Qs[] = {24, 32, 48, 64, 96, 128, 256};
     printf("## 3. Whole steel runs (N = 15) against Q\n\n");
-    printf("CVODE BDF KLU at rtol 1e-10 (atol 1e-13 displacement, 1e-11 velocity, 1e-12 c), "
-           "contact gap 1e-3; peak inner strain at theta = 0 over samples every 1e-3 h'/V. "
-           "Differences against Q = 256.\n\n");
+    printf("RK4 at h = 2e-5 h'/V (its own errors, bench_workprec: t_e 5e-12, c 2e-14, peak "
+           "strain 7e-11), contact gap 1e-3; peak inner strain at theta = 0 over samples every "
+           "1e-3 h'/V. Differences against Q = 256 (relative for the peak).\n\n");
     printf("| Q | end event | t_end (h'/V) | d t_end | c_end | d c | peak eps_inner(0) | d peak (rel) | "
            "wall s |\n|---|---|---|---|---|---|---|---|---|\n");
     const hs_nondim nd = steel_nd(15);
@@ -492,11 +493,8 @@ static int section_runs(void)
         double *y = calloc(l.size, sizeof *y);
         if (!y) return 1;
         hs_run_options o = hs_run_options_default();
-        o.linear_solver = HS_LINSOL_KLU;
-        o.rtol = 1e-10;
-        o.atol_displacement = 1e-13;
-        o.atol_velocity = 1e-11;
-        o.atol_contact = 1e-12;
+        o.integrator = HS_INTEGRATOR_RK4;
+        o.rk4_step = 2e-5;
         g_peak = -INFINITY;
         hs_run(m, &o, 1e-3, peak_obs, NULL, y, &rs[j]);
         te[j] = rs[j].end.t;
@@ -508,7 +506,7 @@ static int section_runs(void)
     }
     const int r = nQ - 1;
     for (int j = 0; j < nQ; j++)
-        printf("| %d | %s | %.9f | %.1e | %.9f | %.1e | %.6e | %.1e | %.2f |\n", Qs[j],
+        printf("| %d | %s | %.12f | %.1e | %.12f | %.1e | %.9e | %.1e | %.2f |\n", Qs[j],
                hs_event_name(rs[j].end.kind), te[j], te[j] - te[r], ce[j], ce[j] - ce[r], pk[j],
                (pk[j] - pk[r]) / fabs(pk[r]), wall[j]);
     printf("\n");

@@ -66,7 +66,7 @@ typedef struct outcome {
     hs_event_kind end;
     double t_end, c_end, peak, t_peak;
     double wall;
-    long rhs, steps, jac, setups, nliters, nlfails, etfails, samples;
+    long rhs, jac_rhs, steps, jac, setups, nliters, nlfails, etfails, samples;
     int timed_clean; /* wall and rhs from a run without samples */
 } outcome;
 
@@ -151,6 +151,7 @@ static int run_once(const wcase *wc, const config *c, int sampled, outcome *out)
     if (sampled && c->k == K_RK4) out->rhs -= 3 * (oc.samples - 2); /* t0 and the end: no step */
     out->steps = r.stats.steps;
     out->jac = r.stats.jacobian_evals;
+    out->jac_rhs = r.stats.rhs_evals_jacobian;
     out->setups = r.stats.linear_setups;
     out->nliters = r.stats.nonlinear_iters;
     out->nlfails = r.stats.nonlinear_fails;
@@ -355,9 +356,9 @@ int main(int argc, char **argv)
             memset(&o, 0, sizeof o);
             if (run_once(&wc, &c, 1, &o)) return 1;
             printf("%s %s %g %g: %s t_e=%.12f c=%.12f peak=%.10e (t=%.4f) wall=%.3f rhs=%ld steps=%ld "
-                   "jac=%ld setups=%ld nl=%ld/%ld etf=%ld\n",
+                   "jac=%ld (rhs %ld) setups=%ld nl=%ld/%ld etf=%ld\n",
                    wc.name, kind_name[c.k], c.x, c.ascale, hs_event_name(o.end), o.t_end, o.c_end, o.peak,
-                   o.t_peak, o.wall, o.rhs, o.steps, o.jac, o.setups, o.nliters, o.nlfails, o.etfails);
+                   o.t_peak, o.wall, o.rhs, o.steps, o.jac, o.jac_rhs, o.setups, o.nliters, o.nlfails, o.etfails);
             return 0;
         } else {
             fprintf(stderr, "usage: bench_workprec [--tiny] [--quick] [--case steel|gfp50|all] [--csv FILE]\n"
