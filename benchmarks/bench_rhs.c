@@ -299,10 +299,12 @@ static int section_mid(int tiny)
             if (t < 0 || tl < 0) return 1;
             const double f = flops_hydroshell(N, Q, NULL), fl = flops_literal(N, s.M[k], NULL);
             const double gf = f / t * 1e-9, gfl = fl / tl * 1e-9;
-            printf("| %d | %d | %.2f | %.1e | %.1f | %.2f | %.0f | %.1f | %d%s | %.0f | %.1e | %.2f | %.1e "
+            char p1[16] = "-", p2[16] = "-"; /* without --peak: no fractions */
+            if (peak_sse2 > 0) snprintf(p1, sizeof p1, "%.0f", 100 * gf / peak_sse2);
+            if (peak_avx > 0) snprintf(p2, sizeof p2, "%.1f", 100 * gf / peak_avx);
+            printf("| %d | %d | %.2f | %.1e | %.1f | %.2f | %s | %s | %d%s | %.0f | %.1e | %.2f | %.1e "
                    "| %.0f | %.0e |\n",
-                   N, Q, t * 1e6, emax(e), f * 1e-3, gf, peak_sse2 > 0 ? 100 * gf / peak_sse2 : 0.0,
-                   peak_avx > 0 ? 100 * gf / peak_avx : 0.0, s.M[k], reached ? "" : "*", tl * 1e6,
+                   N, Q, t * 1e6, emax(e), f * 1e-3, gf, p1, p2, s.M[k], reached ? "" : "*", tl * 1e6,
                    s.e[k], gfl, adiff, tl / t, eref);
             if (csv)
                 fprintf(csv, "rhs,%d,%d,%.6e,%.3e,%.3e,%.6e,%d,%.6e,%.3e,%.6e\n", N, Q, t, e.K, e.S, f,
