@@ -1,10 +1,15 @@
-bench_rhs = executable('bench_rhs', 'bench_rhs.c', dependencies : [hydroshell_dep])
-benchmark('rhs', bench_rhs, timeout : 600)
-# CI only checks that the benchmark builds and runs on a tiny size.
+bench_rhs = executable('bench_rhs', 'bench_rhs.c', 'literal.c', dependencies : [hydroshell_dep])
+benchmark('rhs', bench_rhs, timeout : 1800)
+# CI only checks that the benchmarks build and run on a tiny size.
 test('bench_rhs_tiny', bench_rhs, args : ['--tiny'], suite : 'bench')
 bench_run = executable('bench_run', 'bench_run.c', dependencies : [hydroshell_dep])
 benchmark('run', bench_run, timeout : 600)
 test('bench_run_tiny', bench_run, args : ['--tiny'], suite : 'bench')
+bench_peak = executable('bench_peak', 'bench_peak.c')
+test('bench_peak_tiny', bench_peak, args : ['--tiny'], suite : 'bench')
+bench_workprec = executable('bench_workprec', 'bench_workprec.c', dependencies : [hydroshell_dep])
+benchmark('workprec', bench_workprec, timeout : 3600)
+test('bench_workprec_tiny', bench_workprec, args : ['--tiny'], suite : 'bench')
 bench_batch = executable('bench_batch', 'bench_batch.c', dependencies : [hydroshell_io_dep])
 test('bench_batch_tiny', bench_batch,
   args : [meson.project_source_root() / 'benchmarks' / 'sweep200.cfg', meson.current_build_dir() / 'bench_batch_tiny.h5',
