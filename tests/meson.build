@@ -34,6 +34,8 @@ test('output', output_test, suite : 'unit', timeout : 300)
 # The command line and crash behaviour (h5py from Debian's python3-h5py, hence /usr/bin).
 system_python = find_program('/usr/bin/python3', required : true)
 test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+# tools/plot on small results files (matplotlib from Debian's python3-matplotlib).
+test('plot', system_python, args : [files('test_plot.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 
 # Batches over MPI, shards and merge (needs the MPI build and mpirun).
 mpirun = find_program('mpirun', required : false)

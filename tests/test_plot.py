@@ -1,0 +1,248 @@
+#!/usr/bin/python3
+"""tools/plot on small results files made by the hydroshell executable: a 3-run 1-D sweep with
+snapshots, a rigid run beside a run that fails at its start, a 2x2 2-D sweep, a file with a
+pending run. Checks which PNG files are written (valid PNGs of a reasonable size, the list
+printed), that runs are skipped as documented, that the shape the figure draws from the modal
+series matches the snapshots, and that errors give "plot: ..." on stderr and exit status 1.
+Does not judge how the figures look. Prints PASS/FAIL lines.
+
+Usage: test_plot.py HYDROSHELL"""
+import importlib.machinery
+import importlib.util
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+EXE = os.path.abspath(sys.argv[1])
+PLOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "plot")
+results = {"passed": 0, "failed": 0}
+
+PER_RUN = ("strain", "centre", "shape", "velocity", "pressure", "contact")
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+SWEEP = """
+defaults = {
+  model = { modes = 6; };
+  solver = { end_time = "2 ms"; };
+  output = { sample_interval = "0.02 ms"; probe_angles = ["0 deg", "15 deg", "30 deg"];
+             snapshot_times = ["0.5 ms", "1 ms", "1.5 ms"]; snapshot_points = 21; };
+};
+sweeps = ( { name = "h0"; vary = "shell.thickness"; values = ["2 mm", "3 mm", "4 mm"]; } );
+"""
+
+RIGID = """
+defaults = { solver = { end_time = "2 ms"; }; output = { sample_interval = "0.02 ms"; }; };
+runs = ( { name = "rigid"; model = { structure = "rigid"; };
+           output = { snapshot_times = ["0.5 ms", "1 ms"]; snapshot_points = 21; }; },
+         { name = "bad"; solver = { max_steps = 2; }; } );
+"""
+
+MAP = """
+defaults = { model = { modes = 5; }; solver = { end_time = "1 ms"; };
+             output = { sample_interval = "0.05 ms"; }; };
+sweeps = ( { name = "map"; vary = ( { key = "shell.thickness"; values = ["2 mm", "4 mm"]; },
+                                    { key = "water.depth"; values = ["20 mm", "30 mm"]; } ); } );
+"""
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    results["passed" if ok else "failed"] += 1
+    return ok
+
+
+def write(d, name, text):
+    p = os.path.join(d, name)
+    with open(p, "w") as f:
+        f.write(text)
+    return p
+
+
+def simulate(d, name, text):
+    cfg = write(d, name + ".cfg", text)
+    out = os.path.join(d, name + ".h5")
+    r = subprocess.run([EXE, "run", cfg, "-o", out], capture_output=True, text=True, timeout=300)
+    return out, r
+
+
+def plot(*args, env=None):
+    return subprocess.run([PLOT, *args], capture_output=True, text=True, timeout=300, env=env)
+
+
+def png_ok(path):
+    """A PNG signature, an IHDR of a figure-sized image, and a plausible file size."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(24)
+        size = os.path.getsize(path)
+    except OSError:
+        return False
+    if len(head) < 24 or head[:8] != PNG_MAGIC or head[12:16] != b"IHDR":
+        return False
+    w, h = struct.unpack(">II", head[16:24])
+    return w >= 300 and h >= 200 and 5_000 < size < 5_000_000
+
+
+def why(r, ok):
+    """The tail of a command's stderr, for a failing check only."""
+    return "" if ok else f" (exit {r.returncode}: {r.stderr.strip()[-300:]})"
+
+
+def expect_figures(r, outdir, expected, absent, what):
+    check(r.returncode == 0, f"{what}: exit 0" + why(r, r.returncode == 0))
+    have = set(os.listdir(outdir)) if os.path.isdir(outdir) else set()
+    missing = sorted(set(expected) - have)
+    check(not missing, f"{what}: the expected figures are written (missing {missing})")
+    extra = sorted(have & set(absent))
+    check(not extra, f"{what}: no figures for what has no data ({extra})")
+    bad = sorted(n for n in have if not png_ok(os.path.join(outdir, n)))
+    check(have and not bad, f"{what}: {len(have)} files, each a valid PNG of a reasonable size ({bad})")
+    listed = {os.path.basename(l) for l in r.stdout.split()}
+    check(listed == have, f"{what}: the files written are listed on stdout")
+    check(all(os.path.dirname(os.path.abspath(l)) == os.path.abspath(outdir) for l in r.stdout.split()),
+          f"{what}: the listed paths are in the output folder")
+
+
+def load_plot_module():
+    loader = importlib.machinery.SourceFileLoader("hydroshell_plot", PLOT)
+    spec = importlib.util.spec_from_loader("hydroshell_plot", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
+def shape_matches_snapshots(mod, path):
+    """The shape the figure draws (from modal_a, or the rigid formula) at each snapshot time
+    against the snapshot's shape over 0 <= x <= c: largest difference in metres."""
+    worst = 0.0
+    n = 0
+    with h5py.File(path, "r") as f:
+        for name in f["runs"]:
+            g = f["runs"][name]
+            if g.attrs["status"] != "completed" or "snapshots" not in g:
+                continue
+            run = mod.Run(name, g)
+            t = run.series["time"]
+            for k, ts in enumerate(run.snapshots["time"]):
+                i = int(np.argmin(np.abs(t - ts)))
+                if abs(t[i] - ts) > 1e-12:
+                    continue
+                x = run.snapshots["x"][k]
+                worst = max(worst, float(np.max(np.abs(mod.shell_shape(run, x, i)
+                                                       - run.snapshots["shape"][k]))))
+                n += 1
+    return worst, n
+
+
+def main():
+    tmp = tempfile.mkdtemp(prefix="hs_plot_")
+    env = dict(os.environ, MPLCONFIGDIR=os.path.join(tmp, "mpl"))
+    os.environ["MPLCONFIGDIR"] = env["MPLCONFIGDIR"]
+    try:
+        check(os.access(PLOT, os.X_OK), "tools/plot exists and is executable")
+
+        # A 1-D sweep with snapshots: every per-run figure, the regime map, the peak strains.
+        sweep, r = simulate(tmp, "sweep", SWEEP)
+        if check(r.returncode == 0, "the 1-D sweep runs" + why(r, r.returncode == 0)):
+            out = os.path.join(tmp, "sweep_figs")
+            names = [f"h0_00{i}_{k}.png" for i in range(3) for k in PER_RUN]
+            expect_figures(plot(sweep, "-o", out, env=env), out,
+                           names + ["regime_map.png", "peak_strain.png"], [], "1-D sweep")
+
+            mod = load_plot_module()
+            worst, n = shape_matches_snapshots(mod, sweep)
+            check(n == 9 and worst < 1e-9,
+                  f"the end-of-run shape formula reproduces the snapshot shapes ({n} snapshots, "
+                  f"worst {worst:.2e} m)")
+
+            # --runs: one run, so no study figures.
+            out = os.path.join(tmp, "one_figs")
+            expect_figures(plot(sweep, "-o", out, "--runs", "h0_001", env=env), out,
+                           [f"h0_001_{k}.png" for k in PER_RUN],
+                           ["regime_map.png", "peak_strain.png"] +
+                           [f"h0_00{i}_{k}.png" for i in (0, 2) for k in PER_RUN], "--runs h0_001")
+
+            # A pending run is skipped (and said so), and the default folder is the file's stem.
+            pend = os.path.join(tmp, "pending.h5")
+            shutil.copy(sweep, pend)
+            with h5py.File(pend, "r+") as f:
+                g = f["runs/h0_002"]
+                g.attrs["status"] = "pending"
+                del g["series"], g["snapshots"]
+            r = plot(pend, env=env)
+            out = os.path.join(tmp, "pending_figures")
+            expect_figures(r, out, [f"h0_00{i}_{k}.png" for i in (0, 1) for k in PER_RUN] +
+                           ["regime_map.png", "peak_strain.png"],
+                           [f"h0_002_{k}.png" for k in PER_RUN], "pending run, default folder")
+            check("h0_002" in r.stderr and "pending" in r.stderr,
+                  "the skipped pending run is reported on stderr")
+
+        # A rigid run (no strains) beside a run that fails at its start (one sample).
+        rigid, r = simulate(tmp, "rigid", RIGID)
+        ok = r.returncode == 3 and os.path.exists(rigid)
+        if check(ok, "the rigid file is written, its failing run reported (exit 3)" + why(r, ok)):
+            out = os.path.join(tmp, "rigid_figs")
+            expect_figures(plot(rigid, "-o", out, env=env), out,
+                           [f"rigid_{k}.png" for k in PER_RUN if k != "strain"] + ["regime_map.png"],
+                           ["rigid_strain.png", "peak_strain.png"] + [f"bad_{k}.png" for k in PER_RUN],
+                           "rigid and failed runs")
+            mod = load_plot_module()
+            worst, n = shape_matches_snapshots(mod, rigid)
+            check(n == 2 and worst < 1e-9,
+                  f"the rigid shape formula reproduces the snapshot shapes ({n}, worst {worst:.2e} m)")
+
+        # A 2x2 sweep without snapshots: no velocity figures; a 2-D regime map.
+        grid, r = simulate(tmp, "grid", MAP)
+        if check(r.returncode == 0, "the 2-D sweep runs" + why(r, r.returncode == 0)):
+            out = os.path.join(tmp, "grid_figs")
+            ks = [k for k in PER_RUN if k != "velocity"]
+            expect_figures(plot(grid, "-o", out, env=env), out,
+                           [f"map_00{i}_{k}.png" for i in range(4) for k in ks] +
+                           ["regime_map.png", "peak_strain.png"],
+                           [f"map_00{i}_velocity.png" for i in range(4)], "2-D sweep")
+            mod = load_plot_module()
+            with h5py.File(grid, "r") as f:
+                runs = [mod.Run(n, f["runs"][n]) for n in f["runs"]]
+            check(mod.varying_axes(runs) == [["thickness"], ["depth"]],
+                  f"the swept keys are found, first axis first ({mod.varying_axes(runs)})")
+
+        # Errors: "plot: ..." on stderr, exit 1, nothing written.
+        text_file = write(tmp, "notes.txt", "not a results file\n")
+        other = os.path.join(tmp, "other.h5")
+        with h5py.File(other, "w") as f:
+            f["x"] = 1.0
+        cases = [
+            ("a missing file", [os.path.join(tmp, "missing.h5")]),
+            ("a text file", [text_file]),
+            ("an HDF5 file not written by hydroshell", [other]),
+            ("a directory", [tmp]),
+            ("no arguments", []),
+        ]
+        if os.path.exists(sweep):
+            cases.append(("an unknown run name", [sweep, "--runs", "nope", "-o",
+                                                  os.path.join(tmp, "nope_figs")]))
+        for what, args in cases:
+            r = plot(*args, env=env)
+            lines = r.stderr.strip().splitlines()
+            ok = r.returncode == 1 and bool(lines) and lines[-1].startswith("plot: ") \
+                and not r.stdout.strip()
+            check(ok, f"{what}: exit 1, 'plot: ...' on stderr" + why(r, ok))
+        check(not os.path.exists(os.path.join(tmp, "missing_figures")) and
+              not os.path.exists(os.path.join(tmp, "other_figures")) and
+              not os.path.exists(os.path.join(tmp, "nope_figs")),
+              "a failed plot creates no output folder")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    print(f"plot: {results['passed']} passed, {results['failed']} failed")
+    return 1 if results["failed"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
