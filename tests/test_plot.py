@@ -168,6 +168,15 @@ def main():
                            ["regime_map.png", "peak_strain.png"] +
                            [f"h0_00{i}_{k}.png" for i in (0, 2) for k in PER_RUN], "--runs h0_001")
 
+            # --per-run: per-run figures for one run, the study figures from all three.
+            out = os.path.join(tmp, "per_run_figs")
+            expect_figures(plot(sweep, "-o", out, "--per-run", "h0_002", env=env), out,
+                           [f"h0_002_{k}.png" for k in PER_RUN] + ["regime_map.png", "peak_strain.png"],
+                           [f"h0_00{i}_{k}.png" for i in (0, 1) for k in PER_RUN], "--per-run h0_002")
+            out = os.path.join(tmp, "study_figs")
+            expect_figures(plot(sweep, "-o", out, "--per-run", env=env), out, ["regime_map.png", "peak_strain.png"],
+                           [f"h0_00{i}_{k}.png" for i in range(3) for k in PER_RUN], "--per-run with no name")
+
             # A pending run is skipped (and said so), and the default folder is the file's stem.
             pend = os.path.join(tmp, "pending.h5")
             shutil.copy(sweep, pend)
