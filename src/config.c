@@ -301,6 +301,14 @@ static int finish(reader *r, builder *b, hs_case *out)
         return key_fail(r, b, "shell.thickness", "the thickness must be smaller than the radius");
     char m[256];
     if (hs_params_validate(&c->params, m, sizeof m)) return fail(r, b->origin, "run '%s': %s", c->name, m);
+    /* the linear solver follows the method unless one is given: fixed point for Adams, KLU (the
+     * faster of the two Newton solvers, benchmarks/README.md) for BDF, dense for the rigid circle */
+    /* the rigid circle's one state c ~ sqrt(t) converges better under BDF (test `integrate`) */
+    if (!b->line[key_index(hs_key_find("solver.method"))] && c->model.structure == HS_STRUCTURE_RIGID)
+        c->method = HS_METHOD_BDF;
+    if (!b->line[key_index(hs_key_find("solver.linear_solver"))])
+        c->linear_solver = c->method == HS_METHOD_ADAMS ? HS_LINSOL_FIXED_POINT
+                           : c->model.structure == HS_STRUCTURE_ELASTIC ? HS_LINSOL_KLU : HS_LINSOL_DENSE;
     if (c->linear_solver == HS_LINSOL_FIXED_POINT && c->method != HS_METHOD_ADAMS)
         return key_fail(r, b, "solver.linear_solver", "linear_solver \"fixed_point\" needs method \"adams\"");
     if (c->linear_solver == HS_LINSOL_KLU && c->model.structure != HS_STRUCTURE_ELASTIC)

@@ -104,7 +104,7 @@ static const hs_key keys[] = {
     R("solver.atol_velocity", "1", 0, INFINITY, 1, 1, set_atol_v),
     R("solver.atol_contact", "1", 0, INFINITY, 1, 1, set_atol_c),
     R("solver.time_step", "s", 0, INFINITY, 1, 1, set_step),
-    R("solver.time_step_nd", "1", 0, INFINITY, 1, 1, set_step_nd),
+    R("solver.time_step_nd", "1", 0, INFINITY, 0, 1, set_step_nd),
     R("solver.end_time", "s", 0, INFINITY, 1, 1, set_end),
     R("solver.end_time_nd", "1", 0, INFINITY, 1, 1, set_end_nd),
     R("solver.start_time_nd", "1", 0, 1e-2, 1, 0, set_start_nd),

@@ -580,7 +580,7 @@ static int write_solver(hid_t file, const hs_run_options *ro, const hs_run_resul
             attr_str(g, "method", ro->method == HS_METHOD_ADAMS ? "adams" : "bdf") || attr_str(g, "linear_solver", linsol) ||
             ds_double(g, "rtol", ro->rtol, "1") || ds_double(g, "atol_displacement", ro->atol_displacement, "1") ||
             ds_double(g, "atol_velocity", ro->atol_velocity, "1") || ds_double(g, "atol_contact", ro->atol_contact, "1") ||
-            ds_double(g, "time_step", ro->rk4_step * T, "s") || ds_double(g, "end_time", ro->t_end * T, "s") ||
+            ds_double(g, "time_step", res->rk4_step * T, "s") || ds_double(g, "end_time", ro->t_end * T, "s") ||
             ds_double(g, "start_time", res->t0 * T, "s") ||
             ds_double(g, "max_contact_angle", ro->max_contact_angle, "rad") ||
             ds_double(g, "contact_gap", ro->contact_gap * L, "m") ||

@@ -5,6 +5,7 @@
 
 #include "hydroshell/error.h"
 #include "hydroshell/run.h"
+#include "hydroshell/shell.h"
 #include "run_impl.h"
 
 hs_run_options hs_run_options_default(void)
@@ -12,15 +13,18 @@ hs_run_options hs_run_options_default(void)
     hs_run_options o;
     memset(&o, 0, sizeof o);
     o.integrator = HS_INTEGRATOR_CVODE;
-    o.method = HS_METHOD_BDF;
-    o.linear_solver = HS_LINSOL_DENSE;
+    /* Adams with fixed-point iteration: the fastest CVODE configuration measured on both
+     * reference cases (benchmarks/README.md); every method is limited by the undamped membrane
+     * modes, and fixed point spends nothing on Jacobians. */
+    o.method = HS_METHOD_ADAMS;
+    o.linear_solver = HS_LINSOL_FIXED_POINT;
     o.rtol = 1e-8;
     o.atol_displacement = 1e-12;
     o.atol_velocity = 1e-10;
     o.atol_contact = 1e-10;
     o.stability_limit_detection = 1;
     o.max_steps = 1000000;
-    o.rk4_step = 1e-5;
+    o.rk4_step = 0.0;
     o.event_tolerance = 1e-13;
     o.t0 = 0.0;
     o.t_end = 100.0;
@@ -47,8 +51,8 @@ static int validate(const hs_model *m, const hs_run_options *o, char *msg, size_
     if (!(o->rtol > 0.0 && o->rtol < 1.0)) return hs_error(msg, len, HS_EINVAL, "rtol must lie in (0, 1)");
     if (!(o->atol_displacement > 0.0) || !(o->atol_velocity > 0.0) || !(o->atol_contact > 0.0))
         return hs_error(msg, len, HS_EINVAL, "absolute tolerances must be positive");
-    if (o->integrator == HS_INTEGRATOR_RK4 && !(o->rk4_step > 0.0))
-        return hs_error(msg, len, HS_EINVAL, "rk4_step must be positive");
+    if (o->integrator == HS_INTEGRATOR_RK4 && !(o->rk4_step >= 0.0))
+        return hs_error(msg, len, HS_EINVAL, "rk4_step must be positive (or 0: automatic)");
     if (!(o->t0 >= 0.0) || !(o->t_end > 0.0) || !(o->max_step >= 0.0))
         return hs_error(msg, len, HS_EINVAL, "t0 >= 0, t_end > 0 and max_step >= 0 required");
     if (!(o->max_contact_angle > 0.0 && o->max_contact_angle < 1.5707963267948966))
@@ -64,6 +68,24 @@ static int validate(const hs_model *m, const hs_run_options *o, char *msg, size_
     for (size_t i = 0; i < o->n_snapshot_times; i++)
         if (!isfinite(o->snapshot_times[i]) || (i > 0 && !(o->snapshot_times[i] > o->snapshot_times[i - 1])))
             return hs_error(msg, len, HS_EINVAL, "snapshot times must be finite and strictly ascending");
+    return HS_SUCCESS;
+}
+
+/* The automatic RK4 step, and the refusal of one beyond the stability limit (run.h). The rigid
+ * circle has no modes: its automatic step is 1e-4 h'/V (c ~ sqrt(t) is the only scale). */
+static int rk4_step_for(const hs_model *m, hs_run_options *o, char *msg, size_t len)
+{
+    if (hs_model_options_get(m)->structure != HS_STRUCTURE_ELASTIC) {
+        if (o->rk4_step == 0.0) o->rk4_step = 1e-4;
+        return HS_SUCCESS;
+    }
+    const double w = hs_shell_max_frequency(hs_model_nondim(m));
+    if (o->rk4_step == 0.0) o->rk4_step = HS_RK4_AUTO / w;
+    if (o->rk4_step * w > HS_RK4_STABILITY_LIMIT)
+        return hs_error(msg, len, HS_EINVAL,
+                        "rk4_step %.4g h'/V is beyond RK4's stability limit %.4g h'/V (2 sqrt(2) / omega_max, "
+                        "omega_max = %.5g for %d modes); use a smaller step or 0 (automatic: %.4g)",
+                        o->rk4_step, HS_RK4_STABILITY_LIMIT / w, w, hs_model_nondim(m)->modes, HS_RK4_AUTO / w);
     return HS_SUCCESS;
 }
 
@@ -168,9 +190,14 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     memset(res, 0, sizeof *res);
     res->regime = HS_REGIME_FAILED;
     res->end.kind = HS_EVENT_FAILURE;
-    const hs_run_options o = opt ? *opt : hs_run_options_default();
+    hs_run_options o = opt ? *opt : hs_run_options_default();
     int s = validate(m, &o, res->message, sizeof res->message);
     if (s) return s;
+    if (o.integrator == HS_INTEGRATOR_RK4) {
+        s = rk4_step_for(m, &o, res->message, sizeof res->message);
+        if (s) return s;
+        res->rk4_step = o.rk4_step;
+    }
     if (!(sample_interval >= 0.0))
         return hs_error(res->message, sizeof res->message, HS_EINVAL, "sample interval must be >= 0");
     const double t0 = o.t0 > 0.0 ? o.t0 : HS_T0_DEFAULT;

@@ -53,3 +53,14 @@ double hs_shell_frequency_hz(const hs_nondim *nd, double lambda)
     const double two_pi = 6.283185307179586476925;
     return lambda > 0.0 ? sqrt(lambda) / (two_pi * nd->time_scale) : 0.0;
 }
+
+double hs_shell_max_frequency(const hs_nondim *nd)
+{
+    double big = hs_shell_stiffness(nd, 0).k_aa;
+    for (int n = 1; n <= nd->modes; n++) {
+        double lambda[2], vec[2][2];
+        hs_shell_mode(nd, n, lambda, vec);
+        if (lambda[1] > big) big = lambda[1];
+    }
+    return sqrt(big);
+}

@@ -122,6 +122,8 @@ static void layering(ht *t)
     ht_close(t, b->params.shell_density, 1180.0, 0, 1, "the density still from gfp");
     ht_close(t, c->params.youngs_modulus, 206e9, 0, 1, "a run's material replaces the defaults' one");
     ht_check(t, c->params.modes == 30 && c->model.structure == HS_STRUCTURE_RIGID, "modes and structure per run");
+    ht_check(t, a->method == HS_METHOD_ADAMS && a->linear_solver == HS_LINSOL_FIXED_POINT,
+             "default: Adams with fixed-point iteration");
     /* time conversions: h'/V = 0.01 / 1.5 s */
     hs_nondim nd;
     hs_run_options ro;
@@ -134,6 +136,15 @@ static void layering(ht *t)
     ht_close(t, ro.contact_gap, 1e-3, 0, 1, "default contact gap 1e-3 h'");
     hs_case_setup(b, &nd, &ro, &dt, snaps, msg, sizeof msg);
     ht_close(t, ro.rk4_step, 2e-6 / T, 1e-14, 1, "a run's time_step (s) replaces the defaults' time_step_nd");
+    hs_study_free(s);
+
+    /* the linear solver follows the method unless it is given */
+    s = load("defaults = { solver = { method = \"bdf\"; }; };\nruns = ( { name = \"e\"; },\n"
+             "  { name = \"r\"; model = { structure = \"rigid\"; }; },\n"
+             "  { name = \"d\"; solver = { linear_solver = \"dense\"; }; } );\n", msg, sizeof msg);
+    ht_check(t, s && s->cases[0].linear_solver == HS_LINSOL_KLU && s->cases[1].linear_solver == HS_LINSOL_DENSE &&
+                    s->cases[2].linear_solver == HS_LINSOL_DENSE,
+             "BDF without a linear solver: KLU (elastic), dense (rigid); a given one is kept (%s)", s ? "" : msg);
     hs_study_free(s);
 
     /* a file with only defaults is one run, named after the file */
@@ -221,7 +232,7 @@ static void errors(ht *t)
                  "set one");
     expect_error(t, "batch-only key in a run", "runs = (\n  { name = \"a\";\n    output = { file = \"b.h5\"; }; }\n);\n",
                  3, "output.file", "whole batch");
-    expect_error(t, "fixed point without adams", "defaults = {\n  solver = {\n    linear_solver = \"fixed_point\"; };\n};\n",
+    expect_error(t, "fixed point without adams", "defaults = {\n  solver = { method = \"bdf\";\n    linear_solver = \"fixed_point\"; };\n};\n",
                  3, "fixed_point", "adams");
     expect_error(t, "run without a name", "runs = (\n  { shell = { }; }\n);\n", 2, "needs a string `name`", NULL);
     expect_error(t, "bad run name", "runs = (\n  { name = \"a/b\"; }\n);\n", 2, "run name \"a/b\"", NULL);

@@ -96,6 +96,36 @@ int main(void)
     const hs_params steel = hs_params_steel_default();
     const hs_model_options el = hs_model_options_default();
 
+    /* RK4's stability limit: a step just beyond 2 sqrt(2)/omega_max is refused, one just inside
+     * runs to the same bottom contact, and the automatic step is 1/omega_max (omega_max from the
+     * closed form of mode N's membrane root, test `shell`) */
+    {
+        hs_nondim nd;
+        hs_params_nondim(&steel, &nd, NULL, 0);
+        const double w = hs_shell_max_frequency(&nd);
+        hs_run_options o = hs_run_options_default();
+        o.integrator = HS_INTEGRATOR_RK4;
+        o.rk4_step = 1.01 * HS_RK4_STABILITY_LIMIT / w;
+        hs_model *m;
+        hs_model_alloc(&nd, NULL, &m, NULL, 0);
+        double *y = calloc(hs_model_layout(m).size, sizeof *y);
+        hs_run_result r;
+        const int s = hs_run(m, &o, 0.0, NULL, NULL, y, &r);
+        ht_check(&t, s == HS_EINVAL && strstr(r.message, "stability limit"), "RK4 beyond its stability limit is refused: %s",
+                 r.message);
+        o.rk4_step = 0.0;
+        hs_run(m, &o, 0.0, NULL, NULL, y, &r);
+        ht_close(&t, r.rk4_step, 1.0 / w, 1e-15, 0, "automatic RK4 step is 1/omega_max");
+        ht_check(&t, r.end.kind == HS_EVENT_BOTTOM && fabs(r.end.t - 1.424425942) < 2e-6,
+                 "automatic RK4 step: bottom contact at t = %.9g (1.424425942 at fine steps)", r.end.t);
+        o.rk4_step = 0.99 * HS_RK4_STABILITY_LIMIT / w;
+        hs_run(m, &o, 0.0, NULL, NULL, y, &r);
+        ht_check(&t, r.end.kind == HS_EVENT_BOTTOM && fabs(r.end.t - 1.424425942) < 1e-4,
+                 "RK4 at 0.99 of the limit is still stable: bottom contact at t = %.9g", r.end.t);
+        free(y);
+        hs_model_free(m);
+    }
+
     /* 1 and 3: CVODE (BDF dense, BDF KLU, Adams) against RK4 at a fine step, steel case */
     hs_run_options rk = hs_run_options_default();
     rk.integrator = HS_INTEGRATOR_RK4;
@@ -221,6 +251,10 @@ int main(void)
         hs_model_options ro = hs_model_options_default();
         ro.structure = HS_STRUCTURE_RIGID;
         hs_run_options o = hs_run_options_default();
+        /* BDF: Adams (the default) stalls near 3e-10 against its own rtol 1e-12 run here, where
+         * c ~ sqrt(t) makes the start stiff in a way the membrane modes do not */
+        o.method = HS_METHOD_BDF;
+        o.linear_solver = HS_LINSOL_DENSE;
         o.rtol = 1e-10;
         o.atol_contact = 1e-12;
         hs_nondim nd;

@@ -79,5 +79,14 @@ int main(void)
     free(f0);
     free(f1);
     hs_model_free(m);
+    /* the highest frequency: the membrane root of mode N from the closed-form trace and
+     * determinant, against the breathing mode sqrt(alpha) */
+    for (int N = 1; N <= 60; N += 59) {
+        hs_nondim q = nd;
+        q.modes = N;
+        const double n2 = (double)N * N, tr = al * (1 + n2) + be * (n2 * n2 + n2), det = al * be * n2 * (n2 - 1) * (n2 - 1);
+        const double want = sqrt(fmax(al, 0.5 * tr + sqrt(0.25 * tr * tr - det)));
+        ht_close(&t, hs_shell_max_frequency(&q), want, 1e-12, 0, "highest in-vacuo frequency");
+    }
     return ht_finish(&t, "shell");
 }

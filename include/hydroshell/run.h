@@ -69,7 +69,7 @@ typedef struct hs_run_options {
     double max_step;          /* 0: unlimited */
     int stability_limit_detection; /* BDF only; on by default */
     long max_steps;           /* per run */
-    double rk4_step;          /* RK4 step (nondimensional) */
+    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max */
     double event_tolerance;   /* RK4 event location, in time (nondimensional) */
     double t0;                /* start time; 0 selects HS_T0_DEFAULT */
     double t_end;             /* end time */
@@ -89,6 +89,14 @@ typedef struct hs_run_options {
 /* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in
  * the solution (docs/integration.md). */
 #define HS_T0_DEFAULT 1e-6
+
+/* Classical RK4 is stable for an undamped oscillation of circular frequency omega while
+ * |h omega| <= 2 sqrt(2). hs_run refuses an RK4 step beyond it for the ring's highest in-vacuo
+ * frequency (hs_shell_max_frequency): such a run does not fail, it ends in a spurious event. */
+#define HS_RK4_STABILITY_LIMIT 2.8284271247461903
+/* The automatic RK4 step: h omega_max = 1, 35 % of the limit, where RK4's error in the fastest
+ * mode is already small (docs/integration.md, "RK4 convergence"). */
+#define HS_RK4_AUTO 1.0
 
 hs_run_options hs_run_options_default(void);
 
@@ -110,6 +118,7 @@ typedef struct hs_run_result {
     hs_regime regime;
     hs_stats stats;
     double t0;          /* the start time used */
+    double rk4_step;    /* the RK4 step used (automatic or given), 0 for CVODE */
     double min_gap;     /* smallest min over [0, c] of H seen at the steps and at the end
                            (units of h'; 1 - min_gap is the deepest penetration) */
     char message[256];  /* solver message when failed, else a short description */

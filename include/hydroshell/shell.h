@@ -28,6 +28,11 @@ hs_stiffness hs_shell_stiffness(const hs_nondim *nd, int n);
  * breathing mode, and vec = (1, 0). */
 void hs_shell_mode(const hs_nondim *nd, int n, double lambda[2], double vec[2][2]);
 
+/* The highest in-vacuo circular frequency of modes 0..nd->modes (nondimensional, 1/(h'/V)): the
+ * membrane branch of the highest mode, or the breathing mode 0. The water's added mass only
+ * lowers frequencies, so this bounds what an explicit integrator must keep stable. */
+double hs_shell_max_frequency(const hs_nondim *nd);
+
 /* Frequency in Hz of a nondimensional squared circular frequency lambda (negative round-off
  * near the rigid mode gives 0). */
 double hs_shell_frequency_hz(const hs_nondim *nd, double lambda);

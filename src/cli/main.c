@@ -101,7 +101,8 @@ static int cmd_check(const char *path)
         if (c->integrator == HS_INTEGRATOR_RK4) {
             snprintf(integ, sizeof integ, "rk4");
             if (c->time_step > 0) snprintf(tol, sizeof tol, "step %.4g s", c->time_step);
-            else snprintf(tol, sizeof tol, "step %.4g h'/V", c->time_step_nd);
+            else if (c->time_step_nd > 0) snprintf(tol, sizeof tol, "step %.4g h'/V", c->time_step_nd);
+            else snprintf(tol, sizeof tol, "step automatic");
         } else {
             snprintf(integ, sizeof integ, "%s/%s", enum_name((int)c->method, "bdf", "adams", "?"),
                      enum_name((int)c->linear_solver, "dense", "klu", "fp"));
