@@ -1,7 +1,8 @@
 /* Whole runs: the steel case (h0 5.1 mm, h' 25 mm, V 3.5 m/s, 15 modes) and the glass-fibre
  * plastic case (h0 2 mm, h' 10 mm, V 1.5 m/s, 50 modes) with each integrator: end event, its
  * time in ms, regime, steps, right-hand sides and wall time. `--tiny` runs the steel case with
- * CVODE BDF only, over a short end time. */
+ * CVODE BDF only, over a short end time; `bench_run N` runs only the 50-mode case from the N-th
+ * configuration on. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,12 +53,14 @@ int main(int argc, char **argv)
         {"cvode-bdf-klu", HS_INTEGRATOR_CVODE, HS_METHOD_BDF, HS_LINSOL_KLU, 0},
         {"cvode-adams-dense", HS_INTEGRATOR_CVODE, HS_METHOD_ADAMS, HS_LINSOL_DENSE, 0},
         {"cvode-adams-fp", HS_INTEGRATOR_CVODE, HS_METHOD_ADAMS, HS_LINSOL_FIXED_POINT, 0},
+        {"rk4-auto", HS_INTEGRATOR_RK4, HS_METHOD_BDF, HS_LINSOL_DENSE, 0},
         {"rk4-5e-4", HS_INTEGRATOR_RK4, HS_METHOD_BDF, HS_LINSOL_DENSE, 5e-4},
         {"rk4-1e-5", HS_INTEGRATOR_RK4, HS_METHOD_BDF, HS_LINSOL_DENSE, 1e-5},
     };
     hs_params steel = hs_params_steel_default();
     if (tiny) return run_case("steel", steel, &cs[0], 0.05);
-    for (size_t i = 0; i < sizeof cs / sizeof cs[0]; i++) run_case("steel", steel, &cs[i], 0);
+    if (argc <= 1)
+        for (size_t i = 0; i < sizeof cs / sizeof cs[0]; i++) run_case("steel", steel, &cs[i], 0);
     hs_params gfp = steel;
     const hs_material *g = hs_material_find("gfp");
     gfp.youngs_modulus = g->youngs_modulus;
@@ -66,6 +69,8 @@ int main(int argc, char **argv)
     gfp.depth = 0.01;
     gfp.velocity = 1.5;
     gfp.modes = 50;
-    for (size_t i = 0; i < 3; i++) run_case("gfp50", gfp, &cs[i], 0);
+    /* all but RK4 at the paper's 1e-5 (44 s, in bench_workprec) */
+    const int only = argc > 1 ? atoi(argv[1]) : 0; /* bench_run N: the 50-mode case from config N */
+    for (size_t i = (size_t)only; i < sizeof cs / sizeof cs[0] - 1; i++) run_case("gfp50", gfp, &cs[i], 0);
     return 0;
 }
