@@ -242,7 +242,7 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
         /* the final sample: the state at the terminal event (unless a grid sample was there) */
         if (res->end.t != ctx.last_sample) hs_run_sample(&ctx, res->end.t, y);
         if (res->message[0] == '\0')
-            hs_error(res->message, sizeof res->message, 0, "%s at t = %.9g", hs_event_name(res->end.kind),
+            hs_error(res->message, sizeof res->message, 0, "%s at t = %.9g h'/V", hs_event_name(res->end.kind),
                      res->end.t);
     }
     free(ctx.work);
