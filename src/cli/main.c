@@ -45,9 +45,9 @@ static void usage(FILE *f)
             "        --resume     continue OUT.partial (or OUT), skipping completed runs\n"
             "        --force      replace an existing OUT\n"
             "        --quiet      no progress on stderr\n"
-            "  check FILE    validate FILE and print the expanded run table; computes nothing\n"
             "        Under mpirun (mpirun -n K hydroshell run ...) the runs are spread over the\n"
             "        K processes; the file is the same as a serial run's.\n"
+            "  check FILE    validate FILE and print the expanded run table; computes nothing\n"
             "  merge OUT SHARD... [--force]\n"
             "                combine the shard files of one batch into OUT\n"
             "  info OUT      table of the runs in results file OUT: status, regime, end event,\n"
@@ -58,7 +58,7 @@ static void usage(FILE *f)
             "Exit status: 0 success; 1 error (bad config, unwritable output, ...); 2 bad usage;\n"
             "3 some runs failed (recorded in OUT); 130 interrupted by SIGINT/SIGTERM (resume\n"
             "with --resume).\n"
-            "Documentation: docs/config.md, docs/output.md.\n");
+            "Documentation: docs/config.md, docs/output.md, docs/parallel.md.\n");
 }
 
 static int die_usage(const char *fmt, const char *arg)
