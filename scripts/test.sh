@@ -13,7 +13,7 @@ bash scripts/build.sh build-sanitize --buildtype=debug -Dwerror=true \
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
 meson test -C build --print-errorlogs >build.test.log 2>&1 || status=1
-meson test -C build-sanitize --suite unit --print-errorlogs >build-sanitize.test.log 2>&1 || status=1
+meson test -C build-sanitize --suite unit --suite cli --print-errorlogs >build-sanitize.test.log 2>&1 || status=1
 python3 scripts/summarize.py build/meson-logs/testlog.json build-sanitize/meson-logs/testlog.json \
   || status=1
 exit $status
