@@ -274,7 +274,7 @@ int hs_batch_close(const hs_batch_options *opt, hs_output *o, const char *partia
     return status;
 }
 
-static char *suffixed(const char *path, const char *suffix)
+char *hs_batch_path(const char *path, const char *suffix)
 {
     const size_t n = strlen(path) + strlen(suffix) + 1;
     char *p = malloc(n);
@@ -287,7 +287,7 @@ int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summa
     memset(sum, 0, sizeof *sum);
     hs_selection sel;
     if (hs_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
-    char *partial = suffixed(opt->output, ".partial"), *scratch = suffixed(opt->output, ".scratch");
+    char *partial = hs_batch_path(opt->output, ".partial"), *scratch = hs_batch_path(opt->output, ".scratch");
     sum->runs = calloc(sel.n ? sel.n : 1, sizeof *sum->runs);
     if (partial == NULL || scratch == NULL || sum->runs == NULL) {
         free(partial), free(scratch);

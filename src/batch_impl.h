@@ -41,6 +41,9 @@ int hs_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scr
 /* Adds a finished run to the summary; returns 1 if the batch must stop (interrupted). */
 int hs_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);
 
+/* path + suffix, malloc'd (NULL when out of memory): OUT.partial, OUT.scratch, ... */
+char *hs_batch_path(const char *path, const char *suffix);
+
 /* Renames partial to the output when the batch ended; removes scratch files. */
 int hs_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
                    char *msg, size_t msglen);

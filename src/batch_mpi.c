@@ -69,10 +69,9 @@ static int status_code(const char *s)
 
 static char *scratch_of(const char *out, int rank)
 {
-    const size_t n = strlen(out) + 32;
-    char *p = malloc(n);
-    if (p) snprintf(p, n, "%s.scratch.%d", out, rank);
-    return p;
+    char suffix[32];
+    snprintf(suffix, sizeof suffix, ".scratch.%d", rank);
+    return hs_batch_path(out, suffix);
 }
 
 static void wire_to_info(const wire *w, const hs_case *c, hs_batch_run_info *info)
@@ -181,13 +180,16 @@ static void relay_progress(void *ctx, const hs_progress *p)
 static int run_coordinator(const hs_study *st, const hs_batch_options *opt, const hs_selection *sel,
                            hs_batch_summary *sum, int size, char *msg, size_t msglen)
 {
-    char partial[4200];
-    snprintf(partial, sizeof partial, "%s.partial", opt->output);
+    char *partial = hs_batch_path(opt->output, ".partial");
     coordinator c = {opt, sel, NULL, NULL, 0, 0, NULL, NULL, size - 1, 0, 0, msg, msglen, size};
-    int s = hs_batch_open(st, opt, sel, partial, &c.o, msg, msglen);
+    int s = partial ? hs_batch_open(st, opt, sel, partial, &c.o, msg, msglen)
+                    : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     int ok = s == HS_SUCCESS;
-    MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (!ok) return s;
+    MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD); /* the workers wait for it, whatever happened */
+    if (!ok) {
+        free(partial);
+        return s;
+    }
     c.todo = calloc(sel->n + 1, sizeof *c.todo);
     c.info = calloc(sel->n + 1, sizeof *c.info);
     c.done = calloc(sel->n + 1, 1);
@@ -246,6 +248,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     }
     if (opt->interrupt && *opt->interrupt) sum->partial = 1;
     s = hs_batch_close(opt, c.o, partial, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
+    free(partial);
     free(c.todo);
     free(c.info);
     free(c.done);

@@ -113,7 +113,8 @@ int hs_run_output(hs_run_ctx *ctx, double t, const double *y)
     const int sample = t == ctx->next_sample_grid, snapshot = t == snapshot_time(ctx);
     if (sample && hs_run_sample(ctx, t, y)) return 1;
     if (snapshot && ctx->opt->snapshot_observer) {
-        if (hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
+        /* a sample taken here has already put the model at (t, y) */
+        if (!(sample && ctx->obs) && hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
         if (ctx->opt->snapshot_observer(ctx->obs_ctx, t, y, ctx->m)) {
             ctx->observer_stopped = 1;
             return 1;
