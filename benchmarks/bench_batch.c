@@ -51,7 +51,10 @@ int main(int argc, char **argv)
         ro.n_snapshot_times = 0;
         double *y = calloc(hs_model_layout(m).size, sizeof *y);
         hs_run_result r;
-        if (y) hs_run(m, &ro, 0.0, NULL, NULL, y, &r);
+        if (y == NULL || hs_run(m, &ro, 0.0, NULL, NULL, y, &r)) {
+            fprintf(stderr, "bench_batch: %s: cannot run\n", st->cases[i].name);
+            return 1;
+        }
         steps += r.stats.steps;
         free(y);
         hs_model_free(m);

@@ -38,30 +38,35 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double g_min_batch = 0.03; /* seconds per timed batch */
-static int g_batches = 11;
+/* The benchmark's settings, from the command line. */
+typedef struct bench {
+    double min_batch;            /* seconds per timed batch */
+    int batches;                 /* timed batches per median */
+    double peak_sse2, peak_avx;  /* GFLOP/s of one core (bench_peak), 0: unknown */
+    FILE *csv;                   /* NULL: no CSV */
+} bench;
 
-/* median seconds per call of f over g_batches batches, each at least g_min_batch long */
+/* median seconds per call of f over b->batches batches, each at least b->min_batch long */
 typedef int (*evalfn)(void *ctx);
-static double time_median(evalfn f, void *ctx)
+static double time_median(const bench *b, evalfn f, void *ctx)
 {
     long reps = 1;
     for (;;) {
         const double t0 = now();
         for (long r = 0; r < reps; r++)
             if (f(ctx)) return -1.0;
-        if (now() - t0 >= g_min_batch) break;
+        if (now() - t0 >= b->min_batch) break;
         reps *= 2;
     }
-    double *ts = calloc((size_t)g_batches, sizeof *ts);
+    double *ts = calloc((size_t)b->batches, sizeof *ts);
     if (!ts) return -1.0;
-    for (int b = 0; b < g_batches; b++) {
+    for (int k = 0; k < b->batches; k++) {
         const double t0 = now();
         for (long r = 0; r < reps; r++) f(ctx);
-        ts[b] = (now() - t0) / (double)reps;
+        ts[k] = (now() - t0) / (double)reps;
     }
-    qsort(ts, (size_t)g_batches, sizeof *ts, cmp);
-    const double med = ts[g_batches / 2];
+    qsort(ts, (size_t)b->batches, sizeof *ts, cmp);
+    const double med = ts[b->batches / 2];
     free(ts);
     return med;
 }
@@ -158,7 +163,7 @@ static errs lit_errors(const hs_nondim *nd, int M, const double *y, const double
     return e;
 }
 
-static double hs_time(const hs_nondim *nd, int Q, const double *y)
+static double hs_time(const bench *b, const hs_nondim *nd, int Q, const double *y)
 {
     hs_model_options o = hs_model_options_default();
     o.quadrature_nodes = Q;
@@ -166,20 +171,20 @@ static double hs_time(const hs_nondim *nd, int Q, const double *y)
     if (hs_model_alloc(nd, &o, &m, NULL, 0)) return -1.0;
     double *yd = calloc(hs_model_layout(m).size, sizeof *yd);
     hs_ctx c = {m, y, yd};
-    const double t = yd ? time_median(hs_eval, &c) : -1.0;
+    const double t = yd ? time_median(b, hs_eval, &c) : -1.0;
     free(yd);
     hs_model_free(m);
     return t;
 }
 
-static double lit_time(const hs_nondim *nd, int M, const double *y, double *acc_err, const double *acc_hs)
+static double lit_time(const bench *b, const hs_nondim *nd, int M, const double *y, double *acc_err, const double *acc_hs)
 {
     lit_model *l = lit_alloc(nd, M);
     const size_t n = 4 * (size_t)nd->modes + 3, n1 = (size_t)nd->modes + 1;
     double *yd = calloc(n, sizeof *yd);
     if (!l || !yd) return -1.0;
     lit_ctx c = {l, y, yd};
-    const double t = time_median(lit_eval, &c);
+    const double t = time_median(b, lit_eval, &c);
     if (acc_err) *acc_err = rel_err(yd + 2 * nd->modes + 1, acc_hs, n1);
     lit_free(l);
     free(yd);
@@ -227,8 +232,6 @@ static int match_M(const scan *s, double target, int *reached)
     return best;
 }
 
-static double peak_sse2 = 0.0, peak_avx = 0.0;
-static FILE *csv = NULL;
 
 typedef struct tol_row {
     int N;
@@ -239,7 +242,7 @@ typedef struct tol_row {
     double em, tl;
 } tol_row;
 
-static int section_mid(int tiny)
+static int section_mid(const bench *b, int tiny)
 {
     tol_row tol_rows[16];
     int ntol = 0, nscan = 0;
@@ -261,7 +264,7 @@ static int section_mid(int tiny)
            "accelerations against hydroshell's (relative). GFLOP/s from the analytic flop count "
            "(literal.c); %% of one core's peak for the build's SSE2 code (2-wide multiply + add) "
            "and for the hardware's AVX-512 FMA, both measured by bench_peak.\n\n",
-           panels, panels / 2, panels, g_batches, g_min_batch * 1e3);
+           panels, panels / 2, panels, b->batches, b->min_batch * 1e3);
     printf("| N | Q | hydroshell us | error | kflop | GFLOP/s | %% SSE2 peak | %% AVX-512 peak | "
            "literal M | literal us | literal error | literal GFLOP/s | a'' diff | ratio | ref |\n");
     printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -284,7 +287,7 @@ static int section_mid(int tiny)
         for (int j = 0; j < nQ; j++) {
             const int Q = Qs[j];
             const errs e = hs_errors(&nd, Q, y, Kr, Sr);
-            const double t = hs_time(&nd, Q, y);
+            const double t = hs_time(b, &nd, Q, y);
             /* hydroshell's accelerations at this Q, for the baseline's a'' comparison */
             hs_model_options o = hs_model_options_default();
             o.quadrature_nodes = Q;
@@ -294,20 +297,20 @@ static int section_mid(int tiny)
             int reached;
             const int k = match_M(&s, emax(e), &reached);
             double adiff;
-            const double tl = lit_time(&nd, s.M[k], y, &adiff, yd + l.da);
+            const double tl = lit_time(b, &nd, s.M[k], y, &adiff, yd + l.da);
             hs_model_free(mq);
             if (t < 0 || tl < 0) return 1;
             const double f = flops_hydroshell(N, Q, NULL), fl = flops_literal(N, s.M[k], NULL);
             const double gf = f / t * 1e-9, gfl = fl / tl * 1e-9;
             char p1[16] = "-", p2[16] = "-"; /* without --peak: no fractions */
-            if (peak_sse2 > 0) snprintf(p1, sizeof p1, "%.0f", 100 * gf / peak_sse2);
-            if (peak_avx > 0) snprintf(p2, sizeof p2, "%.1f", 100 * gf / peak_avx);
+            if (b->peak_sse2 > 0) snprintf(p1, sizeof p1, "%.0f", 100 * gf / b->peak_sse2);
+            if (b->peak_avx > 0) snprintf(p2, sizeof p2, "%.1f", 100 * gf / b->peak_avx);
             printf("| %d | %d | %.2f | %.1e | %.1f | %.2f | %s | %s | %d%s | %.0f | %.1e | %.2f | %.1e "
                    "| %.0f | %.0e |\n",
                    N, Q, t * 1e6, emax(e), f * 1e-3, gf, p1, p2, s.M[k], reached ? "" : "*", tl * 1e6,
                    s.e[k], gfl, adiff, tl / t, eref);
-            if (csv)
-                fprintf(csv, "rhs,%d,%d,%.6e,%.3e,%.3e,%.6e,%d,%.6e,%.3e,%.6e\n", N, Q, t, e.K, e.S, f,
+            if (b->csv)
+                fprintf(b->csv, "rhs,%d,%d,%.6e,%.3e,%.3e,%.6e,%d,%.6e,%.3e,%.6e\n", N, Q, t, e.K, e.S, f,
                         s.M[k], tl, s.e[k], fl);
             fflush(stdout);
         }
@@ -325,7 +328,7 @@ static int section_mid(int tiny)
                 int reached;
                 const int km = match_M(&s, tols[k], &reached);
                 if (Qmin < 0 || !reached) continue;
-                const double t = hs_time(&nd, Qmin, y), tl = lit_time(&nd, s.M[km], y, NULL, NULL);
+                const double t = hs_time(b, &nd, Qmin, y), tl = lit_time(b, &nd, s.M[km], y, NULL, NULL);
                 tol_rows[ntol++] = (tol_row){N, tols[k], Qmin, eq, t, s.M[km], s.e[km], tl};
             }
             char buf[1024];
@@ -348,8 +351,8 @@ static int section_mid(int tiny)
             const tol_row *r = &tol_rows[k];
             printf("| %d | %.0e | %d | %.1e | %.2f | %d | %.1e | %.0f | %.0f |\n", r->N, r->tol, r->Q,
                    r->eq, r->t * 1e6, r->M, r->em, r->tl * 1e6, r->tl / r->t);
-            if (csv)
-                fprintf(csv, "tol,%d,%d,%.6e,%.3e,,,%d,%.6e,%.3e,\n", r->N, r->Q, r->t, r->eq, r->M,
+            if (b->csv)
+                fprintf(b->csv, "tol,%d,%d,%.6e,%.3e,,,%d,%.6e,%.3e,\n", r->N, r->Q, r->t, r->eq, r->M,
                         r->tl, r->em);
         }
     }
@@ -381,7 +384,7 @@ static int grab_obs(void *ctx, double t, const double *y, hs_model *m)
     return 0;
 }
 
-static int section_bottom(void)
+static int section_bottom(const bench *b)
 {
     const int Ns[] = {15, 50};
     const int Qs[] = {16, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512};
@@ -440,7 +443,7 @@ static int section_bottom(void)
                 printf(" %.0e |", e);
                 if (qneed[s][0] < 0 && e <= 1e-8) qneed[s][0] = Qs[j];
                 if (qneed[s][1] < 0 && e <= 1e-12) qneed[s][1] = Qs[j];
-                if (csv) fprintf(csv, "bottom,%d,%d,%.3e,%.3e\n", N, Qs[j], gaps[s], e);
+                if (b->csv) fprintf(b->csv, "bottom,%d,%d,%.3e,%.3e\n", N, Qs[j], gaps[s], e);
             }
             printf(" %d | %d | %.0e |\n", qneed[s][0], qneed[s][1], eref);
             free(Kr); free(Sr); free(K2); free(S2);
@@ -448,9 +451,9 @@ static int section_bottom(void)
         /* cost of those Q, at the contact state */
         printf("\nTime per right-hand side at the contact state, N = %d:", N);
         const int qs_cost[] = {32, 64, 96, 128, 192, 256};
-        double t64 = hs_time(&nd, 64, st + 2 * l.size);
+        double t64 = hs_time(b, &nd, 64, st + 2 * l.size);
         for (size_t j = 0; j < sizeof qs_cost / sizeof qs_cost[0]; j++) {
-            const double t = qs_cost[j] == 64 ? t64 : hs_time(&nd, qs_cost[j], st + 2 * l.size);
+            const double t = qs_cost[j] == 64 ? t64 : hs_time(b, &nd, qs_cost[j], st + 2 * l.size);
             printf(" Q=%d %.2f us (%.2fx);", qs_cost[j], t * 1e6, t / t64);
         }
         printf("\n\n");
@@ -462,14 +465,14 @@ static int section_bottom(void)
 
 /* ---- whole runs against Q ----------------------------------------------------------------- */
 
-static double g_peak;
+/* ctx: the largest inner strain at theta = 0 so far */
 static int peak_obs(void *ctx, double t, const double *y, hs_model *m)
 {
-    (void)ctx;
     (void)t;
+    double *peak = ctx;
     const hs_layout l = hs_model_layout(m);
     const double e = hs_strain_at(hs_model_nondim(m), &l, y, 0.0).inner;
-    if (e > g_peak) g_peak = e;
+    if (e > *peak) *peak = e;
     return 0;
 }
 
@@ -497,11 +500,10 @@ static int section_runs(void)
         hs_run_options o = hs_run_options_default();
         o.integrator = HS_INTEGRATOR_RK4;
         o.rk4_step = 2e-5;
-        g_peak = -INFINITY;
-        hs_run(m, &o, 1e-3, peak_obs, NULL, y, &rs[j]);
+        pk[j] = -INFINITY;
+        hs_run(m, &o, 1e-3, peak_obs, &pk[j], y, &rs[j]);
         te[j] = rs[j].end.t;
         ce[j] = y[l.c];
-        pk[j] = g_peak;
         wall[j] = rs[j].stats.wall_seconds;
         free(y);
         hs_model_free(m);
@@ -518,27 +520,28 @@ static int section_runs(void)
 int main(int argc, char **argv)
 {
     int tiny = 0;
+    bench bb = {0.03, 11, 0.0, 0.0, NULL}, *b = &bb;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--tiny") == 0) {
             tiny = 1;
         } else if (strcmp(argv[i], "--peak") == 0 && i + 1 < argc) {
-            if (sscanf(argv[++i], "%lf,%lf", &peak_sse2, &peak_avx) != 2) return 2;
+            if (sscanf(argv[++i], "%lf,%lf", &b->peak_sse2, &b->peak_avx) != 2) return 2;
         } else if (strcmp(argv[i], "--csv") == 0 && i + 1 < argc) {
-            csv = fopen(argv[++i], "w");
-            if (!csv) return 2;
-            fprintf(csv, "kind,N,Q,hs_s_or_gap,eK_or_err,eS,hs_flops,lit_M,lit_s,lit_err,lit_flops\n");
+            b->csv = fopen(argv[++i], "w");
+            if (!b->csv) return 2;
+            fprintf(b->csv, "kind,N,Q,hs_s_or_gap,eK_or_err,eS,hs_flops,lit_M,lit_s,lit_err,lit_flops\n");
         } else {
             fprintf(stderr, "usage: bench_rhs [--tiny] [--peak SSE2,AVX512] [--csv FILE]\n");
             return 2;
         }
     }
     if (tiny) {
-        g_min_batch = 1e-3;
-        g_batches = 3;
+        b->min_batch = 1e-3;
+        b->batches = 3;
     }
-    int rc = section_mid(tiny);
-    if (!rc && !tiny) rc = section_bottom();
+    int rc = section_mid(b, tiny);
+    if (!rc && !tiny) rc = section_bottom(b);
     if (!rc && !tiny) rc = section_runs();
-    if (csv) fclose(csv);
+    if (b->csv) fclose(b->csv);
     return rc;
 }

@@ -28,7 +28,10 @@
 typedef struct wcase {
     const char *name;
     hs_params p;
-    double ds; /* sample interval for the peak strain (h'/V) */
+    double ds;        /* sample interval for the peak strain (h'/V) */
+    double t_end;     /* 0: run to the event (--tiny: a short end time) */
+    double omega_max; /* highest in-vacuo frequency (units of V/h'), hs_shell_max_frequency */
+    FILE *csv;        /* one row per run, or NULL */
 } wcase;
 
 static wcase make_case(const char *name)
@@ -48,6 +51,11 @@ static wcase make_case(const char *name)
         c.p.modes = 50;
         c.ds = 2e-3;
     }
+    hs_nondim nd;
+    hs_params_nondim(&c.p, &nd, NULL, 0);
+    c.omega_max = hs_shell_max_frequency(&nd);
+    c.t_end = 0.0;
+    c.csv = NULL;
     return c;
 }
 
@@ -120,8 +128,6 @@ static hs_run_options options_for(const config *c)
     return o;
 }
 
-static double t_end_override = 0.0;
-
 static int run_once(const wcase *wc, const config *c, int sampled, outcome *out)
 {
     hs_nondim nd;
@@ -133,7 +139,7 @@ static int run_once(const wcase *wc, const config *c, int sampled, outcome *out)
     double *y = calloc(l.size, sizeof *y);
     if (!y) return 1;
     hs_run_options o = options_for(c);
-    if (t_end_override > 0) o.t_end = t_end_override;
+    if (wc->t_end > 0) o.t_end = wc->t_end;
     obs_ctx oc = {-INFINITY, 0.0, 0};
     hs_run_result r;
     hs_run(m, &o, sampled ? wc->ds : 0.0, sampled ? peak_obs : NULL, &oc, y, &r);
@@ -187,22 +193,6 @@ static int measure(const wcase *wc, const config *c, outcome *out)
     return 0;
 }
 
-static FILE *csv = NULL;
-static double omega_max = 0.0; /* highest in-vacuo frequency of the case (units of V/h') */
-
-/* the membrane branch of mode N: omega^2 = (tr + sqrt(tr^2 - 4 det)) / 2 of its 2x2 block */
-static double highest_frequency(const hs_nondim *nd)
-{
-    double w = 0.0;
-    for (int n = 0; n <= nd->modes; n++) {
-        const hs_stiffness k = hs_shell_stiffness(nd, n);
-        const double tr = k.k_aa + k.k_bb, det = k.k_aa * k.k_bb - k.k_ab * k.k_ab;
-        const double w2 = n == 0 ? k.k_aa : 0.5 * (tr + sqrt(fmax(tr * tr - 4.0 * det, 0.0)));
-        w = fmax(w, sqrt(w2));
-    }
-    return w;
-}
-
 static double rel(double x, double r) { return fabs(x - r) / fabs(r); }
 
 static void describe(const config *c, char *buf, size_t n)
@@ -222,20 +212,20 @@ static void report(const wcase *wc, const config *c, const outcome *o, const out
     describe(c, d, sizeof d);
     if (!o->ok) {
         printf("| %s | failed | | | | | | | | |\n", d);
-        if (csv) fprintf(csv, "%s,%s,%g,%g,failed,,,,,,,,,\n", wc->name, kind_name[c->k], c->x, c->ascale);
+        if (wc->csv) fprintf(wc->csv, "%s,%s,%g,%g,failed,,,,,,,,,\n", wc->name, kind_name[c->k], c->x, c->ascale);
         return;
     }
     const double et = rel(o->t_end, ref->t_end), ec = rel(o->c_end, ref->c_end),
                  ep = rel(o->peak, ref->peak);
     printf("| %s | %.2e | %.2e | %.2e | %.3f%s | %ld | %ld | %.2f | %ld | %ld | %ld/%ld/%ld |\n", d, et,
            ec, ep, o->wall, o->timed_clean ? "" : "+", o->rhs, o->steps,
-           omega_max * o->t_end / (double)o->steps, o->jac, o->setups, o->nliters, o->nlfails, o->etfails);
-    if (csv)
-        fprintf(csv, "%s,%s,%g,%g,%s,%.10e,%.10e,%.10e,%.3e,%.3e,%.3e,%.6e,%ld,%ld\n", wc->name,
+           wc->omega_max * o->t_end / (double)o->steps, o->jac, o->setups, o->nliters, o->nlfails, o->etfails);
+    if (wc->csv)
+        fprintf(wc->csv, "%s,%s,%g,%g,%s,%.10e,%.10e,%.10e,%.3e,%.3e,%.3e,%.6e,%ld,%ld\n", wc->name,
                 kind_name[c->k], c->x, c->ascale, hs_event_name(o->end), o->t_end, o->c_end, o->peak, et,
                 ec, ep, o->wall, o->rhs, o->steps);
     fflush(stdout);
-    if (csv) fflush(csv);
+    if (wc->csv) fflush(wc->csv);
 }
 
 static void reference_row(const char *what, const outcome *o, const outcome *ref)
@@ -250,7 +240,7 @@ static int run_case(const wcase *wc, int quick)
     const int steel = strcmp(wc->name, "steel") == 0;
     hs_nondim nd;
     hs_params_nondim(&wc->p, &nd, NULL, 0);
-    omega_max = highest_frequency(&nd);
+    const double omega_max = wc->omega_max;
     printf("## Work-precision: %s (N = %d, h' = %g mm, h0 = %g mm, V = %g m/s; h'/V = %.4g ms)\n\n",
            wc->name, wc->p.modes, wc->p.depth * 1e3, wc->p.thickness * 1e3, wc->p.velocity,
            nd.time_scale * 1e3);
@@ -281,9 +271,9 @@ static int run_case(const wcase *wc, int quick)
     reference_row(d, &ob, &ref);
     printf("\nRK4 self-convergence (h -> h/2, relative differences): t_e %.1e, c %.1e, peak %.1e. Highest "
            "in-vacuo frequency (membrane branch of mode %d): w_max = %.1f V/h' (%.0f Hz); RK4 is "
-           "stable for h w_max < 2.78, i.e. h < %.2e.\n\n",
+           "stable for h w_max < 2 sqrt(2) (its reach along the imaginary axis), i.e. h < %.2e.\n\n",
            rel(oa.t_end, ob.t_end), rel(oa.c_end, ob.c_end), rel(oa.peak, ob.peak), nd.modes, omega_max,
-           omega_max / (2.0 * 3.14159265358979 * nd.time_scale), 2.785 / omega_max);
+           omega_max / (2.0 * 3.14159265358979 * nd.time_scale), HS_RK4_STABILITY_LIMIT / omega_max);
 
     config cs[64];
     int n = 0;
@@ -335,6 +325,7 @@ int main(int argc, char **argv)
 {
     const char *which = "all";
     int tiny = 0, quick = 0;
+    FILE *csv = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--tiny") == 0) {
             tiny = 1;
@@ -367,13 +358,8 @@ int main(int argc, char **argv)
         }
     }
     if (tiny) {
-        const wcase wc = make_case("steel");
-        t_end_override = 0.05;
-        {
-            hs_nondim nd;
-            hs_params_nondim(&wc.p, &nd, NULL, 0);
-            omega_max = highest_frequency(&nd);
-        }
+        wcase wc = make_case("steel");
+        wc.t_end = 0.05;
         const config c[2] = {{K_BDF_KLU, 1e-6, 1e-3, 0}, {K_RK4, 5e-4, 0, 0}};
         outcome ref, o;
         if (measure(&wc, &c[0], &ref) || measure(&wc, &c[1], &o)) return 1;
@@ -384,11 +370,13 @@ int main(int argc, char **argv)
     }
     int rc = 0;
     if (!rc && (strcmp(which, "all") == 0 || strcmp(which, "steel") == 0)) {
-        const wcase wc = make_case("steel");
+        wcase wc = make_case("steel");
+        wc.csv = csv;
         rc = run_case(&wc, quick);
     }
     if (!rc && (strcmp(which, "all") == 0 || strcmp(which, "gfp50") == 0)) {
-        const wcase wc = make_case("gfp50");
+        wcase wc = make_case("gfp50");
+        wc.csv = csv;
         rc = run_case(&wc, quick);
     }
     if (csv) fclose(csv);

@@ -153,15 +153,22 @@ static int names_equal(hid_t loc, const char *name, const char *const *names, si
     return eq;
 }
 
+static hs_output *output_new(const char *path)
+{
+    hs_output *o = calloc(1, sizeof *o);
+    if (o != NULL && (o->path = strdup(path)) == NULL) {
+        free(o);
+        o = NULL;
+    }
+    return o;
+}
+
 int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n,
                      const char *shard, hs_output **out, char *msg, size_t msglen)
 {
     *out = NULL;
-    hs_output *o = calloc(1, sizeof *o);
-    if (o == NULL || (o->path = strdup(path)) == NULL) {
-        free(o);
-        return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    }
+    hs_output *o = output_new(path);
+    if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     errno = 0;
     hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
     H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
@@ -217,11 +224,8 @@ int hs_output_open(const char *path, const hs_study *study, const char *const *n
                    const char *shard, hs_output **out, char *msg, size_t msglen)
 {
     *out = NULL;
-    hs_output *o = calloc(1, sizeof *o);
-    if (o == NULL || (o->path = strdup(path)) == NULL) {
-        free(o);
-        return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    }
+    hs_output *o = output_new(path);
+    if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     errno = 0;
     o->file = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
     int s = HS_SUCCESS;
