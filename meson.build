@@ -46,41 +46,13 @@ mpi_args = mpi_dep.found() ? ['-DHS_HAVE_MPI=1'] : []
 
 inc = include_directories('include')
 
-hydroshell_sources = files(
-  'src/error.c',
-  'src/params.c',
-  'src/quadrature.c',
-  'src/jetroot.c',
-  'src/shell.c',
-  'src/linalg.c',
-  'src/model.c',
-  'src/strain.c',
-  'src/jacobian.c',
-  'src/events.c',
-  'src/run.c',
-  'src/integrate_cvode.c',
-  'src/integrate_rk4.c',
-)
-
-libhydroshell = static_library('hydroshell', hydroshell_sources,
-  include_directories : inc,
-  dependencies : [m_dep, sundials_dep, klu_dep])
-hydroshell_dep = declare_dependency(link_with : libhydroshell, include_directories : inc,
-  dependencies : [m_dep, sundials_dep, klu_dep])
-
-version_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--abbrev=12'],
-  input : 'src/version.h.in', output : 'version.h', fallback : 'unknown')
-
-# Config files, results files and batches: the layer between the model library and the CLI.
-io_deps = [hydroshell_dep, libconfig_dep, udunits_dep, hdf5_dep, hdf5_hl_dep, sundials_dep]
-libhydroshell_io = static_library('hydroshell_io',
-  files('src/units.c', 'src/config_keys.c', 'src/config.c', 'src/output.c', 'src/batch.c', 'src/batch_mpi.c'),
-  version_h, include_directories : inc, dependencies : io_deps + [mpi_dep], c_args : mpi_args)
-hydroshell_io_dep = declare_dependency(link_with : libhydroshell_io, include_directories : inc,
-  sources : version_h, dependencies : io_deps + [mpi_dep])
-
-hydroshell_exe = executable('hydroshell', 'src/cli/main.c', 'src/cli/info.c',
-  dependencies : [hydroshell_io_dep], install : true)
+# The public version header (HS_VERSION from the project's version above).
+subdir('include/hydroshell')
+# The physics core: parameters, shell, jet root, quadrature, model, integrators, events, runs.
+subdir('src/core')
+# Config files, results files and batches: the layer between the core and the CLI.
+subdir('src/io')
+subdir('src/cli')
 
 subdir('tests')
 subdir('benchmarks')

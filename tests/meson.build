@@ -23,10 +23,9 @@ endforeach
 integrate = executable('test_integrate', 'test_integrate.c', dependencies : [hydroshell_dep])
 test('integrate', integrate, suite : 'integration', timeout : 900)
 
-# Config files, results files, batches (the I/O layer; private headers from src/).
-src_inc = include_directories('../src')
+# Config files, results files, batches (the I/O layer; its private headers for the key table).
 config_test = executable('test_config', 'test_config.c', dependencies : [hydroshell_io_dep],
-  include_directories : src_inc)
+  include_directories : io_private_inc)
 test('config', config_test, args : [meson.project_source_root() / 'docs' / 'config.md'], suite : 'unit')
 output_test = executable('test_output', 'test_output.c', dependencies : [hydroshell_io_dep])
 test('output', output_test, suite : 'unit', timeout : 300)

@@ -14,7 +14,7 @@
 #ifndef HYDROSHELL_H
 #define HYDROSHELL_H
 
-#define HS_VERSION "0.1.0"
+#include "hydroshell/version.h"
 
 #include "hydroshell/error.h"
 #include "hydroshell/jacobian.h"

@@ -13,7 +13,7 @@
 
 #include "hydroshell/error.h"
 #include "hydroshell/hydroshell.h"
-#include "version.h"
+#include "git_commit.h"
 
 #define CHUNK 256
 

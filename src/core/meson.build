@@ -1,0 +1,21 @@
+hydroshell_sources = files(
+  'error.c',
+  'params.c',
+  'quadrature.c',
+  'jetroot.c',
+  'shell.c',
+  'linalg.c',
+  'model.c',
+  'strain.c',
+  'jacobian.c',
+  'events.c',
+  'run.c',
+  'integrate_cvode.c',
+  'integrate_rk4.c',
+)
+
+libhydroshell = static_library('hydroshell', hydroshell_sources,
+  include_directories : inc,
+  dependencies : [m_dep, sundials_dep, klu_dep])
+hydroshell_dep = declare_dependency(link_with : libhydroshell, include_directories : inc,
+  dependencies : [m_dep, sundials_dep, klu_dep])

@@ -1,0 +1,11 @@
+git_commit_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--abbrev=12'],
+  input : 'git_commit.h.in', output : 'git_commit.h', fallback : 'unknown')
+
+io_deps = [hydroshell_dep, libconfig_dep, udunits_dep, hdf5_dep, hdf5_hl_dep, sundials_dep]
+libhydroshell_io = static_library('hydroshell_io',
+  files('units.c', 'config_keys.c', 'config.c', 'output.c', 'batch.c', 'batch_mpi.c'),
+  git_commit_h, include_directories : inc, dependencies : io_deps + [mpi_dep], c_args : mpi_args)
+hydroshell_io_dep = declare_dependency(link_with : libhydroshell_io, include_directories : inc,
+  sources : git_commit_h, dependencies : io_deps + [mpi_dep])
+# The I/O layer's private headers, for the tests that exercise them directly.
+io_private_inc = include_directories('.')
