@@ -52,7 +52,9 @@ subdir('include/hydroshell')
 subdir('src/core')
 # Config files, results files and batches: the layer between the core and the CLI.
 subdir('src/io')
-subdir('src/cli')
+# The command line; defined here so that it is build/hydroshell.
+hydroshell_exe = executable('hydroshell', 'src/cli/main.c', 'src/cli/info.c',
+  dependencies : [hydroshell_io_dep], install : true)
 
 subdir('tests')
 subdir('benchmarks')

@@ -43,7 +43,7 @@ int main(int argc, char **argv)
         hs_run_options ro;
         double dt, snaps[HS_SNAPSHOTS_MAX];
         hs_model *m = NULL;
-        if (hs_case_setup(&st->cases[i], &nd, &ro, &dt, snaps, msg, sizeof msg) ||
+        if (hs_case_setup(&st->cases[i], &nd, &ro, &dt, snaps, NULL, msg, sizeof msg) ||
             hs_model_alloc(&nd, &st->cases[i].model, &m, msg, sizeof msg)) {
             fprintf(stderr, "bench_batch: %s: %s\n", st->cases[i].name, msg);
             return 1;

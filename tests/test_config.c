@@ -35,6 +35,17 @@ static hs_study *load(const char *text, char *msg, size_t len)
     return s;
 }
 
+/* The options a run of c will use: converted and resolved as hs_run does. */
+static hs_run_options resolved(const hs_case *c)
+{
+    hs_nondim nd;
+    hs_run_options ro;
+    double dt, snaps[HS_SNAPSHOTS_MAX];
+    hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, NULL, 0);
+    hs_run_options_resolve(&ro, &nd, &c->model);
+    return ro;
+}
+
 /* The load must fail with a message holding ":line:" and every one of the fragments. */
 static void expect_error(ht *t, const char *what, const char *text, int line, const char *frag1,
                          const char *frag2)
@@ -122,19 +133,20 @@ static void layering(ht *t)
     ht_close(t, b->params.shell_density, 1180.0, 0, 1, "the density still from gfp");
     ht_close(t, c->params.youngs_modulus, 206e9, 0, 1, "a run's material replaces the defaults' one");
     ht_check(t, c->params.modes == 30 && c->model.structure == HS_STRUCTURE_RIGID, "modes and structure per run");
-    ht_check(t, a->method == HS_METHOD_ADAMS && a->linear_solver == HS_LINSOL_FIXED_POINT,
+    const hs_run_options ra = resolved(a);
+    ht_check(t, ra.method == HS_METHOD_ADAMS && ra.linear_solver == HS_LINSOL_FIXED_POINT,
              "default: Adams with fixed-point iteration");
     /* time conversions: h'/V = 0.01 / 1.5 s */
     hs_nondim nd;
     hs_run_options ro;
     double dt, snaps[HS_SNAPSHOTS_MAX];
-    hs_case_setup(a, &nd, &ro, &dt, snaps, msg, sizeof msg);
+    hs_case_setup(a, &nd, &ro, &dt, snaps, NULL, msg, sizeof msg);
     const double T = 0.01 / 1.5;
     ht_close(t, ro.rk4_step, 5e-4, 1e-15, 1, "time_step_nd kept in h'/V");
     ht_close(t, ro.t_end, 0.03 / T, 1e-14, 1, "end_time 30 ms in h'/V");
     ht_close(t, dt, 1e-5 / T, 1e-14, 1, "default sample interval 10 us in h'/V");
     ht_close(t, ro.contact_gap, 1e-3, 0, 1, "default contact gap 1e-3 h'");
-    hs_case_setup(b, &nd, &ro, &dt, snaps, msg, sizeof msg);
+    hs_case_setup(b, &nd, &ro, &dt, snaps, NULL, msg, sizeof msg);
     ht_close(t, ro.rk4_step, 2e-6 / T, 1e-14, 1, "a run's time_step (s) replaces the defaults' time_step_nd");
     hs_study_free(s);
 
@@ -142,8 +154,9 @@ static void layering(ht *t)
     s = load("defaults = { solver = { method = \"bdf\"; }; };\nruns = ( { name = \"e\"; },\n"
              "  { name = \"r\"; model = { structure = \"rigid\"; }; },\n"
              "  { name = \"d\"; solver = { linear_solver = \"dense\"; }; } );\n", msg, sizeof msg);
-    ht_check(t, s && s->cases[0].linear_solver == HS_LINSOL_KLU && s->cases[1].linear_solver == HS_LINSOL_DENSE &&
-                    s->cases[2].linear_solver == HS_LINSOL_DENSE,
+    ht_check(t, s && resolved(&s->cases[0]).linear_solver == HS_LINSOL_KLU &&
+                    resolved(&s->cases[1]).linear_solver == HS_LINSOL_DENSE &&
+                    resolved(&s->cases[2]).linear_solver == HS_LINSOL_DENSE,
              "BDF without a linear solver: KLU (elastic), dense (rigid); a given one is kept (%s)", s ? "" : msg);
     hs_study_free(s);
 
@@ -270,7 +283,7 @@ static void documented(ht *t, const char *doc)
     text[n] = '\0';
     fclose(f);
     size_t nk;
-    const hs_key *keys = hs_keys(&nk);
+    const hsi_key *keys = hsi_keys(&nk);
     int missing = 0;
     for (size_t i = 0; i < nk; i++) {
         char tick[96];

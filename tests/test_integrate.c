@@ -115,7 +115,7 @@ int main(void)
                  r.message);
         o.rk4_step = 0.0;
         hs_run(m, &o, 0.0, NULL, NULL, y, &r);
-        ht_close(&t, r.rk4_step, 1.0 / w, 1e-15, 0, "automatic RK4 step is 1/omega_max");
+        ht_close(&t, r.options.rk4_step, 1.0 / w, 1e-15, 0, "automatic RK4 step is 1/omega_max");
         ht_check(&t, r.end.kind == HS_EVENT_BOTTOM && fabs(r.end.t - 1.424425942) < 2e-6,
                  "automatic RK4 step: bottom contact at t = %.9g (1.424425942 at fine steps)", r.end.t);
         o.rk4_step = 0.99 * HS_RK4_STABILITY_LIMIT / w;

@@ -187,7 +187,7 @@ static void check_file(ht *t, const char *file, const hs_study *st)
     hs_run_options ro;
     double dt, snaps[HS_SNAPSHOTS_MAX];
     char msg[256];
-    hs_case_setup(cs, &nd, &ro, &dt, snaps, msg, sizeof msg);
+    hs_case_setup(cs, &nd, &ro, &dt, snaps, NULL, msg, sizeof msg);
     ro.snapshot_times = NULL, ro.n_snapshot_times = 0;
     hs_model *m;
     hs_model_alloc(&nd, &cs->model, &m, msg, sizeof msg);

@@ -7,8 +7,10 @@
 static void expect_reject(ht *t, hs_params p, const char *word)
 {
     char msg[256] = "";
-    int s = hs_params_validate(&p, msg, sizeof msg);
-    ht_check(t, s == HS_EINVAL && strstr(msg, word) != NULL, "rejects bad %s: \"%s\"", word, msg);
+    const char *field = NULL;
+    int s = hs_params_check(&p, &field, msg, sizeof msg);
+    ht_check(t, s == HS_EINVAL && strstr(msg, word) != NULL && field && strcmp(field, word) == 0,
+             "rejects bad %s, names the field: \"%s\" (%s)", word, msg, field ? field : "no field");
 }
 
 int main(void)
@@ -55,8 +57,8 @@ int main(void)
     b = p; b.youngs_modulus = -5; expect_reject(&t, b, "youngs_modulus");
     b = p; b.poisson_ratio = 0.5; expect_reject(&t, b, "poisson_ratio");
     b = p; b.poisson_ratio = -1.0; expect_reject(&t, b, "poisson_ratio");
-    b = p; b.shell_density = 0; expect_reject(&t, b, "shell density");
-    b = p; b.water_density = INFINITY; expect_reject(&t, b, "water density");
+    b = p; b.shell_density = 0; expect_reject(&t, b, "shell_density");
+    b = p; b.water_density = INFINITY; expect_reject(&t, b, "water_density");
     b = p; b.modes = 0; expect_reject(&t, b, "modes");
     b = p; b.modes = HS_MODES_MAX + 1; expect_reject(&t, b, "modes");
     return ht_finish(&t, "params");

@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <stddef.h>
 
+#include "hydroshell/output.h"
 #include "hydroshell/run.h"
 #include "hydroshell/study.h"
 
@@ -15,7 +16,7 @@ extern "C" {
 
 typedef struct hs_batch_run_info {
     char name[HS_NAME_MAX];
-    const char *status; /* "completed", "failed", "interrupted", "skipped" (already completed) */
+    hs_run_status status;
     hs_regime regime;
     hs_event_kind end_event;
     double end_time;     /* [s] */

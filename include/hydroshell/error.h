@@ -32,6 +32,24 @@ int hs_error(char *buf, size_t len, int status, const char *fmt, ...)
 #endif
     ;
 
+/* The validators (hs_params_check, hs_model_options_check, hs_run_options_check) report the
+ * field they refuse through `field` (when non-NULL): the member's name in its struct
+ * ("thickness", "rtol"), so that a caller such as the config reader can point at the line that
+ * set it. Member names are unique across hs_params, hs_model_options and hs_run_options.
+ *
+ * hs_check_range refuses v outside the interval from lo to hi (open ends per lo_open, hi_open;
+ * hi = INFINITY for none) and any non-finite v, with the message
+ *     "NAME = V UNIT is out of range: it must lie in (lo, hi) UNIT"   ("must be positive", ...)
+ * (no unit printed for "1"). HS_SUCCESS or HS_EINVAL. */
+int hs_check_range(double v, double lo, double hi, int lo_open, int hi_open, const char *name,
+                   const char *unit, const char **field, char *msg, size_t len);
+/* A refusal of field `name` with a formatted message (sets *field). Returns HS_EINVAL. */
+int hs_check_fail(const char *name, const char **field, char *msg, size_t len, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
 #ifdef __cplusplus
 }
 #endif

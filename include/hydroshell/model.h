@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 
+#include "hydroshell/names.h"
 #include "hydroshell/params.h"
 
 #ifdef __cplusplus
@@ -25,21 +26,15 @@ extern "C" {
 #endif
 
 #define HS_QUADRATURE_DEFAULT 64
+/* The smallest rule hs_model_alloc accepts (the largest is HS_QUADRATURE_MAX, quadrature.h). */
+#define HS_QUADRATURE_MIN 2
 
-typedef enum hs_structure {
-    HS_STRUCTURE_ELASTIC = 0, /* the ring of eqs (23)-(24) */
-    HS_STRUCTURE_RIGID = 1    /* rigid circle at constant unit speed, state (c) only */
-} hs_structure;
-
-typedef enum hs_motion {
-    /* The ring is free: the water slows its rigid descent through mode 1,
-     * (a_1 + b_1)'' = gamma p_1. The paper's setting. */
-    HS_MOTION_FREE = 0,
-    /* The rigid-body part of the descent is imposed, (a_1 + b_1)'' = 0: the shell is driven
-     * at the impact speed whatever the load (the reaction is not modelled). */
-    HS_MOTION_CONSTANT_VELOCITY = 1
-} hs_motion;
-
+/* structure: HS_STRUCTURE_ELASTIC, the ring of eqs (23)-(24), or HS_STRUCTURE_RIGID, the rigid
+ * circle at constant unit speed (state (c) only). motion, for the elastic ring:
+ *   HS_MOTION_FREE: the water slows its rigid descent through mode 1, (a_1 + b_1)'' = gamma p_1
+ *     (the paper's setting);
+ *   HS_MOTION_CONSTANT_VELOCITY: the rigid-body part of the descent is imposed, (a_1 + b_1)'' = 0.
+ * The names are in names.h. */
 typedef struct hs_model_options {
     hs_structure structure;
     hs_motion motion;     /* elastic structure only; the rigid circle always moves at unit speed */
@@ -47,6 +42,9 @@ typedef struct hs_model_options {
 } hs_model_options;
 
 hs_model_options hs_model_options_default(void);
+/* Checks o (enum values, the quadrature range); on failure HS_EINVAL, the member in *field
+ * (error.h) and a message naming it. */
+int hs_model_options_check(const hs_model_options *o, const char **field, char *msg, size_t msglen);
 
 /* Offsets of the state blocks. For the rigid structure only `c` and `size` are meaningful. */
 typedef struct hs_layout {

@@ -17,6 +17,18 @@
 extern "C" {
 #endif
 
+/* A run's status in a results file (its `status` attribute) and in a batch's summary. A run
+ * that ended in any event is completed (its regime says how); failed means the solver failed
+ * or the run could not start; skipped: completed by an earlier batch (--resume, summary only). */
+#define HS_RUN_STATUS_LIST(X)                                                                      \
+    X(HS_RUN_PENDING, "pending")                                                                   \
+    X(HS_RUN_RUNNING, "running")                                                                   \
+    X(HS_RUN_COMPLETED, "completed")                                                               \
+    X(HS_RUN_FAILED, "failed")                                                                     \
+    X(HS_RUN_INTERRUPTED, "interrupted")                                                           \
+    X(HS_RUN_SKIPPED, "skipped")
+HS_NAMES_DECLARE(hs_run_status, hs_run_status, HS_RUN_STATUS_LIST, HS_RUN_STATUS_COUNT)
+
 /* Silences HDF5's own error printing (process-wide); hydroshell reports errors itself. */
 void hs_output_quiet(void);
 
@@ -34,8 +46,8 @@ int hs_output_open(const char *path, const hs_study *study, const char *const *n
 /* Flushes and closes (NULL allowed). */
 int hs_output_close(hs_output *o, char *msg, size_t msglen);
 
-/* The status attribute of /runs/<name> into status ("" if the run is not in the file). */
-int hs_output_run_status(hs_output *o, const char *name, char *status, size_t len);
+/* The status of /runs/<name>; HS_EINVAL if the run is not in the file or its status unreadable. */
+int hs_output_run_status(hs_output *o, const char *name, hs_run_status *status);
 /* Creates /runs/<name> with status "pending" unless it exists (fixing the order of runs). */
 int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msglen);
 /* Rewrites /run_table as the runs the file holds, in order (after a resume that added some). */
@@ -66,17 +78,17 @@ int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, c
                            const double *u, const double *p);
 /* Records how the run ended (events, solver settings and statistics, the final state) and
  * closes the scratch file. */
-int hs_run_writer_finish(hs_run_writer *w, const hs_run_options *ro, const hs_run_result *res,
-                         const double *y, size_t ny, char *msg, size_t msglen);
+int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const double *y, size_t ny, char *msg,
+                         size_t msglen);
 /* Frees the writer (NULL allowed); the scratch file stays, for hs_output_run_commit. */
 void hs_run_writer_free(hs_run_writer *w);
 
 /* Copies the finished run in the scratch file at `scratch` into /runs/<name>, attaches the
  * dimension scales, sets the run's attributes and flushes. scratch may be NULL (a run that
  * failed before it started: attributes only). */
-int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, const char *status,
-                         const char *regime, const char *end_event, double end_time, const char *message,
-                         char *msg, size_t msglen);
+int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status,
+                         hs_regime regime, hs_event_kind end_event, double end_time, const char *message, char *msg,
+                         size_t msglen);
 
 /* Combines shard files (hydroshell run --shard i/n) into out: the same groups, data and order
  * as one batch would have written. Refuses inputs from different configs or run tables, a

@@ -11,6 +11,9 @@
 extern "C" {
 #endif
 
+/* pi, for every module (C17 has no M_PI). */
+#define HS_PI 3.14159265358979323846
+
 /* Upper bound on the number of modes: beyond it the membrane frequencies and the O(N^3) solve
  * make a run meaningless long before memory runs out. */
 #define HS_MODES_MAX 1000
@@ -60,8 +63,9 @@ typedef struct hs_nondim {
     double pressure_scale; /* rho V^2 [Pa] */
 } hs_nondim;
 
-/* Checks every input; on failure returns HS_EINVAL and writes a message naming the parameter. */
-int hs_params_validate(const hs_params *p, char *msg, size_t msglen);
+/* Checks every input; on failure returns HS_EINVAL, names the member in *field (error.h) and
+ * writes a message naming it. */
+int hs_params_check(const hs_params *p, const char **field, char *msg, size_t msglen);
 
 /* Validates p and computes its nondimensional form. */
 int hs_params_nondim(const hs_params *p, hs_nondim *nd, char *msg, size_t msglen);

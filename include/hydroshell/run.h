@@ -12,14 +12,6 @@
 extern "C" {
 #endif
 
-typedef enum hs_integrator { HS_INTEGRATOR_CVODE = 0, HS_INTEGRATOR_RK4 = 1 } hs_integrator;
-typedef enum hs_method { HS_METHOD_BDF = 0, HS_METHOD_ADAMS = 1 } hs_method;
-typedef enum hs_linear_solver {
-    HS_LINSOL_DENSE = 0,      /* Newton, SUNDenseMatrix + SUNLinSol_Dense, DQ Jacobian */
-    HS_LINSOL_KLU = 1,        /* Newton, SUNSparseMatrix + SUNLinSol_KLU, hs_jacobian_sparse */
-    HS_LINSOL_FIXED_POINT = 2 /* no linear solver: fixed-point iteration (Adams only) */
-} hs_linear_solver;
-
 /* The event functions (CVODE root functions; the same ones in RK4). */
 enum hs_root {
     HS_ROOT_REVERSAL = 0, /* U_c: the flux at c, falls through 0 when the wetting stops */
@@ -29,49 +21,29 @@ enum hs_root {
     HS_NROOTS
 };
 
-typedef enum hs_event_kind {
-    HS_EVENT_NONE = 0,
-    HS_EVENT_REVERSAL,
-    HS_EVENT_BOTTOM,
-    HS_EVENT_JET_BREAKDOWN,
-    HS_EVENT_VALIDITY,
-    HS_EVENT_END_TIME,
-    HS_EVENT_FAILURE
-} hs_event_kind;
-
-typedef enum hs_regime {
-    HS_REGIME_BOTTOM_CENTRE = 0,
-    HS_REGIME_FLUID_CAPTURE,
-    HS_REGIME_REFLECTION,
-    HS_REGIME_NO_ENTRY,
-    HS_REGIME_VALIDITY_LIMIT,
-    HS_REGIME_TIME_LIMIT,
-    HS_REGIME_FAILED
-} hs_regime;
-
-const char *hs_event_name(hs_event_kind k);
-const char *hs_regime_name(hs_regime r);
-
 /* Called at every sample time, once at the start and once at the end: (t, y) and the model evaluated there
  * (hs_model_rhs was called, so flow, pressure and accelerations are current). Returning
  * nonzero stops the run (regime failed, message "stopped by observer"). */
 typedef int (*hs_observer)(void *ctx, double t, const double *y, hs_model *m);
 
+/* The settings of a run (nondimensional). The AUTO and 0 values marked below are filled in by
+ * hs_run_options_resolve; hs_run_options_check holds every check of them. */
 typedef struct hs_run_options {
     hs_integrator integrator;
-    hs_method method;
-    hs_linear_solver linear_solver;
+    hs_method method;               /* CVODE; AUTO: Adams (elastic), BDF (rigid) */
+    hs_linear_solver linear_solver; /* CVODE; AUTO: fixed point for Adams, else KLU (elastic) or dense */
     double rtol;
     double atol_displacement; /* a, b */
     double atol_velocity;     /* a', b' */
     double atol_contact;      /* c */
-    int max_order;            /* 0: CVODE's default (5 BDF, 12 Adams) */
+    int max_order;            /* 0: CVODE's default (5 BDF, 12 Adams); at most 12 */
     double max_step;          /* 0: unlimited */
     int stability_limit_detection; /* BDF only; on by default */
     long max_steps;           /* per run */
-    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max */
+    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max (set to 0
+                                 for the other integrators, which do not use it) */
     double event_tolerance;   /* RK4 event location, in time (nondimensional) */
-    double t0;                /* start time; 0 selects HS_T0_DEFAULT */
+    double t0;                /* start time, at most 1e-2; 0 selects HS_T0_DEFAULT */
     double t_end;             /* end time */
     double max_contact_angle; /* theta_max [rad]: the run ends at c = R sin(theta_max) */
     double contact_gap;       /* bottom contact when min H reaches this gap (units of h') */
@@ -100,6 +72,14 @@ typedef struct hs_run_options {
 
 hs_run_options hs_run_options_default(void);
 
+/* Fills the automatic values of o (AUTO method and linear solver, t0 = 0, the RK4 step) for
+ * the model described by nd and mo: the one place where they are chosen. hs_run calls it. */
+void hs_run_options_resolve(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo);
+/* Every check of o (resolved first, on a copy) for that model, RK4's stability limit included;
+ * HS_EINVAL with the member in *field (error.h) and a message naming it. hs_run calls it. */
+int hs_run_options_check(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo,
+                         const char **field, char *msg, size_t msglen);
+
 typedef struct hs_stats {
     long steps, rhs_evals, rhs_evals_jacobian, jacobian_evals, linear_setups;
     long nonlinear_iters, nonlinear_fails, error_test_fails, root_evals, stability_order_reductions;
@@ -117,13 +97,11 @@ typedef struct hs_run_result {
     hs_event end;       /* the terminal event */
     hs_regime regime;
     hs_stats stats;
-    double t0;          /* the start time used */
-    double rk4_step;    /* the RK4 step used (automatic or given), 0 for CVODE */
+    hs_run_options options; /* the options as run: resolved (t0, the RK4 step, method, ...) */
     double min_gap;     /* smallest min over [0, c] of H seen at the steps and at the end
                            (units of h'; 1 - min_gap is the deepest penetration) */
     char message[256];  /* solver message when failed, else a short description */
 } hs_run_result;
-
 
 /* Runs one impact. y (size hs_model_layout(m).size) receives the final state. Samples are
  * taken at t0 and at multiples of sample_interval (> 0; 0 disables them), then at the end.

@@ -2,8 +2,9 @@
  * `runs` and `sweeps` into a flat, ordered table of cases with every setting resolved.
  *
  * Everything here is SI (times in s, lengths in m, angles in rad) except the names ending in
- * _nd, which are in the paper's units (h'/V for times). hs_case_setup turns a case into the
- * nondimensional parameters and run options the model and the integrators take.
+ * _nd and the run options in `run`, which are in the paper's units (h'/V for times, h' for
+ * lengths). hs_case_setup turns a case into the nondimensional parameters and run options the
+ * model and the integrators take.
  */
 #ifndef HYDROSHELL_STUDY_H
 #define HYDROSHELL_STUDY_H
@@ -27,21 +28,14 @@ typedef struct hs_case {
     char material[HS_NAME_MAX];
     hs_params params;
     hs_model_options model;
-    double max_contact_angle; /* [rad] */
-    double contact_gap;       /* [m]; 0: 1e-3 h' */
-    double capture_angle;     /* [rad] */
-    double entry_depth;       /* [m]; 0: 0.3 h' */
-    hs_integrator integrator;
-    hs_method method;
-    hs_linear_solver linear_solver;
-    double rtol;
-    double atol_displacement, atol_velocity, atol_contact; /* nondimensional, per state block */
-    double time_step, time_step_nd; /* RK4 step: exactly one is > 0 */
-    double end_time, end_time_nd;   /* at most one is > 0; none: 100 h'/V */
-    double start_time_nd;           /* t0; 0: HS_T0_DEFAULT */
-    long max_steps;
-    int max_order;
-    double max_step;        /* [s]; 0: unlimited */
+    /* The run's settings as hs_run takes them (nondimensional). The five below, given in SI,
+     * replace their nondimensional counterpart where they are > 0 (hs_case_setup). */
+    hs_run_options run;
+    double time_step;       /* [s] RK4 step (run.rk4_step) */
+    double end_time;        /* [s] (run.t_end) */
+    double max_step;        /* [s] (run.max_step; 0: unlimited) */
+    double contact_gap;     /* [m] (run.contact_gap, units of h') */
+    double entry_depth;     /* [m] (run.entry_depth, units of h') */
     double sample_interval; /* [s] */
     int n_probes;
     double probe_angles[HS_PROBES_MAX]; /* [rad] */
@@ -68,11 +62,13 @@ void hs_study_free(hs_study *s);
 /* The case named `name`, or NULL. */
 const hs_case *hs_study_find(const hs_study *s, const char *name);
 
-/* The nondimensional parameters and run options of a case; sample_interval_nd receives the
- * sample interval and snapshots_nd (room for HS_SNAPSHOTS_MAX) the snapshot times in h'/V,
- * to which ro->snapshot_times points (so it must outlive ro's use). */
+/* The nondimensional parameters and run options of a case, each checked by its owner
+ * (hs_params_check, hs_model_options_check, hs_run_options_check); sample_interval_nd receives
+ * the sample interval and snapshots_nd (room for HS_SNAPSHOTS_MAX) the snapshot times in h'/V,
+ * to which ro->snapshot_times points (so it must outlive ro's use). On failure HS_EINVAL with
+ * the refused member in *field (error.h; may be NULL) and a message. */
 int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd,
-                  double *snapshots_nd, char *msg, size_t msglen);
+                  double *snapshots_nd, const char **field, char *msg, size_t msglen);
 
 /* The default case: the paper's steel shell (hs_params_steel_default) with the solver
  * defaults of hs_run_options_default, probes at 0, 10, 20 and 30 deg. */

@@ -79,9 +79,27 @@ static int cmd_materials(void)
     return EXIT_OK;
 }
 
-static const char *enum_name(int v, const char *a, const char *b, const char *c)
+/* The integrator column of `check`: the settings a run will use (resolved). */
+static void describe_solver(const hs_case *c, char *integ, size_t ilen, char *tol, size_t tlen)
 {
-    return v == 0 ? a : v == 1 ? b : c;
+    hs_nondim nd;
+    hs_run_options ro;
+    double dt, snaps[HS_SNAPSHOTS_MAX];
+    if (hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, NULL, 0)) {
+        snprintf(integ, ilen, "?");
+        snprintf(tol, tlen, "?");
+        return;
+    }
+    hs_run_options_resolve(&ro, &nd, &c->model);
+    if (ro.integrator == HS_INTEGRATOR_RK4) {
+        snprintf(integ, ilen, "%s", hs_integrator_name(ro.integrator));
+        if (!isnan(c->time_step)) snprintf(tol, tlen, "step %.4g s", c->time_step);
+        else if (c->run.rk4_step > 0) snprintf(tol, tlen, "step %.4g h'/V", c->run.rk4_step);
+        else snprintf(tol, tlen, "step automatic (%.4g h'/V)", ro.rk4_step);
+    } else {
+        snprintf(integ, ilen, "%s/%s", hs_method_name(ro.method), hs_linear_solver_name(ro.linear_solver));
+        snprintf(tol, tlen, "rtol %.3g", ro.rtol);
+    }
 }
 
 static int cmd_check(const char *path)
@@ -93,24 +111,15 @@ static int cmd_check(const char *path)
         return EXIT_ERROR;
     }
     printf("%s: %zu run%s\n", path, st->n, st->n == 1 ? "" : "s");
-    printf("%-20s %-9s %8s %8s %8s %6s %-7s %-12s %s\n", "run", "material", "h0[mm]", "h'[mm]", "V[m/s]",
-           "modes", "struct", "integrator", "tolerance/step");
+    printf("%-20s %-9s %8s %8s %8s %6s %-7s %-17s %s\n", "run", "material", "h0[mm]", "h'[mm]", "V[m/s]", "modes",
+           "struct", "integrator", "tolerance/step");
     for (size_t i = 0; i < st->n; i++) {
         const hs_case *c = &st->cases[i];
-        char integ[32], tol[48];
-        if (c->integrator == HS_INTEGRATOR_RK4) {
-            snprintf(integ, sizeof integ, "rk4");
-            if (c->time_step > 0) snprintf(tol, sizeof tol, "step %.4g s", c->time_step);
-            else if (c->time_step_nd > 0) snprintf(tol, sizeof tol, "step %.4g h'/V", c->time_step_nd);
-            else snprintf(tol, sizeof tol, "step automatic");
-        } else {
-            snprintf(integ, sizeof integ, "%s/%s", enum_name((int)c->method, "bdf", "adams", "?"),
-                     enum_name((int)c->linear_solver, "dense", "klu", "fp"));
-            snprintf(tol, sizeof tol, "rtol %.3g", c->rtol);
-        }
-        printf("%-20s %-9s %8.4g %8.4g %8.4g %6d %-7s %-12s %s\n", c->name, c->material, c->params.thickness * 1e3,
-               c->params.depth * 1e3, c->params.velocity, c->params.modes,
-               c->model.structure == HS_STRUCTURE_RIGID ? "rigid" : "elastic", integ, tol);
+        char integ[48], tol[64];
+        describe_solver(c, integ, sizeof integ, tol, sizeof tol);
+        printf("%-20s %-9s %8.4g %8.4g %8.4g %6d %-7s %-17s %s\n", c->name, c->material, c->params.thickness * 1e3,
+               c->params.depth * 1e3, c->params.velocity, c->params.modes, hs_structure_name(c->model.structure), integ,
+               tol);
     }
     hs_study_free(st);
     return EXIT_OK;
@@ -138,7 +147,8 @@ static void progress(void *ctx, const hs_progress *p)
         ps->done++;
         const hs_batch_run_info *d = p->done;
         if (ps->tty) fprintf(stderr, "\r\033[K");
-        fprintf(stderr, "[%zu/%zu] %s: %s, %s at %.4g ms (%.2f s)\n", p->index + 1, p->count, d->name, d->status,
+        fprintf(stderr, "[%zu/%zu] %s: %s, %s at %.4g ms (%.2f s)\n", p->index + 1, p->count, d->name,
+                hs_run_status_name(d->status),
                 hs_regime_name(d->regime), d->end_time * 1e3, d->wall_seconds);
         return;
     }
@@ -247,13 +257,14 @@ static int cmd_run(int argc, char **argv, int rank, int size)
     printf("%-20s %-12s %-15s %-16s %12s %9s\n", "run", "status", "regime", "end event", "end [ms]", "wall [s]");
     for (size_t i = 0; i < sum.n; i++) {
         const hs_batch_run_info *r = &sum.runs[i];
-        if (strcmp(r->status, "skipped") == 0) {
-            printf("%-20s %-12s (completed earlier)\n", r->name, r->status);
+        const char *status = hs_run_status_name(r->status);
+        if (r->status == HS_RUN_SKIPPED) {
+            printf("%-20s %-12s (completed earlier)\n", r->name, status);
             continue;
         }
-        printf("%-20s %-12s %-15s %-16s %12.6g %9.3f\n", r->name, r->status, hs_regime_name(r->regime),
+        printf("%-20s %-12s %-15s %-16s %12.6g %9.3f\n", r->name, status, hs_regime_name(r->regime),
                hs_event_name(r->end_event), r->end_time * 1e3, r->wall_seconds);
-        if (strcmp(r->status, "failed") == 0) printf("    %s\n", r->message);
+        if (r->status == HS_RUN_FAILED) printf("    %s\n", r->message);
     }
     printf("%zu completed, %zu failed, %zu interrupted, %zu skipped -> %s%s\n", sum.completed, sum.failed,
            sum.interrupted, sum.skipped, out, sum.partial ? ".partial" : "");

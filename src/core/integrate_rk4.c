@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "hydroshell/error.h"
+#include "hydroshell/shell.h"
 #include "run_impl.h"
 
 typedef struct rk4_work {
@@ -64,12 +65,12 @@ static int locate(rk4_work *w, const hs_run_options *o, int r, double t, const d
     return rk4_step(w, t, y, k1, hi, ys);
 }
 
-static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
+static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
 {
     const hs_run_options *o = ctx->opt;
     hs_run_result *res = ctx->res;
     const size_t n = ctx->n;
-    rk4_work w = {ctx->m, n, NULL, NULL, NULL, NULL, NULL, 0, 0};
+    rk4_work w = {.m = ctx->m, .n = n};
     double *block = malloc(9 * n * sizeof *block);
     if (block == NULL) return HS_ENOMEM;
     w.k1 = block;
@@ -85,8 +86,8 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
     int s = hs_model_rhs(ctx->m, t, y, w.k1);
     w.rhs++;
     w.roots++;
-    if (!s) s = hs_event_values(ctx->m, o, g0);
-    res->end = (hs_event){HS_EVENT_FAILURE, t, 0.0, 0.0};
+    if (!s) s = hsi_event_values(ctx->m, o, g0);
+    int ended = 0;
     while (!s) {
         if (steps >= o->max_steps) {
             snprintf(res->message, sizeof res->message, "RK4: max_steps (%ld) reached at t = %.9g",
@@ -100,7 +101,7 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
         if (!s) {
             w.rhs++;
             w.roots++;
-            s = hs_event_values(ctx->m, o, g1);
+            s = hsi_event_values(ctx->m, o, g1);
         }
         if (s) {
             snprintf(res->message, sizeof res->message,
@@ -130,7 +131,7 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
         const double t_stop = fmin(t_event, t + h);
         while (ctx->next_out <= t_stop) {
             if ((s = rk4_step(&w, t, y, w.k1, ctx->next_out - t, ys))) break;
-            if (hs_run_output(ctx, ctx->next_out, ys)) {
+            if (hsi_run_output(ctx, ctx->next_out, ys)) {
                 s = HS_EINVAL;
                 break;
             }
@@ -138,21 +139,22 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
         if (s) break;
         steps++;
         if (isfinite(t_event)) {
-            memcpy(y, ye, n * sizeof *y);
-            res->end = hs_run_event_from_roots(ctx, found, t_event, y);
+            hsi_run_end(ctx, found, HS_EVENT_NONE, t_event, ye, y);
+            ended = 1;
             break;
         }
         t += h;
         memcpy(y, y1, n * sizeof *y);
         memcpy(g0, g1, sizeof g0);
-        hs_run_note_gap(ctx, g0);
+        hsi_run_note_gap(ctx, g0);
         memcpy(w.k1, k1_next, n * sizeof *w.k1);
         if (t >= o->t_end) {
-            res->end = (hs_event){HS_EVENT_END_TIME, t, 0.0, 0.0};
+            hsi_run_end(ctx, NULL, HS_EVENT_END_TIME, t, y, y);
+            ended = 1;
             break;
         }
     }
-    if (res->end.kind == HS_EVENT_FAILURE) res->end.t = t;
+    if (!ended) hsi_run_end(ctx, NULL, HS_EVENT_FAILURE, t, y, y);
     res->stats.steps = steps;
     res->stats.rhs_evals = w.rhs;
     res->stats.root_evals = w.roots;
@@ -160,4 +162,25 @@ static int run_rk4(hs_run_ctx *ctx, double t0, double *y)
     return HS_SUCCESS;
 }
 
-const hs_stepper_type hs_stepper_rk4 = {"rk4", run_rk4};
+/* The automatic step, and the refusal of one beyond the stability limit (run.h). The rigid
+ * circle has no modes: its automatic step is 1e-4 h'/V (c ~ sqrt(t) is the only scale). */
+static void resolve_rk4(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo)
+{
+    if (o->rk4_step != 0.0) return;
+    o->rk4_step = mo->structure == HS_STRUCTURE_ELASTIC ? HS_RK4_AUTO / hs_shell_max_frequency(nd) : 1e-4;
+}
+
+static int check_rk4(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo, const char **field,
+                     char *msg, size_t len)
+{
+    if (mo->structure != HS_STRUCTURE_ELASTIC) return HS_SUCCESS;
+    const double w = hs_shell_max_frequency(nd);
+    if (o->rk4_step * w > HS_RK4_STABILITY_LIMIT)
+        return hs_check_fail("rk4_step", field, msg, len,
+                             "rk4_step %.4g h'/V is beyond RK4's stability limit %.4g h'/V (2 sqrt(2) / omega_max, "
+                             "omega_max = %.5g for %d modes); use a smaller step or 0 (automatic: %.4g)",
+                             o->rk4_step, HS_RK4_STABILITY_LIMIT / w, w, nd->modes, HS_RK4_AUTO / w);
+    return HS_SUCCESS;
+}
+
+const hsi_stepper hsi_stepper_rk4 = {.resolve = resolve_rk4, .check = check_rk4, .run = run_rk4};

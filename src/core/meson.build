@@ -9,6 +9,7 @@ hydroshell_sources = files(
   'strain.c',
   'jacobian.c',
   'events.c',
+  'names.c',
   'run.c',
   'integrate_cvode.c',
   'integrate_rk4.c',

@@ -11,8 +11,6 @@
 #include "hydroshell/shell.h"
 #include "linalg.h"
 
-#define PI 3.14159265358979323846
-
 /* What the current point holds. */
 enum { POINT_NONE = 0, POINT_FLOW = 1, POINT_PROJECTED = 2, POINT_ACCELERATION = 3 };
 
@@ -47,8 +45,21 @@ struct hs_model {
 
 hs_model_options hs_model_options_default(void)
 {
-    hs_model_options o = {HS_STRUCTURE_ELASTIC, HS_MOTION_FREE, HS_QUADRATURE_DEFAULT};
-    return o;
+    return (hs_model_options){.structure = HS_STRUCTURE_ELASTIC, .motion = HS_MOTION_FREE,
+                              .quadrature_nodes = HS_QUADRATURE_DEFAULT};
+}
+
+int hs_model_options_check(const hs_model_options *o, const char **field, char *msg, size_t msglen)
+{
+    if ((unsigned)o->structure >= HS_STRUCTURE_COUNT)
+        return hs_check_fail("structure", field, msg, msglen, "unknown structure %d", (int)o->structure);
+    if ((unsigned)o->motion >= HS_MOTION_COUNT)
+        return hs_check_fail("motion", field, msg, msglen, "unknown motion %d", (int)o->motion);
+    if (o->quadrature_nodes != 0 && (o->quadrature_nodes < HS_QUADRATURE_MIN || o->quadrature_nodes > HS_QUADRATURE_MAX))
+        return hs_check_fail("quadrature_nodes", field, msg, msglen,
+                             "quadrature_nodes = %d is out of range: it must lie in [%d, %d] (or 0: %d)",
+                             o->quadrature_nodes, HS_QUADRATURE_MIN, HS_QUADRATURE_MAX, HS_QUADRATURE_DEFAULT);
+    return HS_SUCCESS;
 }
 
 static size_t round8(size_t n) { return (n + 7u) & ~(size_t)7u; }
@@ -64,68 +75,31 @@ static inline double dot8(const double *restrict a, const double *restrict b, si
     return ((s[0] + s[4]) + (s[1] + s[5])) + ((s[2] + s[6]) + (s[3] + s[7]));
 }
 
-int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
-                   size_t msglen)
+static int check_nondim(const hs_nondim *nd, char *msg, size_t msglen)
 {
-    if (out == NULL || nd == NULL) return hs_error(msg, msglen, HS_EINVAL, "no parameters given");
-    *out = NULL;
-    hs_model_options o = opt ? *opt : hs_model_options_default();
-    if (o.quadrature_nodes == 0) o.quadrature_nodes = HS_QUADRATURE_DEFAULT;
-    if (o.quadrature_nodes < 2 || o.quadrature_nodes > HS_QUADRATURE_MAX)
-        return hs_error(msg, msglen, HS_EINVAL, "quadrature_nodes must lie in [2, %d] (got %d)",
-                        HS_QUADRATURE_MAX, o.quadrature_nodes);
-    if (o.structure != HS_STRUCTURE_ELASTIC && o.structure != HS_STRUCTURE_RIGID)
-        return hs_error(msg, msglen, HS_EINVAL, "unknown structure %d", (int)o.structure);
-    if (o.motion != HS_MOTION_FREE && o.motion != HS_MOTION_CONSTANT_VELOCITY)
-        return hs_error(msg, msglen, HS_EINVAL, "unknown motion %d", (int)o.motion);
     if (nd->modes < 1 || nd->modes > HS_MODES_MAX)
-        return hs_error(msg, msglen, HS_EINVAL, "modes must lie in [1, %d] (got %d)",
-                        HS_MODES_MAX, nd->modes);
+        return hs_error(msg, msglen, HS_EINVAL, "modes = %d is out of range: it must lie in [1, %d]", nd->modes,
+                        HS_MODES_MAX);
     if (!(nd->R > 0.0) || !(nd->alpha > 0.0) || !(nd->beta > 0.0) || !(nd->gamma > 0.0))
-        return hs_error(msg, msglen, HS_EINVAL,
-                        "nondimensional parameters R, alpha, beta, gamma must be positive");
+        return hs_error(msg, msglen, HS_EINVAL, "nondimensional parameters R, alpha, beta, gamma must be positive");
+    return HS_SUCCESS;
+}
 
-    hs_model *m = calloc(1, sizeof *m);
-    if (m == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model");
-    m->nd = *nd;
-    m->opt = o;
-    m->N = nd->modes;
-    m->Q = o.quadrature_nodes;
-    m->nq = round8((size_t)m->Q);
-    m->nm = (size_t)m->N + 1;
-    const size_t N = (size_t)m->N, nq = m->nq, nm = m->nm;
+/* Offsets of the state blocks (model.h). */
+static hs_layout layout_for(hs_structure structure, size_t N)
+{
+    if (structure == HS_STRUCTURE_RIGID) return (hs_layout){.c = 0, .size = 1};
+    const size_t nm = N + 1;
+    return (hs_layout){.a = 0, .b = nm, .da = nm + N, .db = 2 * nm + N, .c = 2 * nm + 2 * N, .size = 2 * nm + 2 * N + 1};
+}
 
-    if (o.structure == HS_STRUCTURE_RIGID) {
-        m->lay = (hs_layout){0, 0, 0, 0, 0, 1};
-    } else {
-        m->lay.a = 0;
-        m->lay.b = nm;
-        m->lay.da = nm + N;
-        m->lay.db = 2 * nm + N;
-        m->lay.c = 2 * nm + 2 * N;
-        m->lay.size = m->lay.c + 1;
-    }
-
-    /* One block, every array padded to 8 doubles (64 bytes) so rows stay aligned alike. */
-    const size_t r8nm = round8(nm);
-    const size_t total = 4 * nq                 /* z, w, xi, om */
-                         + 2 * nm * nq          /* ctab, stab */
-                         + 2 * nq               /* rprev, rcur */
-                         + 8 * nq               /* H, invH, ft, U, wA, wB, wx, wxx */
-                         + round8(2 * N + 1)    /* moment */
-                         + 3 * r8nm             /* kaa, kab, kbb */
-                         + r8nm                 /* K */
-                         + 2 * nm * nm + 8      /* G, L */
-                         + 5 * r8nm;            /* acc, a, da, bcur, rinv */
-    m->block = aligned_alloc(64, round8(total) * sizeof(double));
-    if (m->block == NULL) {
-        free(m);
-        return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model (%zu doubles)",
-                        total);
-    }
-    memset(m->block, 0, round8(total) * sizeof(double));
-    double *p = m->block;
-#define CARVE(ptr, n) (ptr = p, p += (n))
+/* Every array of the model in one block, each padded to 8 doubles (64 bytes) so rows stay
+ * aligned alike; returns the number of doubles (with base NULL it only counts). */
+static size_t carve(hs_model *m, double *base)
+{
+    const size_t N = (size_t)m->N, nq = m->nq, nm = m->nm, r8nm = round8(nm);
+    size_t off = 0;
+#define CARVE(ptr, n) (ptr = base ? base + off : NULL, off += (n))
     CARVE(m->z, nq);
     CARVE(m->w, nq);
     CARVE(m->xi, nq);
@@ -155,18 +129,57 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     CARVE(m->bcur, r8nm);
     CARVE(m->rinv, r8nm);
 #undef CARVE
+    return round8(off);
+}
 
-    int s = hs_gauss_legendre(m->Q, m->z, m->w);
-    if (s) {
-        hs_model_free(m);
-        return hs_error(msg, msglen, s, "cannot build the %d-point Gauss-Legendre rule", m->Q);
-    }
-    for (size_t n = 1; n < nm; n++) m->rinv[n] = 1.0 / (double)n;
-    for (size_t n = 0; n < nm; n++) {
-        hs_stiffness k = hs_shell_stiffness(nd, (int)n);
+/* The tables that depend on the parameters only: the Gauss-Legendre rule, 1/n and the
+ * stiffness blocks. */
+static int fill_constants(hs_model *m, char *msg, size_t msglen)
+{
+    const int s = hs_gauss_legendre(m->Q, m->z, m->w);
+    if (s) return hs_error(msg, msglen, s, "cannot build the %d-point Gauss-Legendre rule", m->Q);
+    for (size_t n = 1; n < m->nm; n++) m->rinv[n] = 1.0 / (double)n;
+    for (size_t n = 0; n < m->nm; n++) {
+        const hs_stiffness k = hs_shell_stiffness(&m->nd, (int)n);
         m->kaa[n] = k.k_aa;
         m->kab[n] = k.k_ab;
         m->kbb[n] = k.k_bb;
+    }
+    return HS_SUCCESS;
+}
+
+int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
+                   size_t msglen)
+{
+    if (out == NULL || nd == NULL) return hs_error(msg, msglen, HS_EINVAL, "no parameters given");
+    *out = NULL;
+    hs_model_options o = opt ? *opt : hs_model_options_default();
+    int s = hs_model_options_check(&o, NULL, msg, msglen);
+    if (!s) s = check_nondim(nd, msg, msglen);
+    if (s) return s;
+    if (o.quadrature_nodes == 0) o.quadrature_nodes = HS_QUADRATURE_DEFAULT;
+
+    hs_model *m = calloc(1, sizeof *m);
+    if (m == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model");
+    m->nd = *nd;
+    m->opt = o;
+    m->N = nd->modes;
+    m->Q = o.quadrature_nodes;
+    m->nq = round8((size_t)m->Q);
+    m->nm = (size_t)m->N + 1;
+    m->lay = layout_for(o.structure, (size_t)m->N);
+    const size_t total = carve(m, NULL);
+    m->block = aligned_alloc(64, total * sizeof(double));
+    if (m->block == NULL) {
+        free(m);
+        return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model (%zu doubles)", total);
+    }
+    memset(m->block, 0, total * sizeof(double));
+    carve(m, m->block);
+    s = fill_constants(m, msg, msglen);
+    if (s) {
+        hs_model_free(m);
+        return s;
     }
     *out = m;
     return HS_SUCCESS;
@@ -363,7 +376,7 @@ static void build_projection(hs_model *m)
         sumA += m->wA[q];
         sumBx += m->wB[q] * m->xi[q];
     }
-    const double scale = 2.0 / (PI * R);
+    const double scale = 2.0 / (HS_PI * R);
     const double edge = m->flow.p_c + 0.5 * m->flow.u_c * m->flow.u_c;
     m->K[0] = scale * (edge * c + sumA + sumBx);
     const double thc = c / R, c1 = cos(thc), s1 = sin(thc);
@@ -411,11 +424,11 @@ static void build_added_mass(hs_model *m)
         }
     }
     double *G = m->G;
-    G[0] = g00 / (2.0 * PI * R);
+    G[0] = g00 / (2.0 * HS_PI * R);
     const double *rinv = m->rinv;
     for (size_t n = 1; n < nm; n++)
-        G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nq) * rinv[n] * (1.0 / PI);
-    const double Rpi = R / PI;
+        G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nq) * rinv[n] * (1.0 / HS_PI);
+    const double Rpi = R / HS_PI;
     for (size_t i = 1; i < nm; i++) {
         const double ri = Rpi * rinv[i];
         double *Gi = G + i * nm;
@@ -621,6 +634,6 @@ int hs_model_force(const hs_model *m, double *force)
     double s = 0.0;
     if (m->opt.structure == HS_STRUCTURE_ELASTIC)
         for (size_t j = 0; j < m->nm; j++) s += m->G[j] * m->acc[j];
-    *force = PI * m->nd.R * (m->K[0] - 2.0 * s);
+    *force = HS_PI * m->nd.R * (m->K[0] - 2.0 * s);
     return HS_SUCCESS;
 }

@@ -43,43 +43,36 @@ hs_params hs_params_steel_default(void)
     return p;
 }
 
-/* A NaN fails every comparison, so "!(x > 0)" rejects it together with the non-positive. */
-static int need_positive(double x, const char *name, const char *unit, char *msg, size_t len)
+int hs_params_check(const hs_params *p, const char **field, char *msg, size_t len)
 {
-    if (!(x > 0.0) || !isfinite(x))
-        return hs_error(msg, len, HS_EINVAL, "%s must be a positive finite number of %s (got %g)",
-                        name, unit, x);
-    return HS_SUCCESS;
-}
-
-int hs_params_validate(const hs_params *p, char *msg, size_t len)
-{
-    if (p == NULL) return hs_error(msg, len, HS_EINVAL, "no parameters given");
-    int s;
-    if ((s = need_positive(p->radius, "radius", "m", msg, len))) return s;
-    if ((s = need_positive(p->depth, "depth", "m", msg, len))) return s;
-    if ((s = need_positive(p->velocity, "velocity", "m/s", msg, len))) return s;
-    if ((s = need_positive(p->thickness, "thickness", "m", msg, len))) return s;
-    if ((s = need_positive(p->youngs_modulus, "youngs_modulus", "Pa", msg, len))) return s;
-    if ((s = need_positive(p->shell_density, "shell density", "kg/m3", msg, len))) return s;
-    if ((s = need_positive(p->water_density, "water density", "kg/m3", msg, len))) return s;
-    if (!(p->poisson_ratio > -1.0 && p->poisson_ratio < 0.5))
-        return hs_error(msg, len, HS_EINVAL, "poisson_ratio must lie in (-1, 0.5) (got %g)",
-                        p->poisson_ratio);
+    if (p == NULL) return hs_check_fail(NULL, field, msg, len, "no parameters given");
+    const struct {
+        const char *name, *unit;
+        double v;
+    } positive[] = {{"radius", "m", p->radius},
+                    {"depth", "m", p->depth},
+                    {"velocity", "m/s", p->velocity},
+                    {"thickness", "m", p->thickness},
+                    {"youngs_modulus", "Pa", p->youngs_modulus},
+                    {"shell_density", "kg/m3", p->shell_density},
+                    {"water_density", "kg/m3", p->water_density}};
+    for (size_t i = 0; i < sizeof positive / sizeof positive[0]; i++)
+        if (hs_check_range(positive[i].v, 0.0, INFINITY, 1, 1, positive[i].name, positive[i].unit, field, msg, len))
+            return HS_EINVAL;
+    if (hs_check_range(p->poisson_ratio, -1.0, 0.5, 1, 1, "poisson_ratio", "1", field, msg, len)) return HS_EINVAL;
     if (!(p->thickness < p->radius))
-        return hs_error(msg, len, HS_EINVAL,
-                        "thickness (%g m) must be smaller than the radius (%g m)", p->thickness,
-                        p->radius);
+        return hs_check_fail("thickness", field, msg, len,
+                             "thickness (%g m) must be smaller than the radius (%g m)", p->thickness, p->radius);
     if (p->modes < 1 || p->modes > HS_MODES_MAX)
-        return hs_error(msg, len, HS_EINVAL, "modes must lie in [1, %d] (got %d)", HS_MODES_MAX,
-                        p->modes);
+        return hs_check_fail("modes", field, msg, len, "modes = %d is out of range: it must lie in [1, %d]", p->modes,
+                             HS_MODES_MAX);
     return HS_SUCCESS;
 }
 
 /* Section 3: alpha, beta, gamma and R as defined below eqs (1)-(4). */
 int hs_params_nondim(const hs_params *p, hs_nondim *nd, char *msg, size_t len)
 {
-    int s = hs_params_validate(p, msg, len);
+    int s = hs_params_check(p, NULL, msg, len);
     if (s) return s;
     const double R = p->radius / p->depth;
     const double V2 = p->velocity * p->velocity;

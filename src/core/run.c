@@ -5,91 +5,121 @@
 
 #include "hydroshell/error.h"
 #include "hydroshell/run.h"
-#include "hydroshell/shell.h"
 #include "run_impl.h"
+
+/* The integrators, by their enum value: adding one is a file, a row here and an entry in
+ * HS_INTEGRATOR_LIST (names.h). */
+static const hsi_stepper *const steppers[HS_INTEGRATOR_COUNT] = {
+    [HS_INTEGRATOR_CVODE] = &hsi_stepper_cvode,
+    [HS_INTEGRATOR_RK4] = &hsi_stepper_rk4,
+};
 
 hs_run_options hs_run_options_default(void)
 {
-    hs_run_options o;
-    memset(&o, 0, sizeof o);
-    o.integrator = HS_INTEGRATOR_CVODE;
-    /* Adams with fixed-point iteration: the fastest CVODE configuration measured on both
-     * reference cases (benchmarks/README.md); every method is limited by the undamped membrane
-     * modes, and fixed point spends nothing on Jacobians. */
-    o.method = HS_METHOD_ADAMS;
-    o.linear_solver = HS_LINSOL_FIXED_POINT;
-    o.rtol = 1e-8;
-    o.atol_displacement = 1e-12;
-    o.atol_velocity = 1e-10;
-    o.atol_contact = 1e-10;
-    o.stability_limit_detection = 1;
-    o.max_steps = 1000000;
-    o.rk4_step = 0.0;
-    o.event_tolerance = 1e-13;
-    o.t0 = 0.0;
-    o.t_end = 100.0;
-    o.max_contact_angle = 80.0 * 3.14159265358979323846 / 180.0;
-    o.contact_gap = 1e-3;
-    o.capture_angle = 1e-4;
-    o.entry_depth = 0.3;
-    return o;
+    return (hs_run_options){
+        .integrator = HS_INTEGRATOR_CVODE,
+        .method = HS_METHOD_AUTO,
+        .linear_solver = HS_LINSOL_AUTO,
+        .rtol = 1e-8,
+        .atol_displacement = 1e-12,
+        .atol_velocity = 1e-10,
+        .atol_contact = 1e-10,
+        .stability_limit_detection = 1,
+        .max_steps = 1000000,
+        .rk4_step = 0.0,
+        .event_tolerance = 1e-13,
+        .t0 = 0.0,
+        .t_end = 100.0,
+        .max_contact_angle = 80.0 * HS_PI / 180.0,
+        .contact_gap = 1e-3,
+        .capture_angle = 1e-4,
+        .entry_depth = 0.3,
+    };
 }
 
-static int validate(const hs_model *m, const hs_run_options *o, char *msg, size_t len)
+void hs_run_options_resolve(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo)
 {
-    if (o->integrator != HS_INTEGRATOR_CVODE && o->integrator != HS_INTEGRATOR_RK4)
-        return hs_error(msg, len, HS_EINVAL, "unknown integrator");
-    if (o->method != HS_METHOD_BDF && o->method != HS_METHOD_ADAMS)
-        return hs_error(msg, len, HS_EINVAL, "unknown method");
+    const int elastic = mo->structure == HS_STRUCTURE_ELASTIC;
+    if (o->t0 == 0.0) o->t0 = HS_T0_DEFAULT;
+    /* Adams with fixed-point iteration is the fastest CVODE configuration measured on both
+     * reference cases (benchmarks/README.md): every method is limited by the undamped membrane
+     * modes, and fixed point spends nothing on Jacobians. The rigid circle's one state
+     * c ~ sqrt(t) converges better under BDF (test `integrate`). */
+    if (o->method == HS_METHOD_AUTO) o->method = elastic ? HS_METHOD_ADAMS : HS_METHOD_BDF;
+    /* For BDF, KLU is the faster of the two Newton solvers (benchmarks/README.md); the rigid
+     * circle has no sparse Jacobian. */
+    if (o->linear_solver == HS_LINSOL_AUTO)
+        o->linear_solver = o->method == HS_METHOD_ADAMS ? HS_LINSOL_FIXED_POINT
+                           : elastic                    ? HS_LINSOL_KLU
+                                                        : HS_LINSOL_DENSE;
+    if ((unsigned)o->integrator < HS_INTEGRATOR_COUNT && steppers[o->integrator]->resolve)
+        steppers[o->integrator]->resolve(o, nd, mo);
+}
+
+/* The checks every integrator shares; the stepper's own follow. */
+static int check_common(const hs_run_options *o, const hs_model_options *mo, const char **f, char *msg, size_t len)
+{
+    if ((unsigned)o->integrator >= HS_INTEGRATOR_COUNT)
+        return hs_check_fail("integrator", f, msg, len, "unknown integrator %d", (int)o->integrator);
+    if ((unsigned)o->method >= HS_METHOD_COUNT)
+        return hs_check_fail("method", f, msg, len, "unknown method %d", (int)o->method);
+    if ((unsigned)o->linear_solver >= HS_LINSOL_COUNT)
+        return hs_check_fail("linear_solver", f, msg, len, "unknown linear solver %d", (int)o->linear_solver);
     if (o->linear_solver == HS_LINSOL_FIXED_POINT && o->method != HS_METHOD_ADAMS)
-        return hs_error(msg, len, HS_EINVAL, "fixed-point iteration requires method adams");
-    if (o->linear_solver == HS_LINSOL_KLU &&
-        hs_model_options_get(m)->structure != HS_STRUCTURE_ELASTIC)
-        return hs_error(msg, len, HS_EINVAL, "the KLU Jacobian exists for the elastic structure only");
-    if (o->linear_solver < HS_LINSOL_DENSE || o->linear_solver > HS_LINSOL_FIXED_POINT)
-        return hs_error(msg, len, HS_EINVAL, "unknown linear solver");
-    if (!(o->rtol > 0.0 && o->rtol < 1.0)) return hs_error(msg, len, HS_EINVAL, "rtol must lie in (0, 1)");
-    if (!(o->atol_displacement > 0.0) || !(o->atol_velocity > 0.0) || !(o->atol_contact > 0.0))
-        return hs_error(msg, len, HS_EINVAL, "absolute tolerances must be positive");
-    if (o->integrator == HS_INTEGRATOR_RK4 && !(o->rk4_step >= 0.0))
-        return hs_error(msg, len, HS_EINVAL, "rk4_step must be positive (or 0: automatic)");
-    if (!(o->t0 >= 0.0) || !(o->t_end > 0.0) || !(o->max_step >= 0.0))
-        return hs_error(msg, len, HS_EINVAL, "t0 >= 0, t_end > 0 and max_step >= 0 required");
-    if (!(o->max_contact_angle > 0.0 && o->max_contact_angle < 1.5707963267948966))
-        return hs_error(msg, len, HS_EINVAL, "max_contact_angle must lie in (0, 90 deg)");
-    if (!(o->contact_gap > 0.0 && o->contact_gap < 1.0))
-        return hs_error(msg, len, HS_EINVAL, "contact_gap must lie in (0, 1) (units of h')");
-    if (!(o->capture_angle > 0.0)) return hs_error(msg, len, HS_EINVAL, "capture_angle must be positive");
-    if (!(o->entry_depth > 0.0 && o->entry_depth < 1.0))
-        return hs_error(msg, len, HS_EINVAL, "entry_depth must lie in (0, 1) (units of h')");
-    if (o->max_steps < 1) return hs_error(msg, len, HS_EINVAL, "max_steps must be positive");
+        return hs_check_fail("linear_solver", f, msg, len, "linear_solver \"fixed_point\" needs method \"adams\"");
+    if (o->linear_solver == HS_LINSOL_KLU && mo->structure != HS_STRUCTURE_ELASTIC)
+        return hs_check_fail("linear_solver", f, msg, len, "the KLU Jacobian exists for the elastic structure only");
+    const struct {
+        const char *name;
+        double v, lo, hi;
+        int lo_open, hi_open;
+    } ranges[] = {
+        {"rtol", o->rtol, 0.0, 1.0, 1, 1},
+        {"atol_displacement", o->atol_displacement, 0.0, INFINITY, 1, 1},
+        {"atol_velocity", o->atol_velocity, 0.0, INFINITY, 1, 1},
+        {"atol_contact", o->atol_contact, 0.0, INFINITY, 1, 1},
+        {"rk4_step", o->rk4_step, 0.0, INFINITY, 0, 1},
+        {"event_tolerance", o->event_tolerance, 0.0, INFINITY, 1, 1},
+        /* the rigid-body start state is an asymptotic one (docs/integration.md, "Start") */
+        {"t0", o->t0, 0.0, 1e-2, 0, 0},
+        {"t_end", o->t_end, 0.0, INFINITY, 1, 1},
+        {"max_step", o->max_step, 0.0, INFINITY, 0, 1},
+        {"max_contact_angle", o->max_contact_angle, 0.0, HS_PI / 2, 1, 1},
+        {"contact_gap", o->contact_gap, 0.0, 1.0, 1, 1},
+        {"capture_angle", o->capture_angle, 0.0, HS_PI / 2, 1, 1},
+        {"entry_depth", o->entry_depth, 0.0, 1.0, 1, 1},
+    };
+    for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++)
+        if (hs_check_range(ranges[i].v, ranges[i].lo, ranges[i].hi, ranges[i].lo_open, ranges[i].hi_open,
+                           ranges[i].name, "1", f, msg, len))
+            return HS_EINVAL;
+    if (!(o->t0 < o->t_end))
+        return hs_check_fail("t_end", f, msg, len, "t_end = %g must come after the start t0 = %g", o->t_end, o->t0);
+    if (o->max_steps < 1)
+        return hs_check_fail("max_steps", f, msg, len, "max_steps = %ld is out of range: it must be at least 1",
+                             o->max_steps);
+    if (o->max_order < 0 || o->max_order > 12)
+        return hs_check_fail("max_order", f, msg, len, "max_order = %d is out of range: it must lie in [1, 12] (or 0: CVODE's)",
+                             o->max_order);
     if (o->n_snapshot_times > 0 && o->snapshot_times == NULL)
-        return hs_error(msg, len, HS_EINVAL, "snapshot_times is NULL");
+        return hs_check_fail("snapshot_times", f, msg, len, "snapshot_times is NULL");
     for (size_t i = 0; i < o->n_snapshot_times; i++)
         if (!isfinite(o->snapshot_times[i]) || (i > 0 && !(o->snapshot_times[i] > o->snapshot_times[i - 1])))
-            return hs_error(msg, len, HS_EINVAL, "snapshot times must be finite and strictly ascending");
+            return hs_check_fail("snapshot_times", f, msg, len, "snapshot times must be finite and strictly ascending");
     return HS_SUCCESS;
 }
 
-/* The automatic RK4 step, and the refusal of one beyond the stability limit (run.h). The rigid
- * circle has no modes: its automatic step is 1e-4 h'/V (c ~ sqrt(t) is the only scale). */
-static int rk4_step_for(const hs_model *m, hs_run_options *o, char *msg, size_t len)
+int hs_run_options_check(const hs_run_options *opt, const hs_nondim *nd, const hs_model_options *mo,
+                         const char **field, char *msg, size_t msglen)
 {
-    if (hs_model_options_get(m)->structure != HS_STRUCTURE_ELASTIC) {
-        if (o->rk4_step == 0.0) o->rk4_step = 1e-4;
-        return HS_SUCCESS;
-    }
-    const double w = hs_shell_max_frequency(hs_model_nondim(m));
-    if (o->rk4_step == 0.0) o->rk4_step = HS_RK4_AUTO / w;
-    if (o->rk4_step * w > HS_RK4_STABILITY_LIMIT)
-        return hs_error(msg, len, HS_EINVAL,
-                        "rk4_step %.4g h'/V is beyond RK4's stability limit %.4g h'/V (2 sqrt(2) / omega_max, "
-                        "omega_max = %.5g for %d modes); use a smaller step or 0 (automatic: %.4g)",
-                        o->rk4_step, HS_RK4_STABILITY_LIMIT / w, w, hs_model_nondim(m)->modes, HS_RK4_AUTO / w);
-    return HS_SUCCESS;
+    hs_run_options o = *opt;
+    hs_run_options_resolve(&o, nd, mo);
+    int s = check_common(&o, mo, field, msg, msglen);
+    if (!s && steppers[o.integrator]->check) s = steppers[o.integrator]->check(&o, nd, mo, field, msg, msglen);
+    return s;
 }
 
-int hs_run_sample(hs_run_ctx *ctx, double t, const double *y)
+int hsi_run_sample(hsi_run_ctx *ctx, double t, const double *y)
 {
     ctx->last_sample = t;
     if (ctx->obs == NULL) return 0;
@@ -101,17 +131,16 @@ int hs_run_sample(hs_run_ctx *ctx, double t, const double *y)
     return 0;
 }
 
-static double snapshot_time(const hs_run_ctx *ctx)
+static double snapshot_time(const hsi_run_ctx *ctx)
 {
     const hs_run_options *o = ctx->opt;
-    return ctx->next_snapshot < o->n_snapshot_times ? o->snapshot_times[ctx->next_snapshot]
-                                                     : (double)INFINITY;
+    return ctx->next_snapshot < o->n_snapshot_times ? o->snapshot_times[ctx->next_snapshot] : (double)INFINITY;
 }
 
-int hs_run_output(hs_run_ctx *ctx, double t, const double *y)
+int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y)
 {
     const int sample = t == ctx->next_sample_grid, snapshot = t == snapshot_time(ctx);
-    if (sample && hs_run_sample(ctx, t, y)) return 1;
+    if (sample && hsi_run_sample(ctx, t, y)) return 1;
     if (snapshot && ctx->opt->snapshot_observer) {
         /* a sample taken here has already put the model at (t, y) */
         if (!(sample && ctx->obs) && hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
@@ -129,13 +158,13 @@ int hs_run_output(hs_run_ctx *ctx, double t, const double *y)
     return 0;
 }
 
-void hs_run_note_gap(hs_run_ctx *ctx, const double *g)
+void hsi_run_note_gap(hsi_run_ctx *ctx, const double *g)
 {
     const double H = g[HS_ROOT_BOTTOM] + ctx->opt->contact_gap;
     if (H < ctx->min_gap) ctx->min_gap = H;
 }
 
-hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, const double *y)
+void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double t, const double *yt, double *y)
 {
     static const struct {
         int root;
@@ -144,21 +173,26 @@ hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, co
                  {HS_ROOT_REVERSAL, HS_EVENT_REVERSAL},
                  {HS_ROOT_JET, HS_EVENT_JET_BREAKDOWN},
                  {HS_ROOT_VALIDITY, HS_EVENT_VALIDITY}};
-    hs_event e = {HS_EVENT_NONE, t, 0.0, 0.0};
+    if (yt != y) memcpy(y, yt, ctx->n * sizeof *y);
+    hs_event e = {.kind = kind, .t = t};
+    if (found == NULL) {
+        ctx->res->end = e;
+        return;
+    }
+    e.kind = HS_EVENT_NONE;
     for (size_t i = 0; i < sizeof order / sizeof order[0]; i++)
         if (found[order[i].root]) {
             e.kind = order[i].kind;
             break;
         }
-    const double R = hs_model_nondim(ctx->m)->R;
     if (hs_model_kinematics(ctx->m, t, y) == HS_SUCCESS) {
         double xm, H;
         hs_model_gap_minimum(ctx->m, &xm, &H);
         if (H < ctx->min_gap) ctx->min_gap = H;
         e.x = e.kind == HS_EVENT_BOTTOM ? xm : hs_model_flow(ctx->m)->c;
     }
-    e.theta = e.x / R;
-    return e;
+    e.theta = e.x / hs_model_nondim(ctx->m)->R;
+    ctx->res->end = e;
 }
 
 /* The paper's regimes (abstract, section 7): the wetting stops (U_c falls through 0) both when
@@ -168,8 +202,7 @@ hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, co
 static hs_regime classify(const hs_run_options *o, const hs_event *e, double min_gap)
 {
     switch (e->kind) {
-    case HS_EVENT_BOTTOM:
-        return e->theta > o->capture_angle ? HS_REGIME_FLUID_CAPTURE : HS_REGIME_BOTTOM_CENTRE;
+    case HS_EVENT_BOTTOM: return e->theta > o->capture_angle ? HS_REGIME_FLUID_CAPTURE : HS_REGIME_BOTTOM_CENTRE;
     case HS_EVENT_REVERSAL: return 1.0 - min_gap < o->entry_depth ? HS_REGIME_NO_ENTRY : HS_REGIME_REFLECTION;
     case HS_EVENT_JET_BREAKDOWN: return HS_REGIME_NO_ENTRY;
     case HS_EVENT_VALIDITY: return HS_REGIME_VALIDITY_LIMIT;
@@ -185,67 +218,76 @@ static double wall_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_observer obs,
-           void *obs_ctx, double *y, hs_run_result *res)
+/* The context of a run from the resolved options: the sample grid and snapshot cursor start
+ * after t0. */
+static hsi_run_ctx context_for(hs_model *m, const hs_run_options *o, double sample_interval, hs_observer obs,
+                               void *obs_ctx, hs_run_result *res)
+{
+    hsi_run_ctx ctx = {
+        .m = m,
+        .opt = o,
+        .obs = obs,
+        .obs_ctx = obs_ctx,
+        .sample_interval = sample_interval,
+        .next_sample_grid =
+            sample_interval > 0.0 ? (floor(o->t0 / sample_interval) + 1.0) * sample_interval : (double)INFINITY,
+        .n = hs_model_layout(m).size,
+        .res = res,
+        .min_gap = (double)INFINITY,
+    };
+    while (snapshot_time(&ctx) <= o->t0) ctx.next_snapshot++;
+    ctx.next_out = fmin(ctx.next_sample_grid, snapshot_time(&ctx));
+    return ctx;
+}
+
+/* After the stepper: the observer's verdict, the regime, the final sample and the message. */
+static void finish(hsi_run_ctx *ctx, double *y)
+{
+    hs_run_result *res = ctx->res;
+    if (ctx->observer_stopped) {
+        res->end.kind = HS_EVENT_FAILURE;
+        hs_error(res->message, sizeof res->message, 0, "stopped by observer");
+    }
+    res->min_gap = ctx->min_gap;
+    res->regime = classify(ctx->opt, &res->end, ctx->min_gap);
+    if (res->end.kind == HS_EVENT_FAILURE) return;
+    /* the final sample: the state at the terminal event (unless a grid sample was there) */
+    if (res->end.t != ctx->last_sample) hsi_run_sample(ctx, res->end.t, y);
+    if (res->message[0] == '\0')
+        hs_error(res->message, sizeof res->message, 0, "%s at t = %.9g h'/V", hs_event_name(res->end.kind), res->end.t);
+}
+
+int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_observer obs, void *obs_ctx, double *y,
+           hs_run_result *res)
 {
     memset(res, 0, sizeof *res);
     res->regime = HS_REGIME_FAILED;
     res->end.kind = HS_EVENT_FAILURE;
-    hs_run_options o = opt ? *opt : hs_run_options_default();
-    int s = validate(m, &o, res->message, sizeof res->message);
+    hs_run_options *o = &res->options;
+    *o = opt ? *opt : hs_run_options_default();
+    hs_run_options_resolve(o, hs_model_nondim(m), hs_model_options_get(m));
+    int s = hs_run_options_check(o, hs_model_nondim(m), hs_model_options_get(m), NULL, res->message,
+                                 sizeof res->message);
     if (s) return s;
-    if (o.integrator == HS_INTEGRATOR_RK4) {
-        s = rk4_step_for(m, &o, res->message, sizeof res->message);
-        if (s) return s;
-        res->rk4_step = o.rk4_step;
-    }
     if (!(sample_interval >= 0.0))
         return hs_error(res->message, sizeof res->message, HS_EINVAL, "sample interval must be >= 0");
-    const double t0 = o.t0 > 0.0 ? o.t0 : HS_T0_DEFAULT;
-    if (!(t0 < o.t_end)) return hs_error(res->message, sizeof res->message, HS_EINVAL, "t0 must precede t_end");
-    res->t0 = t0;
-    hs_run_ctx ctx = {0};
-    ctx.m = m;
-    ctx.opt = &o;
-    ctx.obs = obs;
-    ctx.obs_ctx = obs_ctx;
-    ctx.sample_interval = sample_interval;
-    ctx.next_sample_grid = sample_interval > 0.0 ? (floor(t0 / sample_interval) + 1.0) * sample_interval
-                                                 : (double)INFINITY;
-    while (snapshot_time(&ctx) <= t0) ctx.next_snapshot++;
-    ctx.next_out = fmin(ctx.next_sample_grid, snapshot_time(&ctx));
-    ctx.n = hs_model_layout(m).size;
-    ctx.res = res;
-    ctx.min_gap = (double)INFINITY;
+    hsi_run_ctx ctx = context_for(m, o, sample_interval, obs, obs_ctx, res);
     ctx.work = malloc(ctx.n * sizeof *ctx.work);
     if (ctx.work == NULL) return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
-    hs_model_rigid_start(m, t0, y);
+    hs_model_rigid_start(m, o->t0, y);
     double g0[HS_NROOTS];
-    if (hs_event_functions(m, &o, t0, y, g0) == HS_SUCCESS) hs_run_note_gap(&ctx, g0);
-    const hs_stepper_type *st = o.integrator == HS_INTEGRATOR_RK4 ? &hs_stepper_rk4 : &hs_stepper_cvode;
+    if (hs_event_functions(m, o, o->t0, y, g0) == HS_SUCCESS) hsi_run_note_gap(&ctx, g0);
     const double w0 = wall_now();
-    if (hs_run_sample(&ctx, t0, y)) {
-        res->end = (hs_event){HS_EVENT_FAILURE, t0, 0, 0};
+    if (hsi_run_sample(&ctx, o->t0, y)) {
+        res->end = (hs_event){.kind = HS_EVENT_FAILURE, .t = o->t0};
         hs_error(res->message, sizeof res->message, 0, "%s at the start state",
                  ctx.observer_stopped ? "stopped by observer" : "model not evaluable");
         free(ctx.work);
         return HS_SUCCESS;
     }
-    s = st->run(&ctx, t0, y);
+    s = steppers[o->integrator]->run(&ctx, o->t0, y);
     res->stats.wall_seconds = wall_now() - w0;
-    if (ctx.observer_stopped) {
-        res->end.kind = HS_EVENT_FAILURE;
-        hs_error(res->message, sizeof res->message, 0, "stopped by observer");
-    }
-    res->min_gap = ctx.min_gap;
-    res->regime = classify(&o, &res->end, ctx.min_gap);
-    if (res->end.kind != HS_EVENT_FAILURE && !ctx.observer_stopped) {
-        /* the final sample: the state at the terminal event (unless a grid sample was there) */
-        if (res->end.t != ctx.last_sample) hs_run_sample(&ctx, res->end.t, y);
-        if (res->message[0] == '\0')
-            hs_error(res->message, sizeof res->message, 0, "%s at t = %.9g h'/V", hs_event_name(res->end.kind),
-                     res->end.t);
-    }
+    finish(&ctx, y);
     free(ctx.work);
     return s;
 }

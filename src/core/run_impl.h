@@ -1,12 +1,14 @@
-/* Shared by the integrators (private): the run context, sampling and the stepper vtable. */
+/* Shared by the integrators (private): the run context, sampling, the end of a run and the
+ * stepper vtable. Every integrator is one file defining one hsi_stepper, listed in the table
+ * of run.c under its enum value (names.h). */
 #ifndef HYDROSHELL_RUN_IMPL_H
 #define HYDROSHELL_RUN_IMPL_H
 
 #include "hydroshell/run.h"
 
-typedef struct hs_run_ctx {
+typedef struct hsi_run_ctx {
     hs_model *m;
-    const hs_run_options *opt;
+    const hs_run_options *opt; /* resolved (hs_run_options_resolve) and checked */
     hs_observer obs;
     void *obs_ctx;
     double sample_interval;
@@ -18,40 +20,46 @@ typedef struct hs_run_ctx {
     double *work;       /* n doubles of scratch for the sampler */
     hs_run_result *res;
     int observer_stopped;
-    double min_gap;     /* smallest min over [0, c] of H noted so far (hs_run_note_gap) */
-} hs_run_ctx;
+    double min_gap;     /* smallest min over [0, c] of H noted so far (hsi_run_note_gap) */
+} hsi_run_ctx;
 
-/* One integrator: runs from (opt->t0 resolved, y) to the terminal event, filling res->end,
- * res->stats and res->message; y receives the final state. Returns HS_SUCCESS when the run
- * was carried out (whatever its ending) or HS_ENOMEM. */
-typedef struct hs_stepper_type {
-    const char *name;
-    int (*run)(hs_run_ctx *ctx, double t0, double *y);
-} hs_stepper_type;
+/* One integrator. resolve (optional) fills the automatic values of the options it owns; check
+ * (optional) refuses what it cannot integrate, naming the field (error.h); both see options
+ * whose common part run.c has already resolved. run integrates from (t0, y) to the terminal
+ * event, ending with hsi_run_end (which fills res->end), and fills res->stats and, on failure,
+ * res->message; y receives the final state. run returns HS_SUCCESS when the run was carried
+ * out (whatever its ending) or HS_ENOMEM. */
+typedef struct hsi_stepper {
+    void (*resolve)(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo);
+    int (*check)(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo, const char **field,
+                 char *msg, size_t msglen);
+    int (*run)(hsi_run_ctx *ctx, double t0, double *y);
+} hsi_stepper;
 
-extern const hs_stepper_type hs_stepper_cvode;
-extern const hs_stepper_type hs_stepper_rk4;
+extern const hsi_stepper hsi_stepper_cvode;
+extern const hsi_stepper hsi_stepper_rk4;
 
 /* Evaluates the model at (t, y) and calls the observer; returns nonzero if the observer asked
  * to stop (or the state could not be evaluated). */
-int hs_run_sample(hs_run_ctx *ctx, double t, const double *y);
+int hsi_run_sample(hsi_run_ctx *ctx, double t, const double *y);
 
 /* Called by an integrator with the state at t = ctx->next_out: takes the sample and/or the
- * snapshot due there and advances next_out. Nonzero as hs_run_sample. */
-int hs_run_output(hs_run_ctx *ctx, double t, const double *y);
+ * snapshot due there and advances next_out. Nonzero as hsi_run_sample. */
+int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y);
 
 /* The event functions at the model's current point (set by hs_model_rhs or
  * hs_model_kinematics), so an integrator that has just evaluated F there need not evaluate the
  * kinematics again. HS_EINVAL if any is NaN. */
-int hs_event_values(const hs_model *m, const hs_run_options *opt, double *g);
+int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g);
 
 /* Notes the gap min_x H from event values g (at an accepted step) for the penetration record
  * that tells no_entry from reflection. */
-void hs_run_note_gap(hs_run_ctx *ctx, const double *g);
+void hsi_run_note_gap(hsi_run_ctx *ctx, const double *g);
 
-/* The terminal event among the roots flagged in found[] (priority: bottom, reversal, jet,
- * validity), with x and theta from the current point of the model (set at (t, y) here); the
- * gap at (t, y) is noted too. */
-hs_event hs_run_event_from_roots(hs_run_ctx *ctx, const int *found, double t, const double *y);
+/* Ends the run at (t, yt): copies yt into y (unless they are the same array) and records the
+ * terminal event in ctx->res->end: the one among the roots flagged in found[] (priority:
+ * bottom, reversal, jet, validity; x and theta from the model evaluated at (t, yt), whose gap is
+ * noted too) or, with found NULL, `kind` (end time or failure) at t. */
+void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double t, const double *yt, double *y);
 
 #endif

@@ -8,7 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "config_keys.h"
+#include "suggest.h"
 #include "hydroshell/error.h"
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/output.h"
@@ -91,7 +91,7 @@ static int exists(const char *path)
     return stat(path, &sb) == 0;
 }
 
-int hs_batch_open(const hs_study *st, const hs_batch_options *opt, const hs_selection *sel, const char *partial,
+int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, const char *partial,
                   hs_output **o, char *msg, size_t msglen)
 {
     const char *out = opt->output;
@@ -126,13 +126,16 @@ int hs_batch_open(const hs_study *st, const hs_batch_options *opt, const hs_sele
     return s;
 }
 
-const char *hs_batch_status_name(int status)
+int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char *name, hs_batch_run_info *info)
 {
-    static const char *const names[] = {"completed", "failed", "interrupted", "skipped"};
-    return status >= 0 && status <= HS_RUN_SKIPPED ? names[status] : "failed";
+    hs_run_status status;
+    if (!opt->resume || hs_output_run_status(o, name, &status) || status != HS_RUN_COMPLETED) return 0;
+    *info = (hs_batch_run_info){.status = HS_RUN_SKIPPED, .regime = HS_REGIME_FAILED, .end_event = HS_EVENT_NONE};
+    snprintf(info->name, sizeof info->name, "%s", name);
+    return 1;
 }
 
-int hs_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
+int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
                      hs_batch_run_info *info, int *has_data, char *msg, size_t msglen)
 {
     memset(info, 0, sizeof *info);
@@ -151,7 +154,7 @@ int hs_batch_compute(const hs_case *c, const char *scratch, const hs_batch_optio
     memset(&res, 0, sizeof res);
     res.regime = HS_REGIME_FAILED;
     res.end.kind = HS_EVENT_FAILURE;
-    int s = hs_case_setup(c, &nd, &ro, &dt, snaps, res.message, sizeof res.message);
+    int s = hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, res.message, sizeof res.message);
     if (!s) s = hs_model_alloc(&nd, &c->model, &m, res.message, sizeof res.message);
     recorder r = {0};
     int write_error = 0;
@@ -175,14 +178,15 @@ int hs_batch_compute(const hs_case *c, const char *scratch, const hs_batch_optio
         if (r.write_failed) {
             write_error = 1;
             hs_error(msg, msglen, HS_EINVAL, "%s: cannot write the scratch file (disk full?)", scratch);
-        } else if (hs_run_writer_finish(w, &ro, &res, y, hs_model_layout(m).size, msg, msglen)) {
+        } else if (hs_run_writer_finish(w, &res, y, hs_model_layout(m).size, msg, msglen)) {
             write_error = 1;
         } else {
             *has_data = 1;
         }
     }
-    info->status = hs_batch_status_name(r.interrupted ? HS_RUN_INTERRUPTED
-                                        : res.regime == HS_REGIME_FAILED ? HS_RUN_FAILED : HS_RUN_COMPLETED);
+    info->status = r.interrupted                   ? HS_RUN_INTERRUPTED
+                   : res.regime == HS_REGIME_FAILED ? HS_RUN_FAILED
+                                                    : HS_RUN_COMPLETED;
     info->regime = res.regime;
     info->end_event = res.end.kind;
     info->end_time = res.end.t * nd.time_scale;
@@ -195,20 +199,20 @@ int hs_batch_compute(const hs_case *c, const char *scratch, const hs_batch_optio
     return write_error ? HS_EINVAL : HS_SUCCESS;
 }
 
-int hs_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
+int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
                     size_t msglen)
 {
     /* a run that could not start (bad parameters) is recorded with its attributes only */
-    return hs_output_run_commit(o, info->name, has_data ? scratch : NULL, info->status, hs_regime_name(info->regime),
-                                hs_event_name(info->end_event), info->end_time, info->message, msg, msglen);
+    return hs_output_run_commit(o, info->name, has_data ? scratch : NULL, info->status, info->regime, info->end_event,
+                                info->end_time, info->message, msg, msglen);
 }
 
-int hs_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info)
+int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info)
 {
     sum->runs[sum->n++] = *info;
-    if (strcmp(info->status, "completed") == 0) sum->completed++;
-    else if (strcmp(info->status, "failed") == 0) sum->failed++;
-    else if (strcmp(info->status, "skipped") == 0) sum->skipped++;
+    if (info->status == HS_RUN_COMPLETED) sum->completed++;
+    else if (info->status == HS_RUN_FAILED) sum->failed++;
+    else if (info->status == HS_RUN_SKIPPED) sum->skipped++;
     else {
         sum->interrupted++;
         sum->partial = 1;
@@ -217,7 +221,7 @@ int hs_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info)
     return 0;
 }
 
-int hs_batch_select(const hs_study *st, const hs_batch_options *opt, hs_selection *sel, char *msg, size_t msglen)
+int hsi_batch_select(const hs_study *st, const hs_batch_options *opt, hsi_selection *sel, char *msg, size_t msglen)
 {
     memset(sel, 0, sizeof *sel);
     for (size_t j = 0; j < opt->n_only; j++) {
@@ -225,7 +229,7 @@ int hs_batch_select(const hs_study *st, const hs_batch_options *opt, hs_selectio
         const char *best = NULL;
         size_t bd = 4;
         for (size_t i = 0; i < st->n; i++) {
-            const size_t d = hs_edit_distance(opt->only[j], st->cases[i].name);
+            const size_t d = hsi_edit_distance(opt->only[j], st->cases[i].name);
             if (d < bd) bd = d, best = st->cases[i].name;
         }
         if (best) return hs_error(msg, msglen, HS_EINVAL, "--only %s: no such run in %s (did you mean %s?)", opt->only[j], st->path, best);
@@ -238,7 +242,7 @@ int hs_batch_select(const hs_study *st, const hs_batch_options *opt, hs_selectio
     sel->runs = calloc(cap, sizeof *sel->runs);
     sel->names = calloc(cap, sizeof *sel->names);
     if (!sel->table || !sel->runs || !sel->names) {
-        hs_batch_selection_free(sel);
+        hsi_batch_selection_free(sel);
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     for (size_t i = 0; i < st->n; i++) {
@@ -255,7 +259,7 @@ int hs_batch_select(const hs_study *st, const hs_batch_options *opt, hs_selectio
     return HS_SUCCESS;
 }
 
-void hs_batch_selection_free(hs_selection *sel)
+void hsi_batch_selection_free(hsi_selection *sel)
 {
     free(sel->table);
     free(sel->runs);
@@ -263,7 +267,7 @@ void hs_batch_selection_free(hs_selection *sel)
     memset(sel, 0, sizeof *sel);
 }
 
-int hs_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
+int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
                    char *msg, size_t msglen)
 {
     char m2[512];
@@ -274,7 +278,7 @@ int hs_batch_close(const hs_batch_options *opt, hs_output *o, const char *partia
     return status;
 }
 
-char *hs_batch_path(const char *path, const char *suffix)
+char *hsi_batch_path(const char *path, const char *suffix)
 {
     const size_t n = strlen(path) + strlen(suffix) + 1;
     char *p = malloc(n);
@@ -285,18 +289,18 @@ char *hs_batch_path(const char *path, const char *suffix)
 int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
     memset(sum, 0, sizeof *sum);
-    hs_selection sel;
-    if (hs_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
-    char *partial = hs_batch_path(opt->output, ".partial"), *scratch = hs_batch_path(opt->output, ".scratch");
+    hsi_selection sel;
+    if (hsi_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
+    char *partial = hsi_batch_path(opt->output, ".partial"), *scratch = hsi_batch_path(opt->output, ".scratch");
     sum->runs = calloc(sel.n ? sel.n : 1, sizeof *sum->runs);
     if (partial == NULL || scratch == NULL || sum->runs == NULL) {
         free(partial), free(scratch);
         free(sum->runs), sum->runs = NULL;
-        hs_batch_selection_free(&sel);
+        hsi_batch_selection_free(&sel);
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     hs_output *o = NULL;
-    int s = hs_batch_open(st, opt, &sel, partial, &o, msg, msglen);
+    int s = hsi_batch_open(st, opt, &sel, partial, &o, msg, msglen);
     for (size_t i = 0; !s && i < sel.n; i++) {
         if (opt->interrupt && *opt->interrupt) {
             sum->partial = 1;
@@ -304,32 +308,26 @@ int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summa
         }
         const hs_case *c = sel.runs[i];
         hs_batch_run_info info;
-        char status[32];
-        hs_output_run_status(o, c->name, status, sizeof status);
-        if (opt->resume && strcmp(status, "completed") == 0) {
-            memset(&info, 0, sizeof info);
-            snprintf(info.name, sizeof info.name, "%s", c->name);
-            info.status = hs_batch_status_name(HS_RUN_SKIPPED);
-            info.regime = HS_REGIME_FAILED;
-            hs_batch_tally(sum, &info);
+        if (hsi_batch_done_before(o, opt, c->name, &info)) {
+            hsi_batch_tally(sum, &info);
             continue;
         }
         int has_data;
         s = hs_output_run_begin(o, c->name, msg, msglen);
-        if (!s) s = hs_batch_compute(c, scratch, opt, i, sel.n, &info, &has_data, msg, msglen);
-        if (!s) s = hs_batch_commit(o, &info, scratch, has_data, msg, msglen);
+        if (!s) s = hsi_batch_compute(c, scratch, opt, i, sel.n, &info, &has_data, msg, msglen);
+        if (!s) s = hsi_batch_commit(o, &info, scratch, has_data, msg, msglen);
         if (s) break;
         if (opt->progress) {
             hs_progress p = {i, sel.n, c->name, info.end_time, &info};
             opt->progress(opt->progress_ctx, &p);
         }
-        if (hs_batch_tally(sum, &info)) break;
+        if (hsi_batch_tally(sum, &info)) break;
     }
-    s = hs_batch_close(opt, o, partial, sum, s, msg, msglen);
+    s = hsi_batch_close(opt, o, partial, sum, s, msg, msglen);
     unlink(scratch);
     free(partial);
     free(scratch);
-    hs_batch_selection_free(&sel);
+    hsi_batch_selection_free(&sel);
     return s;
 }
 

@@ -9,43 +9,43 @@
 
 /* The batch's run table (after --only: every shard of one batch has the same) and the runs
  * this process's batch does (after --shard). Both arrays point into st and are malloc'd. */
-typedef struct hs_selection {
+typedef struct hsi_selection {
     const hs_case **table;
     size_t n_table;
     const hs_case **runs;
     size_t n;
     const char **names; /* of table */
     char shard[32];     /* "i/n" or "" */
-} hs_selection;
+} hsi_selection;
 
-int hs_batch_select(const hs_study *st, const hs_batch_options *opt, hs_selection *sel, char *msg, size_t msglen);
-void hs_batch_selection_free(hs_selection *sel);
+int hsi_batch_select(const hs_study *st, const hs_batch_options *opt, hsi_selection *sel, char *msg, size_t msglen);
+void hsi_batch_selection_free(hsi_selection *sel);
 
 /* Opens or creates opt->output + ".partial" as --force/--resume say, and declares the runs. */
-int hs_batch_open(const hs_study *st, const hs_batch_options *opt, const hs_selection *sel, const char *partial,
+int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, const char *partial,
                   hs_output **o, char *msg, size_t msglen);
 
-enum { HS_RUN_COMPLETED = 0, HS_RUN_FAILED, HS_RUN_INTERRUPTED, HS_RUN_SKIPPED };
-const char *hs_batch_status_name(int status);
+/* 1 (and info as a skipped run) if --resume finds run `name` completed in o. */
+int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char *name, hs_batch_run_info *info);
 
 /* Computes case c into the scratch file (nothing else is written). info receives the outcome,
  * *has_data whether the scratch file holds a run (not when it could not start). Nonzero only
  * for a write error (msg), which ends the batch. */
-int hs_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
+int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
                      hs_batch_run_info *info, int *has_data, char *msg, size_t msglen);
 
 /* Records a computed run in the results file (from scratch if has_data). */
-int hs_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
+int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
                     size_t msglen);
 
 /* Adds a finished run to the summary; returns 1 if the batch must stop (interrupted). */
-int hs_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);
+int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);
 
 /* path + suffix, malloc'd (NULL when out of memory): OUT.partial, OUT.scratch, ... */
-char *hs_batch_path(const char *path, const char *suffix);
+char *hsi_batch_path(const char *path, const char *suffix);
 
 /* Renames partial to the output when the batch ended; removes scratch files. */
-int hs_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
+int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
                    char *msg, size_t msglen);
 
 #endif

@@ -60,25 +60,18 @@ int hs_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
 
 void hs_batch_mpi_finalize(void) { MPI_Finalize(); }
 
-static int status_code(const char *s)
-{
-    for (int i = HS_RUN_COMPLETED; i <= HS_RUN_SKIPPED; i++)
-        if (strcmp(s, hs_batch_status_name(i)) == 0) return i;
-    return HS_RUN_FAILED;
-}
-
 static char *scratch_of(const char *out, int rank)
 {
     char suffix[32];
     snprintf(suffix, sizeof suffix, ".scratch.%d", rank);
-    return hs_batch_path(out, suffix);
+    return hsi_batch_path(out, suffix);
 }
 
 static void wire_to_info(const wire *w, const hs_case *c, hs_batch_run_info *info)
 {
     memset(info, 0, sizeof *info);
     snprintf(info->name, sizeof info->name, "%s", c->name);
-    info->status = hs_batch_status_name(w->status);
+    info->status = (hs_run_status)w->status;
     info->regime = (hs_regime)w->regime;
     info->end_event = (hs_event_kind)w->event;
     info->end_time = w->end_time;
@@ -89,7 +82,7 @@ static void wire_to_info(const wire *w, const hs_case *c, hs_batch_run_info *inf
 /* Rank 0's state: the queue of runs, the file, what has finished. */
 typedef struct coordinator {
     const hs_batch_options *opt;
-    const hs_selection *sel;
+    const hsi_selection *sel;
     hs_output *o;
     size_t *todo, ntodo, next;
     hs_batch_run_info *info; /* per run of sel->runs */
@@ -110,7 +103,7 @@ static void record(coordinator *c, size_t k, const hs_batch_run_info *info)
 {
     c->info[k] = *info;
     c->done[k] = 1;
-    if (strcmp(info->status, "interrupted") == 0) c->stop = 1;
+    if (info->status == HS_RUN_INTERRUPTED) c->stop = 1;
     if (c->opt->progress) {
         hs_progress p = {k, c->sel->n, info->name, info->end_time, info};
         c->opt->progress(c->opt->progress_ctx, &p);
@@ -141,7 +134,7 @@ static void service(coordinator *c, const wire *w, int src)
             c->stop = c->fatal = 1;
         } else if (!c->fatal) {
             char *scratch = scratch_of(c->opt->output, src);
-            if (scratch == NULL || hs_batch_commit(c->o, &info, scratch, w->has_data, c->msg, c->msglen))
+            if (scratch == NULL || hsi_batch_commit(c->o, &info, scratch, w->has_data, c->msg, c->msglen))
                 c->stop = c->fatal = 1;
             else record(c, k, &info);
             free(scratch);
@@ -177,12 +170,12 @@ static void relay_progress(void *ctx, const hs_progress *p)
     if (r->c->opt->progress) r->c->opt->progress(r->c->opt->progress_ctx, p);
 }
 
-static int run_coordinator(const hs_study *st, const hs_batch_options *opt, const hs_selection *sel,
+static int run_coordinator(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel,
                            hs_batch_summary *sum, int size, char *msg, size_t msglen)
 {
-    char *partial = hs_batch_path(opt->output, ".partial");
+    char *partial = hsi_batch_path(opt->output, ".partial");
     coordinator c = {opt, sel, NULL, NULL, 0, 0, NULL, NULL, size - 1, 0, 0, msg, msglen, size};
-    int s = partial ? hs_batch_open(st, opt, sel, partial, &c.o, msg, msglen)
+    int s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, msg, msglen)
                     : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     int ok = s == HS_SUCCESS;
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD); /* the workers wait for it, whatever happened */
@@ -199,13 +192,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
         c.stop = c.fatal = 1;
     }
     for (size_t i = 0; !s && i < sel->n; i++) {
-        char status[32];
-        hs_output_run_status(c.o, sel->runs[i]->name, status, sizeof status);
-        if (opt->resume && strcmp(status, "completed") == 0) {
-            memset(&c.info[i], 0, sizeof c.info[i]);
-            snprintf(c.info[i].name, sizeof c.info[i].name, "%s", sel->runs[i]->name);
-            c.info[i].status = hs_batch_status_name(HS_RUN_SKIPPED);
-            c.info[i].regime = HS_REGIME_FAILED;
+        if (hsi_batch_done_before(c.o, opt, sel->runs[i]->name, &c.info[i])) {
             c.done[i] = 1;
         } else {
             c.todo[c.ntodo++] = i;
@@ -226,8 +213,8 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
             if (k < 0) continue;
             hs_batch_run_info info;
             int has_data;
-            if (hs_batch_compute(sel->runs[k], scratch, &mine, (size_t)k, sel->n, &info, &has_data, msg, msglen) ||
-                hs_batch_commit(c.o, &info, scratch, has_data, msg, msglen)) {
+            if (hsi_batch_compute(sel->runs[k], scratch, &mine, (size_t)k, sel->n, &info, &has_data, msg, msglen) ||
+                hsi_batch_commit(c.o, &info, scratch, has_data, msg, msglen)) {
                 c.stop = c.fatal = 1;
                 continue;
             }
@@ -244,10 +231,10 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     /* the summary in the order of the runs, whichever finished first */
     for (size_t i = 0; sum->runs && i < sel->n; i++) {
         if (!c.done[i]) sum->partial = 1;
-        else (void)hs_batch_tally(sum, &c.info[i]);
+        else (void)hsi_batch_tally(sum, &c.info[i]);
     }
     if (opt->interrupt && *opt->interrupt) sum->partial = 1;
-    s = hs_batch_close(opt, c.o, partial, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
+    s = hsi_batch_close(opt, c.o, partial, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
     free(partial);
     free(c.todo);
     free(c.info);
@@ -255,7 +242,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     return s;
 }
 
-static int run_worker(const hs_study *st, const hs_batch_options *opt, const hs_selection *sel, int rank)
+static int run_worker(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, int rank)
 {
     int ok = 0;
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -278,11 +265,11 @@ static int run_worker(const hs_study *st, const hs_batch_options *opt, const hs_
         if (scratch == NULL) {
             w.write_error = 1;
             snprintf(w.error, sizeof w.error, "out of memory");
-        } else if (hs_batch_compute(sel->runs[k], scratch, &mine, (size_t)k, sel->n, &info, &w.has_data, w.error,
+        } else if (hsi_batch_compute(sel->runs[k], scratch, &mine, (size_t)k, sel->n, &info, &w.has_data, w.error,
                                     sizeof w.error)) {
             w.write_error = 1;
         } else {
-            w.status = status_code(info.status);
+            w.status = (int)info.status;
             w.regime = (int)info.regime;
             w.event = (int)info.end_event;
             w.end_time = info.end_time;
@@ -301,11 +288,11 @@ int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_s
     int rank, size;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
-    hs_selection sel;
+    hsi_selection sel;
     /* every rank read the same config, so every rank selects the same runs or fails alike */
-    if (hs_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
+    if (hsi_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
     int s = rank == 0 ? run_coordinator(st, opt, &sel, sum, size, msg, msglen) : run_worker(st, opt, &sel, rank);
-    hs_batch_selection_free(&sel);
+    hsi_batch_selection_free(&sel);
     int all[2] = {s, sum->partial};
     MPI_Bcast(all, 2, MPI_INT, 0, MPI_COMM_WORLD);
     if (rank != 0 && all[0]) hs_error(msg, msglen, HS_EINVAL, "the batch failed (rank 0 reports why)");

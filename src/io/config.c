@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "config_keys.h"
+#include "suggest.h"
 #include "hydroshell/error.h"
 #include "hydroshell/study.h"
 #include "units.h"
@@ -30,11 +31,14 @@ typedef struct reader {
     size_t msglen;
 } reader;
 
-/* A case being assembled, with where each key was last set (line 0: never). */
+/* A case being assembled, with where each key was last set (line 0: never) and in which order
+ * the keys were applied (seq), so that a refused member is blamed on the key that set it last. */
 typedef struct builder {
     hs_case c;
     int line[MAX_KEYS];
     const char *file[MAX_KEYS];
+    unsigned seq[MAX_KEYS];
+    unsigned applied;
     const config_setting_t *origin; /* the run or sweep that defines it */
 } builder;
 
@@ -57,10 +61,10 @@ static int fail(reader *r, const config_setting_t *s, const char *fmt, ...)
     return hs_error(r->msg, r->msglen, HS_EINVAL, "%s: %s", file_of(r, s), text);
 }
 
-static int key_index(const hs_key *k)
+static int key_index(const hsi_key *k)
 {
     size_t n;
-    return (int)(k - hs_keys(&n));
+    return (int)(k - hsi_keys(&n));
 }
 
 static int is_number(const config_setting_t *s)
@@ -84,22 +88,22 @@ static const char *type_name(const config_setting_t *s)
     }
 }
 
-static int in_range(const hs_key *k, double v)
+/* The reader's own range check, for keys of the I/O layer (a key with a field is judged by its
+ * owner once the case is complete). Non-finite values are refused for every key. */
+static int check_value(reader *r, const config_setting_t *s, const hsi_key *k, double v)
 {
-    if (!isfinite(v)) return 0;
-    if (k->lo_open ? !(v > k->lo) : !(v >= k->lo)) return 0;
-    if (k->hi_open ? !(v < k->hi) : !(v <= k->hi)) return 0;
-    return 1;
-}
-
-static int range_error(reader *r, const config_setting_t *s, const hs_key *k, double v)
-{
-    return fail(r, s, "%s = %g %s is out of range: it must lie in %c%g, %g%c %s", k->path, v, k->unit,
-                k->lo_open ? '(' : '[', k->lo, k->hi, k->hi_open ? ')' : ']', k->unit);
+    char m[384];
+    if (k->field != NULL) {
+        if (isfinite(v)) return HS_SUCCESS;
+        return fail(r, s, "%s = %g is not a finite number", k->path, v);
+    }
+    if (hs_check_range(v, k->lo, k->hi, k->lo_open, k->hi_open, k->path, k->unit, NULL, m, sizeof m))
+        return fail(r, s, "%s", m);
+    return HS_SUCCESS;
 }
 
 /* A real in the key's SI unit: a bare number is SI, a string carries its unit. */
-static int parse_real(reader *r, const hs_key *k, const config_setting_t *s, double *v)
+static int parse_real(reader *r, const hsi_key *k, const config_setting_t *s, double *v)
 {
     if (is_number(s)) {
         *v = config_setting_get_float(s);
@@ -112,11 +116,19 @@ static int parse_real(reader *r, const hs_key *k, const config_setting_t *s, dou
         return fail(r, s, "%s must be a number or a string with a unit (e.g. \"5.1 mm\"), not %s",
                     k->path, type_name(s));
     }
-    if (!in_range(k, *v)) return range_error(r, s, k, *v);
-    return HS_SUCCESS;
+    return check_value(r, s, k, *v);
 }
 
-static int apply_string(reader *r, builder *b, const hs_key *k, const config_setting_t *s)
+/* Records where key k was set: the line a refusal of its member will name. */
+static void note_set(reader *r, builder *b, const hsi_key *k, const config_setting_t *where)
+{
+    const int i = key_index(k);
+    b->line[i] = (int)config_setting_source_line(where);
+    b->file[i] = file_of(r, where);
+    b->seq[i] = ++b->applied;
+}
+
+static int apply_string(reader *r, builder *b, const hsi_key *k, const config_setting_t *s)
 {
     const char *v = config_setting_get_string(s);
     if (strcmp(k->path, "shell.material") == 0) {
@@ -134,43 +146,39 @@ static int apply_string(reader *r, builder *b, const hs_key *k, const config_set
     return HS_SUCCESS;
 }
 
-static int apply_value(reader *r, builder *b, const hs_key *k, const config_setting_t *s)
+static int apply_value(reader *r, builder *b, const hsi_key *k, const config_setting_t *s)
 {
     const int t = config_setting_type(s);
     switch (k->type) {
-    case HS_KEY_REAL: {
+    case HSI_KEY_REAL: {
         double v;
         if (parse_real(r, k, s, &v)) return HS_EINVAL;
-        k->set_real(&b->c, v);
+        hsi_key_set_real(k, &b->c, v);
         break;
     }
-    case HS_KEY_INT: {
+    case HSI_KEY_INT: {
         if (t != CONFIG_TYPE_INT && t != CONFIG_TYPE_INT64)
             return fail(r, s, "%s must be an integer, not %s", k->path, type_name(s));
         const long long v = config_setting_get_int64(s);
-        if (!in_range(k, (double)v)) return range_error(r, s, k, (double)v);
-        k->set_int(&b->c, (long)v);
+        if (check_value(r, s, k, (double)v)) return HS_EINVAL;
+        if (hsi_key_set_int(k, &b->c, v)) return fail(r, s, "%s = %lld is out of range: too large", k->path, v);
         break;
     }
-    case HS_KEY_ENUM: {
+    case HSI_KEY_ENUM: {
         if (t != CONFIG_TYPE_STRING) return fail(r, s, "%s must be a string, not %s", k->path, type_name(s));
         const char *v = config_setting_get_string(s);
-        int found = -1;
-        char list[256] = "";
-        for (int i = 0; k->names[i]; i++) {
-            if (strcmp(v, k->names[i]) == 0) found = i;
-            strcat(list, i ? ", " : "");
-            strncat(list, k->names[i], sizeof list - strlen(list) - 3);
-        }
-        if (found < 0) return fail(r, s, "%s: unknown value \"%s\" (one of: %s)", k->path, v, list);
-        k->set_enum(&b->c, found);
+        const int found = hs_names_find(k->names, v);
+        char list[256];
+        if (found < 0)
+            return fail(r, s, "%s: unknown value \"%s\" (one of: %s)", k->path, v, hs_names_join(k->names, list, sizeof list));
+        hsi_key_set_int(k, &b->c, found);
         break;
     }
-    case HS_KEY_STRING:
+    case HSI_KEY_STRING:
         if (t != CONFIG_TYPE_STRING) return fail(r, s, "%s must be a string, not %s", k->path, type_name(s));
         if (apply_string(r, b, k, s)) return HS_EINVAL;
         break;
-    case HS_KEY_REAL_LIST: {
+    case HSI_KEY_REAL_LIST: {
         double v[HS_SNAPSHOTS_MAX > HS_PROBES_MAX ? HS_SNAPSHOTS_MAX : HS_PROBES_MAX];
         int n = 0;
         if (t == CONFIG_TYPE_ARRAY || t == CONFIG_TYPE_LIST) {
@@ -191,9 +199,7 @@ static int apply_value(reader *r, builder *b, const hs_key *k, const config_sett
         break;
     }
     }
-    const int i = key_index(k);
-    b->line[i] = config_setting_source_line(s);
-    b->file[i] = file_of(r, s);
+    note_set(r, b, k, s);
     return HS_SUCCESS;
 }
 
@@ -212,7 +218,7 @@ static int apply_section(reader *r, builder *b, const config_setting_t *g, const
         const config_setting_t *s = config_setting_get_elem(g, (unsigned)i);
         char path[128];
         snprintf(path, sizeof path, "%s.%s", section, config_setting_name(s));
-        const hs_key *k = hs_key_find(path);
+        const hsi_key *k = hsi_key_find(path);
         if (k == NULL) return unknown_key(r, s, path);
         if (k->batch_only && !is_defaults)
             return fail(r, s, "%s applies to the whole batch: set it in `defaults` (or use -o)", path);
@@ -257,7 +263,7 @@ static int apply_layer(reader *r, builder *b, const config_setting_t *g, const c
         }
         /* a key written without its section ("thickness = ...") or a misspelt section */
         size_t nk;
-        const hs_key *keys = hs_keys(&nk);
+        const hsi_key *keys = hsi_keys(&nk);
         for (size_t k = 0; k < nk; k++) {
             const char *dot = strchr(keys[k].path, '.');
             if (strcmp(dot + 1, name) == 0)
@@ -266,11 +272,11 @@ static int apply_layer(reader *r, builder *b, const config_setting_t *g, const c
         const char *best = NULL;
         size_t bd = 3;
         for (size_t k = 0; k < NSECTIONS; k++) {
-            const size_t d = hs_edit_distance(name, sections[k]);
+            const size_t d = hsi_edit_distance(name, sections[k]);
             if (d < bd) bd = d, best = sections[k];
         }
         for (int e = 0; extra && extra[e]; e++) {
-            const size_t d = hs_edit_distance(name, extra[e]);
+            const size_t d = hsi_edit_distance(name, extra[e]);
             if (d < bd) bd = d, best = extra[e];
         }
         if (best) return fail(r, s, "unknown key '%s' in %s (did you mean '%s'?)", name, what, best);
@@ -279,73 +285,58 @@ static int apply_layer(reader *r, builder *b, const config_setting_t *g, const c
     return HS_SUCCESS;
 }
 
-/* A cross-key error, reported where `path` was set (or where the run is defined). */
-static int key_fail(reader *r, const builder *b, const char *path, const char *text)
+/* A refusal by the check of member `field`, reported where the key that set it last was set
+ * (or where the run is defined, when the value is a default or no key names the member). */
+static int member_fail(reader *r, const builder *b, const char *field, const char *text)
 {
-    const int i = key_index(hs_key_find(path));
-    if (b->line[i] > 0)
-        return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%d: run '%s': %s", b->file[i], b->line[i],
-                        b->c.name, text);
+    size_t nk;
+    const hsi_key *keys = hsi_keys(&nk);
+    int best = -1;
+    for (size_t i = 0; field && i < nk; i++)
+        if (b->line[i] > 0 && hsi_key_has_field(&keys[i], field) && (best < 0 || b->seq[i] > b->seq[best]))
+            best = (int)i;
+    if (best >= 0)
+        return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%d: run '%s': %s: %s", b->file[best], b->line[best],
+                        b->c.name, keys[best].path, text);
     return fail(r, b->origin, "run '%s': %s", b->c.name, text);
 }
 
-/* Everything that depends on more than one key, once the case is complete. */
+/* The material's constants where no key set them, then every check of the owners (through
+ * hs_case_setup), so that `check` refuses what a run would refuse. */
 static int finish(reader *r, builder *b, hs_case *out)
 {
     hs_case *c = &b->c;
     const hs_material *mat = hs_material_find(c->material);
-    if (!b->line[key_index(hs_key_find("shell.youngs_modulus"))]) c->params.youngs_modulus = mat->youngs_modulus;
-    if (!b->line[key_index(hs_key_find("shell.poisson_ratio"))]) c->params.poisson_ratio = mat->poisson_ratio;
-    if (!b->line[key_index(hs_key_find("shell.density"))]) c->params.shell_density = mat->density;
-    if (!(c->params.thickness < c->params.radius))
-        return key_fail(r, b, "shell.thickness", "the thickness must be smaller than the radius");
-    char m[256];
-    if (hs_params_validate(&c->params, m, sizeof m)) return fail(r, b->origin, "run '%s': %s", c->name, m);
-    /* the linear solver follows the method unless one is given: fixed point for Adams, KLU (the
-     * faster of the two Newton solvers, benchmarks/README.md) for BDF, dense for the rigid circle */
-    /* the rigid circle's one state c ~ sqrt(t) converges better under BDF (test `integrate`) */
-    if (!b->line[key_index(hs_key_find("solver.method"))] && c->model.structure == HS_STRUCTURE_RIGID)
-        c->method = HS_METHOD_BDF;
-    if (!b->line[key_index(hs_key_find("solver.linear_solver"))])
-        c->linear_solver = c->method == HS_METHOD_ADAMS ? HS_LINSOL_FIXED_POINT
-                           : c->model.structure == HS_STRUCTURE_ELASTIC ? HS_LINSOL_KLU : HS_LINSOL_DENSE;
-    if (c->linear_solver == HS_LINSOL_FIXED_POINT && c->method != HS_METHOD_ADAMS)
-        return key_fail(r, b, "solver.linear_solver", "linear_solver \"fixed_point\" needs method \"adams\"");
-    if (c->linear_solver == HS_LINSOL_KLU && c->model.structure != HS_STRUCTURE_ELASTIC)
-        return key_fail(r, b, "solver.linear_solver", "the KLU Jacobian exists for the elastic structure only");
-    if (c->contact_gap > 0.0 && !(c->contact_gap < c->params.depth))
-        return key_fail(r, b, "model.contact_gap", "contact_gap must be smaller than the water depth");
-    if (c->entry_depth > 0.0 && !(c->entry_depth < c->params.depth))
-        return key_fail(r, b, "model.entry_depth", "entry_depth must be smaller than the water depth");
+    if (!b->line[key_index(hsi_key_find("shell.youngs_modulus"))]) c->params.youngs_modulus = mat->youngs_modulus;
+    if (!b->line[key_index(hsi_key_find("shell.poisson_ratio"))]) c->params.poisson_ratio = mat->poisson_ratio;
+    if (!b->line[key_index(hsi_key_find("shell.density"))]) c->params.shell_density = mat->density;
+    hs_nondim nd;
+    hs_run_options ro;
+    double dt, snaps[HS_SNAPSHOTS_MAX];
+    const char *field = NULL;
+    char m[512];
+    if (hs_case_setup(c, &nd, &ro, &dt, snaps, &field, m, sizeof m)) return member_fail(r, b, field, m);
     *out = *c;
     return HS_SUCCESS;
 }
 
 hs_case hs_case_default(void)
 {
-    hs_case c;
-    memset(&c, 0, sizeof c);
-    snprintf(c.material, sizeof c.material, "steel");
-    c.params = hs_params_steel_default();
-    c.model = hs_model_options_default();
-    const hs_run_options ro = hs_run_options_default();
-    c.max_contact_angle = ro.max_contact_angle;
-    c.contact_gap = 0.0;
-    c.capture_angle = ro.capture_angle;
-    c.integrator = ro.integrator;
-    c.method = ro.method;
-    c.linear_solver = ro.linear_solver;
-    c.rtol = ro.rtol;
-    c.atol_displacement = ro.atol_displacement;
-    c.atol_velocity = ro.atol_velocity;
-    c.atol_contact = ro.atol_contact;
-    c.time_step_nd = ro.rk4_step;
-    c.max_steps = ro.max_steps;
-    c.max_order = ro.max_order;
-    c.sample_interval = 1e-5;
-    c.n_probes = 4;
-    for (int i = 0; i < 4; i++) c.probe_angles[i] = 10.0 * i * 3.14159265358979323846 / 180.0;
-    c.snapshot_points = 101;
+    hs_case c = {
+        .material = "steel",
+        .params = hs_params_steel_default(),
+        .model = hs_model_options_default(),
+        .run = hs_run_options_default(),
+        .time_step = NAN,
+        .end_time = NAN,
+        .max_step = NAN,
+        .contact_gap = NAN,
+        .entry_depth = NAN,
+        .sample_interval = 1e-5,
+        .n_probes = 4,
+        .snapshot_points = 101,
+    };
+    for (int i = 0; i < 4; i++) c.probe_angles[i] = 10.0 * i * HS_PI / 180.0;
     return c;
 }
 
@@ -404,7 +395,7 @@ static int read_runs(reader *r, table *t, const builder *base, const config_sett
 }
 
 typedef struct axis {
-    const hs_key *key;
+    const hsi_key *key;
     const config_setting_t *where;  /* the key (or vary) setting */
     const config_setting_t *values; /* list of values, or NULL for a range */
     double from, to;
@@ -417,9 +408,9 @@ static int read_axis(reader *r, axis *a, const config_setting_t *g, const char *
 {
     memset(a, 0, sizeof *a);
     a->where = where;
-    a->key = hs_key_find(keypath);
+    a->key = hsi_key_find(keypath);
     if (a->key == NULL) return unknown_key(r, where, keypath);
-    if (a->key->type == HS_KEY_REAL_LIST || a->key->batch_only)
+    if (a->key->type == HSI_KEY_REAL_LIST || a->key->batch_only)
         return fail(r, where, "%s cannot be swept", keypath);
     const config_setting_t *values = config_setting_get_member(g, "values");
     const config_setting_t *from = config_setting_get_member(g, "from");
@@ -438,10 +429,10 @@ static int read_axis(reader *r, axis *a, const config_setting_t *g, const char *
     }
     if (!from || !to || !steps)
         return fail(r, where, "sweep over %s needs `values` or all of `from`, `to`, `steps`", keypath);
-    if (a->key->type != HS_KEY_REAL && a->key->type != HS_KEY_INT)
+    if (a->key->type != HSI_KEY_REAL && a->key->type != HSI_KEY_INT)
         return fail(r, from, "%s takes `values`, not a range", keypath);
-    const hs_key real = {a->key->path, HS_KEY_REAL, a->key->unit, a->key->lo, a->key->hi, a->key->lo_open,
-                         a->key->hi_open, 0, NULL, NULL, NULL, NULL, NULL, 0};
+    hsi_key real = *a->key;
+    real.type = HSI_KEY_REAL;
     if (parse_real(r, &real, from, &a->from) || parse_real(r, &real, to, &a->to)) return HS_EINVAL;
     if (config_setting_type(steps) != CONFIG_TYPE_INT) return fail(r, steps, "`steps` must be an integer");
     a->n = config_setting_get_int(steps);
@@ -469,16 +460,15 @@ static int apply_axis(reader *r, builder *b, const axis *a, int i)
 {
     if (a->values) return apply_value(r, b, a->key, config_setting_get_elem(a->values, (unsigned)i));
     const double v = axis_value(a, i);
-    if (a->key->type == HS_KEY_INT) {
+    if (a->key->type == HSI_KEY_INT) {
         if (fabs(v - round(v)) > 1e-9 * fmax(1.0, fabs(v)))
             return fail(r, a->where, "the range of %s gives %g, not an integer", a->key->path, v);
-        a->key->set_int(&b->c, (long)round(v));
+        if (hsi_key_set_int(a->key, &b->c, (long long)round(v)))
+            return fail(r, a->where, "the range of %s gives %g, out of range", a->key->path, v);
     } else {
-        a->key->set_real(&b->c, v);
+        hsi_key_set_real(a->key, &b->c, v);
     }
-    const int k = key_index(a->key);
-    b->line[k] = config_setting_source_line(a->where);
-    b->file[k] = file_of(r, a->where);
+    note_set(r, b, a->key, a->where);
     return HS_SUCCESS;
 }
 
@@ -629,7 +619,7 @@ static int load(reader *r, hs_study *st, table *t)
         size_t bd = 3;
         for (int k = 0; k < 3; k++) {
             ok |= strcmp(name, top[k]) == 0;
-            const size_t d = hs_edit_distance(name, top[k]);
+            const size_t d = hsi_edit_distance(name, top[k]);
             if (d < bd) bd = d, best = top[k];
         }
         if (!ok && best) return fail(r, s, "unknown top-level key '%s' (did you mean '%s'?)", name, best);
@@ -725,33 +715,24 @@ const hs_case *hs_study_find(const hs_study *s, const char *name)
 }
 
 int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd,
-                  double *snapshots_nd, char *msg, size_t msglen)
+                  double *snapshots_nd, const char **field, char *msg, size_t msglen)
 {
-    int s = hs_params_nondim(&c->params, nd, msg, msglen);
+    if (field) *field = NULL;
+    int s = hs_params_check(&c->params, field, msg, msglen);
+    if (!s) s = hs_params_nondim(&c->params, nd, msg, msglen);
+    if (!s) s = hs_model_options_check(&c->model, field, msg, msglen);
     if (s) return s;
     const double T = nd->time_scale, L = nd->length_scale;
-    *ro = hs_run_options_default();
-    ro->integrator = c->integrator;
-    ro->method = c->method;
-    ro->linear_solver = c->linear_solver;
-    ro->rtol = c->rtol;
-    ro->atol_displacement = c->atol_displacement;
-    ro->atol_velocity = c->atol_velocity;
-    ro->atol_contact = c->atol_contact;
-    ro->max_order = c->max_order;
-    ro->max_steps = c->max_steps;
-    ro->max_step = c->max_step / T;
-    ro->rk4_step = c->time_step > 0.0 ? c->time_step / T : c->time_step_nd;
-    if (c->end_time > 0.0) ro->t_end = c->end_time / T;
-    else if (c->end_time_nd > 0.0) ro->t_end = c->end_time_nd;
-    ro->t0 = c->start_time_nd;
-    ro->max_contact_angle = c->max_contact_angle;
-    if (c->contact_gap > 0.0) ro->contact_gap = c->contact_gap / L;
-    ro->capture_angle = c->capture_angle;
-    if (c->entry_depth > 0.0) ro->entry_depth = c->entry_depth / L;
+    *ro = c->run;
+    /* the SI settings, where given (NaN: not given) */
+    if (!isnan(c->time_step)) ro->rk4_step = c->time_step / T;
+    if (!isnan(c->end_time)) ro->t_end = c->end_time / T;
+    if (!isnan(c->max_step)) ro->max_step = c->max_step / T;
+    if (!isnan(c->contact_gap)) ro->contact_gap = c->contact_gap / L;
+    if (!isnan(c->entry_depth)) ro->entry_depth = c->entry_depth / L;
     *sample_interval_nd = c->sample_interval / T;
     for (int i = 0; i < c->n_snapshots; i++) snapshots_nd[i] = c->snapshot_times[i] / T;
     ro->snapshot_times = c->n_snapshots ? snapshots_nd : NULL;
     ro->n_snapshot_times = (size_t)c->n_snapshots;
-    return HS_SUCCESS;
+    return hs_run_options_check(ro, nd, &c->model, field, msg, msglen);
 }

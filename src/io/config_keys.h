@@ -1,6 +1,11 @@
 /* The keys a config file may set (private to the config reader): one table, from which the
- * reader parses, checks ranges, suggests near misses and docs/config.md is kept honest (test
- * `config` checks that every key is documented). */
+ * reader parses, stores, checks and suggests near misses, and docs/config.md is kept honest
+ * (test `config` checks that every key is documented).
+ *
+ * A key's value is checked once, by the module that owns it: keys naming a `field` (a member of
+ * hs_params, hs_model_options or hs_run_options, error.h) are judged by that struct's check
+ * when the case is complete, and the reader points the refusal at the line that set the key;
+ * keys of the I/O layer itself (samples, probes, snapshots) carry their range here. */
 #ifndef HYDROSHELL_CONFIG_KEYS_H
 #define HYDROSHELL_CONFIG_KEYS_H
 
@@ -8,35 +13,38 @@
 
 #include "hydroshell/study.h"
 
-typedef enum hs_key_type {
-    HS_KEY_REAL,      /* a number in SI, or a string "number unit" */
-    HS_KEY_INT,
-    HS_KEY_ENUM,      /* one of `names` */
-    HS_KEY_STRING,
-    HS_KEY_REAL_LIST  /* a list or array of reals as above */
-} hs_key_type;
+typedef enum hsi_key_type {
+    HSI_KEY_REAL,      /* a number in SI, or a string "number unit" */
+    HSI_KEY_INT,
+    HSI_KEY_ENUM,      /* one of `names` */
+    HSI_KEY_STRING,
+    HSI_KEY_REAL_LIST  /* a list or array of reals as above */
+} hsi_key_type;
 
-typedef struct hs_key {
-    const char *path; /* "section.name" */
-    hs_key_type type;
-    const char *unit; /* SI unit of reals ("m", "Pa", "kg/m3", "m/s", "s", "rad", "1") */
-    double lo, hi;    /* allowed range (for lists: of each element) */
+typedef struct hsi_key {
+    const char *path;   /* "section.name" */
+    hsi_key_type type;
+    const char *unit;   /* SI unit of reals ("m", "Pa", "kg/m3", "m/s", "s", "rad", "1") */
+    /* The member(s) whose owner checks the value, space-separated; NULL: the range below. */
+    const char *field;
+    double lo, hi;      /* the reader's own range (field NULL; for lists: of each element) */
     int lo_open, hi_open;
-    int batch_only;   /* allowed in `defaults` only (applies to the whole batch) */
-    const char *const *names; /* enum names, NULL-terminated */
-    /* Stores a parsed value: real (SI), integer, enum index or string; the list setter gets
-     * the values and their count. */
+    int batch_only;     /* allowed in `defaults` only (applies to the whole batch) */
+    const hs_names *names; /* enum values */
+    /* Where a plain value goes: offset into hs_case and, for integers and enums, the member's
+     * size. Keys that set more than one member have a setter instead. */
+    size_t offset, size;
     void (*set_real)(hs_case *c, double v);
-    void (*set_int)(hs_case *c, long v);
-    void (*set_enum)(hs_case *c, int index);
     void (*set_list)(hs_case *c, const double *v, int n);
     int list_max;
-} hs_key;
+} hsi_key;
 
-const hs_key *hs_keys(size_t *count);
-const hs_key *hs_key_find(const char *path);
-
-/* Levenshtein distance, for suggestions. */
-size_t hs_edit_distance(const char *a, const char *b);
+const hsi_key *hsi_keys(size_t *count);
+const hsi_key *hsi_key_find(const char *path);
+/* Stores a parsed value: a real (SI), an integer or an enum index (checked to fit the member). */
+void hsi_key_set_real(const hsi_key *k, hs_case *c, double v);
+int hsi_key_set_int(const hsi_key *k, hs_case *c, long long v);
+/* 1 if the key is judged by the check of member `field`. */
+int hsi_key_has_field(const hsi_key *k, const char *field);
 
 #endif

@@ -17,6 +17,8 @@
 
 #define CHUNK 256
 
+HS_NAMES_DEFINE(hs_run_status, hs_run_status, HS_RUN_STATUS_LIST, HS_RUN_STATUS_COUNT, "run status")
+
 void hs_output_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 
 /* ---- small HDF5 helpers: each returns 0 or -1 ---- */
@@ -281,15 +283,15 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
     return s;
 }
 
-int hs_output_run_status(hs_output *o, const char *name, char *status, size_t len)
+int hs_output_run_status(hs_output *o, const char *name, hs_run_status *status)
 {
-    status[0] = '\0';
-    if (H5Lexists(o->runs, name, H5P_DEFAULT) <= 0) return HS_SUCCESS;
+    if (H5Lexists(o->runs, name, H5P_DEFAULT) <= 0) return HS_EINVAL;
     hid_t g = H5Gopen2(o->runs, name, H5P_DEFAULT);
     if (g < 0) return HS_EINVAL;
-    read_attr_str(g, "status", status, len);
+    char text[32];
+    const int s = read_attr_str(g, "status", text, sizeof text) || hs_run_status_parse(text, status);
     H5Gclose(g);
-    return HS_SUCCESS;
+    return s ? HS_EINVAL : HS_SUCCESS;
 }
 
 int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msglen)
@@ -297,7 +299,7 @@ int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msgl
     if (H5Lexists(o->runs, name, H5P_DEFAULT) > 0) return HS_SUCCESS;
     errno = 0;
     hid_t g = H5Gcreate2(o->runs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const int s = g < 0 || attr_str(g, "status", "pending");
+    const int s = g < 0 || attr_str(g, "status", hs_run_status_name(HS_RUN_PENDING));
     if (g >= 0) H5Gclose(g);
     return s ? h5_fail(msg, msglen, "cannot create a run group", o->path) : HS_SUCCESS;
 }
@@ -348,7 +350,7 @@ int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen
     static const char *const attrs[] = {"regime", "end_event", "message", "end_time"};
     for (size_t i = 0; !s && i < sizeof attrs / sizeof attrs[0]; i++)
         if (H5Aexists(g, attrs[i]) > 0) s = H5Adelete(g, attrs[i]) < 0;
-    if (!s) s = attr_str(g, "status", "running");
+    if (!s) s = attr_str(g, "status", hs_run_status_name(HS_RUN_RUNNING));
     if (g >= 0) H5Gclose(g);
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     return s ? h5_fail(msg, msglen, "cannot mark a run as running", o->path) : HS_SUCCESS;
@@ -425,8 +427,8 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
             ds_double(g, "time_scale", nd->time_scale, "s") ||
             ds_double(g, "length_scale", nd->length_scale, "m") ||
             ds_double(g, "pressure_scale", nd->pressure_scale, "Pa") ||
-            attr_str(g, "structure", c->model.structure == HS_STRUCTURE_RIGID ? "rigid" : "elastic") ||
-            attr_str(g, "motion", c->model.motion == HS_MOTION_CONSTANT_VELOCITY ? "constant_velocity" : "free");
+            attr_str(g, "structure", hs_structure_name(c->model.structure)) ||
+            attr_str(g, "motion", hs_motion_name(c->model.motion));
     H5Gclose(g);
     return s ? -1 : 0;
 }
@@ -569,23 +571,19 @@ int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, c
     return HS_SUCCESS;
 }
 
-static const char *integrator_name(const hs_run_options *ro)
-{
-    return ro->integrator == HS_INTEGRATOR_RK4 ? "rk4" : "cvode";
-}
-
-static int write_solver(hid_t file, const hs_run_options *ro, const hs_run_result *res, double T, double L)
+/* The settings as run (resolved) and the statistics. */
+static int write_solver(hid_t file, const hs_run_result *res, double T, double L)
 {
     hid_t g = H5Gcreate2(file, "solver", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
-    const char *linsol = ro->linear_solver == HS_LINSOL_KLU ? "klu"
-                         : ro->linear_solver == HS_LINSOL_FIXED_POINT ? "fixed_point" : "dense";
-    int s = attr_str(g, "integrator", integrator_name(ro)) ||
-            attr_str(g, "method", ro->method == HS_METHOD_ADAMS ? "adams" : "bdf") || attr_str(g, "linear_solver", linsol) ||
+    const hs_run_options *ro = &res->options;
+    int s = attr_str(g, "integrator", hs_integrator_name(ro->integrator)) ||
+            attr_str(g, "method", hs_method_name(ro->method)) ||
+            attr_str(g, "linear_solver", hs_linear_solver_name(ro->linear_solver)) ||
             ds_double(g, "rtol", ro->rtol, "1") || ds_double(g, "atol_displacement", ro->atol_displacement, "1") ||
             ds_double(g, "atol_velocity", ro->atol_velocity, "1") || ds_double(g, "atol_contact", ro->atol_contact, "1") ||
-            ds_double(g, "time_step", res->rk4_step * T, "s") || ds_double(g, "end_time", ro->t_end * T, "s") ||
-            ds_double(g, "start_time", res->t0 * T, "s") ||
+            ds_double(g, "time_step", ro->rk4_step * T, "s") || ds_double(g, "end_time", ro->t_end * T, "s") ||
+            ds_double(g, "start_time", ro->t0 * T, "s") ||
             ds_double(g, "max_contact_angle", ro->max_contact_angle, "rad") ||
             ds_double(g, "contact_gap", ro->contact_gap * L, "m") ||
             ds_double(g, "capture_angle", ro->capture_angle, "rad") || ds_double(g, "entry_depth", ro->entry_depth * L, "m") ||
@@ -640,8 +638,8 @@ static int write_events(hid_t file, const hs_run_result *res, double T, double L
     return s ? -1 : 0;
 }
 
-int hs_run_writer_finish(hs_run_writer *w, const hs_run_options *ro, const hs_run_result *res,
-                         const double *y, size_t ny, char *msg, size_t msglen)
+int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const double *y, size_t ny, char *msg,
+                         size_t msglen)
 {
     errno = 0;
     double T = 0.0, L = 0.0;
@@ -655,7 +653,7 @@ int hs_run_writer_finish(hs_run_writer *w, const hs_run_options *ro, const hs_ru
         H5Dclose(d);
         H5Gclose(g);
     }
-    int s = flush_rows(w) || write_solver(w->file, ro, res, T, L) || write_events(w->file, res, T, L) ||
+    int s = flush_rows(w) || write_solver(w->file, res, T, L) || write_events(w->file, res, T, L) ||
             ds_vector(w->file, "final_state", ny, y, "1") ||
             ds_double(w->file, "max_penetration", (1.0 - res->min_gap) * L, "m");
     for (int i = 0; i < NCOL; i++)
@@ -738,9 +736,9 @@ static int scales(hid_t run)
     return s;
 }
 
-int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, const char *status,
-                         const char *regime, const char *end_event, double end_time, const char *message,
-                         char *msg, size_t msglen)
+int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status,
+                         hs_regime regime, hs_event_kind end_event, double end_time, const char *message, char *msg,
+                         size_t msglen)
 {
     errno = 0;
     hid_t run = H5Gopen2(o->runs, name, H5P_DEFAULT);
@@ -754,9 +752,9 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, co
         if (!s) s = scales(run);
     }
     if (!s)
-        s = attr_str(run, "regime", regime) || attr_str(run, "end_event", end_event) ||
+        s = attr_str(run, "regime", hs_regime_name(regime)) || attr_str(run, "end_event", hs_event_name(end_event)) ||
             attr_str(run, "message", message) || attr_double(run, "end_time", end_time) ||
-            attr_str(run, "status", status);
+            attr_str(run, "status", hs_run_status_name(status));
     if (run >= 0) H5Gclose(run);
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     return s ? h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
@@ -899,7 +897,7 @@ int hs_output_merge(const char *out, const char *const *inputs, size_t n, int fo
             s = hs_error(msg, msglen, HS_EINVAL, "cannot remove %s: %s", out, strerror(errno));
     }
     if (!s) {
-        hs_study st = {cfg_path, config, strlen(config), NULL, 0, NULL};
+        hs_study st = {.path = cfg_path, .text = config, .text_len = strlen(config)};
         s = hs_output_create(out, &st, (const char *const *)names, nnames, NULL, &o, msg, msglen);
     }
     for (size_t k = 0; !s && k < nnames; k++) {
