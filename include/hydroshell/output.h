@@ -31,6 +31,11 @@ HS_NAMES_DECLARE(hs_run_status, hs_run_status, HS_RUN_STATUS_LIST, HS_RUN_STATUS
 
 /* Silences HDF5's own error printing (process-wide); hydroshell reports errors itself. */
 void hs_output_quiet(void);
+/* For a program: hs_output_quiet, and HDF5's exit handler off, because HDF5 1.10 crashes in it
+ * when a file's close failed (a full disk). The program then closes the library itself with
+ * hs_output_library_close, and only when no write failed. */
+void hs_output_library_init(void);
+void hs_output_library_close(void);
 
 typedef struct hs_output hs_output;
 
@@ -89,6 +94,34 @@ void hs_run_writer_free(hs_run_writer *w);
 int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status,
                          hs_regime regime, hs_event_kind end_event, double end_time, const char *message, char *msg,
                          size_t msglen);
+
+/* ---- reading a results file (hydroshell info, merge) ---- */
+
+typedef struct hs_results hs_results;
+
+/* What a results file records of one run. */
+typedef struct hs_results_run {
+    char name[HS_NAME_MAX];
+    hs_run_status status;    /* HS_RUN_STATUS_COUNT: none recorded */
+    hs_regime regime;        /* HS_REGIME_COUNT: none recorded (a pending or running run) */
+    hs_event_kind end_event; /* HS_EVENT_COUNT: none recorded */
+    double end_time;         /* [s]; NaN: none recorded */
+    char message[256];
+    int n_probes;            /* 0: no strain series (rigid, pending) */
+    double probe_angle[HS_PROBES_MAX]; /* [degree] */
+    double peak_inner[HS_PROBES_MAX];  /* the inner strain of largest magnitude at each probe [1] */
+} hs_results_run;
+
+/* Opens a results file read-only: its provenance, /config, /run_table and the list of /runs.
+ * HS_EINVAL with a message if it is no HDF5 file, not a hydroshell one or too damaged to list. */
+int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen);
+void hs_results_close(hs_results *r);
+/* The runs in /runs (in the order they were declared), /config, the shard attribute ("" if none). */
+size_t hs_results_count(const hs_results *r);
+const char *hs_results_config(const hs_results *r);
+const char *hs_results_shard(const hs_results *r);
+/* Run i (< hs_results_count) with the peak inner strain at each probe. */
+int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *run, char *msg, size_t msglen);
 
 /* Combines shard files (hydroshell run --shard i/n) into out: the same groups, data and order
  * as one batch would have written. Refuses inputs from different configs or run tables, a

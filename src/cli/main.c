@@ -8,8 +8,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <hdf5.h>
-
 #include "cli.h"
 #include "hydroshell/batch.h"
 #include "hydroshell/hydroshell.h"
@@ -177,109 +175,128 @@ static void default_output(const hs_study *st, char *out, size_t len)
     strncat(out, ".h5", len - strlen(out) - 1);
 }
 
-static int cmd_run(int argc, char **argv, int rank, int size)
+/* The arguments of `run`. */
+typedef struct run_args {
+    const char *file, *out;
+    int force, resume, quiet, shard_i, shard_n;
+    const char **only; /* argc entries */
+    size_t n_only;
+} run_args;
+
+/* Parses the arguments after `run`; EXIT_OK or EXIT_USAGE (after a message). */
+static int parse_run_args(int argc, char **argv, run_args *a)
 {
-    const char *file = NULL, *out = NULL;
-    int force = 0, resume = 0, quiet = rank != 0, shard_i = 0, shard_n = 0;
-    const char **only = calloc((size_t)argc, sizeof *only);
-    size_t n_only = 0;
-    if (only == NULL) {
-        fprintf(stderr, "hydroshell: out of memory\n");
-        return EXIT_ERROR;
-    }
-    int rc = EXIT_OK;
-    for (int i = 0; i < argc && rc == EXIT_OK; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            if (i + 1 >= argc) rc = die_usage("%s needs a file name", a);
-            else out = argv[++i];
-        } else if (strcmp(a, "--only") == 0) {
-            if (i + 1 >= argc) rc = die_usage("%s needs a run name", a);
-            else only[n_only++] = argv[++i];
-        } else if (strcmp(a, "--shard") == 0) {
+    for (int i = 0; i < argc; i++) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
+            if (i + 1 >= argc) return die_usage("%s needs a file name", arg);
+            a->out = argv[++i];
+        } else if (strcmp(arg, "--only") == 0) {
+            if (i + 1 >= argc) return die_usage("%s needs a run name", arg);
+            a->only[a->n_only++] = argv[++i];
+        } else if (strcmp(arg, "--shard") == 0) {
             char tail;
-            if (i + 1 >= argc || sscanf(argv[i + 1], "%d/%d%c", &shard_i, &shard_n, &tail) != 2 || shard_n < 1 ||
-                shard_i < 0 || shard_i >= shard_n)
-                rc = die_usage("--shard needs I/N with 0 <= I < N (got '%s')", i + 1 < argc ? argv[i + 1] : "");
+            if (i + 1 >= argc || sscanf(argv[i + 1], "%d/%d%c", &a->shard_i, &a->shard_n, &tail) != 2 ||
+                a->shard_n < 1 || a->shard_i < 0 || a->shard_i >= a->shard_n)
+                return die_usage("--shard needs I/N with 0 <= I < N (got '%s')", i + 1 < argc ? argv[i + 1] : "");
             i++;
-        } else if (strcmp(a, "--resume") == 0) {
-            resume = 1;
-        } else if (strcmp(a, "--force") == 0) {
-            force = 1;
-        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
-            quiet = 1;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            rc = die_usage("run: unknown option '%s'", a);
-        } else if (file) {
-            rc = die_usage("run: one config file only (extra '%s')", a);
+        } else if (strcmp(arg, "--resume") == 0) {
+            a->resume = 1;
+        } else if (strcmp(arg, "--force") == 0) {
+            a->force = 1;
+        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
+            a->quiet = 1;
+        } else if (arg[0] == '-' && arg[1] != '\0') {
+            return die_usage("run: unknown option '%s'", arg);
+        } else if (a->file) {
+            return die_usage("run: one config file only (extra '%s')", arg);
         } else {
-            file = a;
+            a->file = arg;
         }
     }
-    if (rc == EXIT_OK && file == NULL) rc = die_usage("%s", "run: no config file given");
-    if (rc == EXIT_OK && force && resume) rc = die_usage("%s", "run: --force and --resume exclude each other");
-    if (rc != EXIT_OK) {
-        free(only);
-        return rc;
-    }
-    hs_study *st;
-    char msg[1024];
-    if (hs_study_load(file, &st, msg, sizeof msg)) {
-        if (rank == 0) fprintf(stderr, "hydroshell: %s\n", msg);
-        free(only);
-        return EXIT_ERROR;
-    }
-    char outbuf[4096];
-    if (out == NULL) {
-        default_output(st, outbuf, sizeof outbuf);
-        out = outbuf;
-    }
+    if (a->file == NULL) return die_usage("%s", "run: no config file given");
+    if (a->force && a->resume) return die_usage("%s", "run: --force and --resume exclude each other");
+    return EXIT_OK;
+}
+
+static void catch_signals(void)
+{
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    progress_state ps = {isatty(STDERR_FILENO), quiet, now(), 0.0, 0};
-    hs_batch_options bo = {.output = out, .force = force, .resume = resume, .only = only, .n_only = n_only,
-                           .shard_index = shard_i, .shard_count = shard_n, .progress = progress,
-                           .progress_ctx = &ps, .interrupt = &interrupted};
-    hs_batch_summary sum;
-    const int s = size > 1 ? hs_batch_run_mpi(st, &bo, &sum, msg, sizeof msg) : hs_batch_run(st, &bo, &sum, msg, sizeof msg);
-    if (rank != 0) {
-        /* the other ranks computed; rank 0 reports */
-        hs_batch_summary_free(&sum);
-        hs_study_free(st);
-        free(only);
-        return s ? EXIT_ERROR : EXIT_OK;
-    }
-    if (ps.tty && !quiet) fprintf(stderr, "\r\033[K");
+}
+
+/* The summary table on stdout, and the exit status. */
+static int report(const hs_batch_summary *sum, const char *out, int status, const char *msg)
+{
     printf("%-20s %-12s %-15s %-16s %12s %9s\n", "run", "status", "regime", "end event", "end [ms]", "wall [s]");
-    for (size_t i = 0; i < sum.n; i++) {
-        const hs_batch_run_info *r = &sum.runs[i];
-        const char *status = hs_run_status_name(r->status);
+    for (size_t i = 0; i < sum->n; i++) {
+        const hs_batch_run_info *r = &sum->runs[i];
+        const char *st = hs_run_status_name(r->status);
         if (r->status == HS_RUN_SKIPPED) {
-            printf("%-20s %-12s (completed earlier)\n", r->name, status);
+            printf("%-20s %-12s (completed earlier)\n", r->name, st);
             continue;
         }
-        printf("%-20s %-12s %-15s %-16s %12.6g %9.3f\n", r->name, status, hs_regime_name(r->regime),
+        printf("%-20s %-12s %-15s %-16s %12.6g %9.3f\n", r->name, st, hs_regime_name(r->regime),
                hs_event_name(r->end_event), r->end_time * 1e3, r->wall_seconds);
         if (r->status == HS_RUN_FAILED) printf("    %s\n", r->message);
     }
-    printf("%zu completed, %zu failed, %zu interrupted, %zu skipped -> %s%s\n", sum.completed, sum.failed,
-           sum.interrupted, sum.skipped, out, sum.partial ? ".partial" : "");
-    if (s) {
+    printf("%zu completed, %zu failed, %zu interrupted, %zu skipped -> %s%s\n", sum->completed, sum->failed,
+           sum->interrupted, sum->skipped, out, sum->partial ? ".partial" : "");
+    if (status) {
         fprintf(stderr, "hydroshell: %s\n", msg);
-        rc = EXIT_ERROR;
-    } else if (sum.partial) {
+        return EXIT_ERROR;
+    }
+    if (sum->partial) {
         fprintf(stderr, "hydroshell: interrupted; results so far in %s.partial (continue with --resume)\n", out);
-        rc = EXIT_INTERRUPTED;
-    } else if (sum.failed) {
-        rc = EXIT_RUNS_FAILED;
+        return EXIT_INTERRUPTED;
+    }
+    return sum->failed ? EXIT_RUNS_FAILED : EXIT_OK;
+}
+
+static int cmd_run(int argc, char **argv, int rank, int size)
+{
+    run_args a = {.quiet = rank != 0, .only = calloc((size_t)argc + 1, sizeof(const char *))};
+    if (a.only == NULL) {
+        fprintf(stderr, "hydroshell: out of memory\n");
+        return EXIT_ERROR;
+    }
+    int rc = parse_run_args(argc, argv, &a);
+    hs_study *st = NULL;
+    char msg[1024];
+    if (rc == EXIT_OK && hs_study_load(a.file, &st, msg, sizeof msg)) {
+        if (rank == 0) fprintf(stderr, "hydroshell: %s\n", msg);
+        rc = EXIT_ERROR;
+    }
+    if (rc != EXIT_OK) {
+        free(a.only);
+        return rc;
+    }
+    char outbuf[4096];
+    if (a.out == NULL) {
+        default_output(st, outbuf, sizeof outbuf);
+        a.out = outbuf;
+    }
+    catch_signals();
+    progress_state ps = {.tty = isatty(STDERR_FILENO), .quiet = a.quiet, .start = now()};
+    const hs_batch_options bo = {.output = a.out, .force = a.force, .resume = a.resume, .only = a.only,
+                                 .n_only = a.n_only, .shard_index = a.shard_i, .shard_count = a.shard_n,
+                                 .progress = progress, .progress_ctx = &ps, .interrupt = &interrupted};
+    hs_batch_summary sum;
+    const int s = size > 1 ? hs_batch_run_mpi(st, &bo, &sum, msg, sizeof msg) : hs_batch_run(st, &bo, &sum, msg, sizeof msg);
+    if (rank == 0) {
+        if (ps.tty && !a.quiet) fprintf(stderr, "\r\033[K");
+        rc = report(&sum, a.out, s, msg);
+    } else {
+        /* the other ranks computed; rank 0 reports */
+        rc = s ? EXIT_ERROR : EXIT_OK;
     }
     hs_batch_summary_free(&sum);
     hs_study_free(st);
-    free(only);
+    free(a.only);
     return rc;
 }
 
@@ -317,10 +334,7 @@ static int dispatch(int argc, char **argv, int rank, int size);
 
 int main(int argc, char **argv)
 {
-    /* HDF5 1.10 crashes in its exit handler when a file's close failed (a full disk); the
-     * library is therefore closed here, and only after a batch that had no write error. */
-    H5dont_atexit();
-    hs_output_quiet();
+    hs_output_library_init();
     int rank = 0, size = 1;
     const int mpi = hs_batch_mpi_launched();
     if (mpi && hs_batch_mpi_init(&argc, &argv, &rank, &size)) {
@@ -329,7 +343,8 @@ int main(int argc, char **argv)
         return EXIT_ERROR;
     }
     const int rc = dispatch(argc, argv, rank, size);
-    if (rc != EXIT_ERROR) H5close();
+    /* after a write error HDF5's own shutdown can crash (output.h) */
+    if (rc != EXIT_ERROR) hs_output_library_close();
     if (mpi) hs_batch_mpi_finalize();
     return rc;
 }

@@ -41,8 +41,24 @@ static int record_sample(void *ctx, double t, const double *y, hs_model *m)
     hs_model_pressure(m, 0.0, &p0);
     hs_model_force(m, &force);
     hs_model_gap_minimum(m, &xmin, &Hmin);
-    hs_sample s = {t * T, t, f->c * L, f->c_dot * V, f->p_c * P, f->h_j * L, p0 * P, hs_model_shape(m, 0.0) * L,
-                   (Hmin - 1.0) * L, xmin * L, force * P * L, r->ein, r->eout, r->emem, r->a, r->b};
+    const hs_sample s = {
+        .time = t * T,
+        .time_nd = t,
+        .contact_half_width = f->c * L,
+        .wetting_speed = f->c_dot * V,
+        .contact_pressure = f->p_c * P,
+        .jet_thickness = f->h_j * L,
+        .centre_pressure = p0 * P,
+        .centre_position = hs_model_shape(m, 0.0) * L,
+        .lowest_position = (Hmin - 1.0) * L,
+        .lowest_x = xmin * L,
+        .force = force * P * L,
+        .strain_inner = r->ein,
+        .strain_outer = r->eout,
+        .strain_membrane = r->emem,
+        .modal_a = r->a,
+        .modal_b = r->b,
+    };
     if (r->c->model.structure == HS_STRUCTURE_ELASTIC) {
         for (int i = 0; i < r->c->n_probes; i++) {
             const hs_strain e = hs_strain_at(nd, &r->l, y, r->c->probe_angles[i]);
@@ -135,40 +151,58 @@ int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char 
     return 1;
 }
 
-int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
-                     hs_batch_run_info *info, int *has_data, char *msg, size_t msglen)
+/* The recorder's buffers in one block: strains (3 x probes), modes (2N + 1), snapshot
+ * columns (4 x points). HS_ENOMEM or HS_SUCCESS. */
+static int recorder_alloc(recorder *r, const hs_case *c, const hs_nondim *nd, const hs_model *m,
+                          const hs_batch_options *opt, size_t index, size_t count)
 {
-    memset(info, 0, sizeof *info);
+    const size_t N = (size_t)nd->modes, P = (size_t)c->n_probes, S = (size_t)c->snapshot_points;
+    double *buf = calloc(3 * P + 2 * N + 1 + 4 * S, sizeof *buf);
+    if (buf == NULL) return HS_ENOMEM;
+    *r = (recorder){.c = c, .nd = nd, .l = hs_model_layout(m), .opt = opt,
+                    .progress = {.index = index, .count = count, .name = c->name}};
+    r->ein = buf, r->eout = buf + P, r->emem = buf + 2 * P;
+    r->a = buf + 3 * P, r->b = r->a + N + 1;
+    r->sx = r->b + N, r->sf = r->sx + S, r->su = r->sf + S, r->sp = r->su + S;
+    return HS_SUCCESS;
+}
+
+/* What the batch records of a run's outcome. */
+static void outcome(const hs_case *c, const hs_run_result *res, const recorder *r, double T, hs_batch_run_info *info)
+{
+    *info = (hs_batch_run_info){
+        .status = r->interrupted ? HS_RUN_INTERRUPTED : res->regime == HS_REGIME_FAILED ? HS_RUN_FAILED : HS_RUN_COMPLETED,
+        .regime = res->regime,
+        .end_event = res->end.kind,
+        .end_time = res->end.t * T,
+        .wall_seconds = res->stats.wall_seconds,
+    };
     snprintf(info->name, sizeof info->name, "%s", c->name);
-    info->regime = HS_REGIME_FAILED;
-    info->end_event = HS_EVENT_FAILURE;
+    snprintf(info->message, sizeof info->message, "%s", r->interrupted ? "interrupted by a signal" : res->message);
+}
+
+int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
+                      hs_batch_run_info *info, int *has_data, char *msg, size_t msglen)
+{
     *has_data = 0;
-    hs_nondim nd;
-    memset(&nd, 0, sizeof nd);
+    hs_nondim nd = {0};
     hs_run_options ro;
     double dt, snaps[HS_SNAPSHOTS_MAX];
     hs_model *m = NULL;
     hs_run_writer *w = NULL;
-    double *y = NULL, *buf = NULL;
-    hs_run_result res;
-    memset(&res, 0, sizeof res);
-    res.regime = HS_REGIME_FAILED;
-    res.end.kind = HS_EVENT_FAILURE;
+    double *y = NULL;
+    hs_run_result res = {.regime = HS_REGIME_FAILED, .end = {.kind = HS_EVENT_FAILURE}};
+    recorder r = {0};
     int s = hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, res.message, sizeof res.message);
     if (!s) s = hs_model_alloc(&nd, &c->model, &m, res.message, sizeof res.message);
-    recorder r = {0};
+    if (!s) {
+        y = calloc(hs_model_layout(m).size, sizeof *y);
+        if (y == NULL || recorder_alloc(&r, c, &nd, m, opt, index, count))
+            s = hs_error(res.message, sizeof res.message, HS_ENOMEM, "out of memory");
+    }
     int write_error = 0;
     if (!s) {
-        const size_t N = (size_t)nd.modes, P = (size_t)c->n_probes, S = (size_t)c->snapshot_points;
-        y = calloc(hs_model_layout(m).size, sizeof *y);
-        buf = calloc(3 * P + 2 * N + 1 + 4 * S, sizeof *buf);
-        if (y == NULL || buf == NULL) s = hs_error(res.message, sizeof res.message, HS_ENOMEM, "out of memory");
-        r = (recorder){c, &nd, hs_model_layout(m), NULL, buf, buf + P, buf + 2 * P, buf + 3 * P, buf + 3 * P + N + 1,
-                       buf + 3 * P + 2 * N + 1, buf + 3 * P + 2 * N + 1 + S, buf + 3 * P + 2 * N + 1 + 2 * S,
-                       buf + 3 * P + 2 * N + 1 + 3 * S, opt, {index, count, c->name, 0.0, NULL}, 0, 0};
-    }
-    if (!s) {
-        if (hs_run_writer_alloc(scratch, c, &nd, &w, msg, msglen)) write_error = 1;
+        write_error = hs_run_writer_alloc(scratch, c, &nd, &w, msg, msglen) != HS_SUCCESS;
         r.w = w;
     }
     if (!s && !write_error) {
@@ -184,17 +218,10 @@ int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_opti
             *has_data = 1;
         }
     }
-    info->status = r.interrupted                   ? HS_RUN_INTERRUPTED
-                   : res.regime == HS_REGIME_FAILED ? HS_RUN_FAILED
-                                                    : HS_RUN_COMPLETED;
-    info->regime = res.regime;
-    info->end_event = res.end.kind;
-    info->end_time = res.end.t * nd.time_scale;
-    info->wall_seconds = res.stats.wall_seconds;
-    snprintf(info->message, sizeof info->message, "%s", r.interrupted ? "interrupted by a signal" : res.message);
+    outcome(c, &res, &r, nd.time_scale, info);
     hs_run_writer_free(w);
     free(y);
-    free(buf);
+    free(r.ein);
     hs_model_free(m);
     return write_error ? HS_EINVAL : HS_SUCCESS;
 }
@@ -318,7 +345,7 @@ int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summa
         if (!s) s = hsi_batch_commit(o, &info, scratch, has_data, msg, msglen);
         if (s) break;
         if (opt->progress) {
-            hs_progress p = {i, sel.n, c->name, info.end_time, &info};
+            const hs_progress p = {.index = i, .count = sel.n, .name = c->name, .time = info.end_time, .done = &info};
             opt->progress(opt->progress_ctx, &p);
         }
         if (hsi_batch_tally(sum, &info)) break;

@@ -105,7 +105,7 @@ static void record(coordinator *c, size_t k, const hs_batch_run_info *info)
     c->done[k] = 1;
     if (info->status == HS_RUN_INTERRUPTED) c->stop = 1;
     if (c->opt->progress) {
-        hs_progress p = {k, c->sel->n, info->name, info->end_time, info};
+        const hs_progress p = {.index = k, .count = c->sel->n, .name = info->name, .time = info->end_time, .done = info};
         c->opt->progress(c->opt->progress_ctx, &p);
     }
 }
@@ -174,7 +174,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
                            hs_batch_summary *sum, int size, char *msg, size_t msglen)
 {
     char *partial = hsi_batch_path(opt->output, ".partial");
-    coordinator c = {opt, sel, NULL, NULL, 0, 0, NULL, NULL, size - 1, 0, 0, msg, msglen, size};
+    coordinator c = {.opt = opt, .sel = sel, .active = size - 1, .msg = msg, .msglen = msglen, .size = size};
     int s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, msg, msglen)
                     : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     int ok = s == HS_SUCCESS;

@@ -1,0 +1,344 @@
+/* One run streamed into its scratch file: the series in chunks of CHUNK samples, snapshots,
+ * and at the end the solver settings, statistics, events and final state (docs/output.md). */
+#include <errno.h>
+#include <hdf5.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "hydroshell/error.h"
+#include "output_impl.h"
+
+#define CHUNK 256
+
+enum { C_TIME, C_TIME_ND, C_C, C_CDOT, C_PC, C_HJ, C_P0, C_CENTRE, C_LOW, C_LOWX, C_FORCE, NSCALAR };
+enum { C_EIN = NSCALAR, C_EOUT, C_EMEM, C_A, C_B, NCOL };
+
+/* The series of a run, in the order of the enum above (and of hs_sample). */
+const hsi_series_column hsi_series[HSI_SERIES_COUNT] = {
+    [C_TIME] = {"time", "s", NULL},
+    [C_TIME_ND] = {"time_nd", "1", NULL},
+    [C_C] = {"contact_half_width", "m", NULL},
+    [C_CDOT] = {"wetting_speed", "m/s", NULL},
+    [C_PC] = {"contact_pressure", "Pa", NULL},
+    [C_HJ] = {"jet_thickness", "m", NULL},
+    [C_P0] = {"centre_pressure", "Pa", NULL},
+    [C_CENTRE] = {"centre_position", "m", NULL},
+    [C_LOW] = {"lowest_position", "m", NULL},
+    [C_LOWX] = {"lowest_x", "m", NULL},
+    [C_FORCE] = {"force", "N/m", NULL},
+    [C_EIN] = {"strain_inner", "1", "probe_angle"},
+    [C_EOUT] = {"strain_outer", "1", "probe_angle"},
+    [C_EMEM] = {"strain_membrane", "1", "probe_angle"},
+    [C_A] = {"modal_a", "m", "mode_a"},
+    [C_B] = {"modal_b", "m", "mode_b"},
+};
+_Static_assert(NCOL == HSI_SERIES_COUNT, "one entry per series");
+
+typedef struct column {
+    const char *name, *units;
+    hsize_t width; /* 0: a 1-D series */
+    hid_t ds;
+    double *buf;
+} column;
+
+struct hs_run_writer {
+    char *path;
+    hid_t file, series;
+    column col[NCOL];
+    int ncol;      /* NSCALAR for the rigid structure (no strains, no modes) */
+    size_t fill;   /* rows buffered */
+    hsize_t rows;  /* rows written */
+    double last_t;
+    int snaps, snap_points;
+    hid_t snap_group, snap_ds[5];
+    int n_probes, modes;
+    double probes_deg[HS_PROBES_MAX];
+};
+
+static hid_t extendable(hid_t loc, const char *name, hsize_t width, hsize_t chunk_rows)
+{
+    const int rank = width ? 2 : 1;
+    hsize_t dims[2] = {0, width}, maxd[2] = {H5S_UNLIMITED, width}, chunk[2] = {chunk_rows, width ? width : 1};
+    hid_t sp = H5Screate_simple(rank, dims, maxd), pl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(pl, rank, chunk);
+    H5Pset_shuffle(pl);
+    H5Pset_deflate(pl, 1);
+    hid_t d = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    H5Pclose(pl);
+    H5Sclose(sp);
+    return d;
+}
+
+static int append_rows(hid_t d, hsize_t start, hsize_t rows, hsize_t width, const double *data)
+{
+    const int rank = width ? 2 : 1;
+    hsize_t size[2] = {start + rows, width}, off[2] = {start, 0}, count[2] = {rows, width};
+    if (H5Dset_extent(d, size) < 0) return -1;
+    hid_t fs = H5Dget_space(d), ms = H5Screate_simple(rank, count, NULL);
+    int s = H5Sselect_hyperslab(fs, H5S_SELECT_SET, off, NULL, count, NULL) < 0 ||
+            H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, data) < 0;
+    H5Sclose(ms);
+    H5Sclose(fs);
+    return s ? -1 : 0;
+}
+
+static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
+{
+    hid_t g = H5Gcreate2(file, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) return -1;
+    const hs_params *p = &c->params;
+    int s = hsi_h5_attr_str(g, "material", c->material) || hsi_h5_ds_double(g, "radius", p->radius, "m") ||
+            hsi_h5_ds_double(g, "thickness", p->thickness, "m") || hsi_h5_ds_double(g, "depth", p->depth, "m") ||
+            hsi_h5_ds_double(g, "velocity", p->velocity, "m/s") ||
+            hsi_h5_ds_double(g, "youngs_modulus", p->youngs_modulus, "Pa") ||
+            hsi_h5_ds_double(g, "poisson_ratio", p->poisson_ratio, "1") ||
+            hsi_h5_ds_double(g, "shell_density", p->shell_density, "kg/m3") ||
+            hsi_h5_ds_double(g, "water_density", p->water_density, "kg/m3") || hsi_h5_ds_long(g, "modes", p->modes, "1") ||
+            hsi_h5_ds_long(g, "quadrature_nodes", c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : HS_QUADRATURE_DEFAULT, "1") ||
+            hsi_h5_ds_double(g, "R", nd->R, "1") || hsi_h5_ds_double(g, "alpha", nd->alpha, "1") ||
+            hsi_h5_ds_double(g, "beta", nd->beta, "1") || hsi_h5_ds_double(g, "gamma", nd->gamma, "1") ||
+            hsi_h5_ds_double(g, "time_scale", nd->time_scale, "s") ||
+            hsi_h5_ds_double(g, "length_scale", nd->length_scale, "m") ||
+            hsi_h5_ds_double(g, "pressure_scale", nd->pressure_scale, "Pa") ||
+            hsi_h5_attr_str(g, "structure", hs_structure_name(c->model.structure)) ||
+            hsi_h5_attr_str(g, "motion", hs_motion_name(c->model.motion));
+    H5Gclose(g);
+    return s ? -1 : 0;
+}
+
+int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd, hs_run_writer **out,
+                        char *msg, size_t msglen)
+{
+    *out = NULL;
+    hs_run_writer *w = calloc(1, sizeof *w);
+    if (w == NULL || (w->path = strdup(path)) == NULL) {
+        free(w);
+        return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    }
+    w->file = w->series = w->snap_group = -1;
+    for (int i = 0; i < 5; i++) w->snap_ds[i] = -1;
+    w->last_t = -1.0;
+    w->n_probes = c->n_probes;
+    w->modes = c->params.modes;
+    w->snap_points = c->snapshot_points;
+    for (int i = 0; i < c->n_probes; i++) w->probes_deg[i] = c->probe_angles[i] * 180.0 / 3.14159265358979323846;
+    const int elastic = c->model.structure == HS_STRUCTURE_ELASTIC;
+    for (int i = 0; i < NCOL; i++) {
+        const char *scale = hsi_series[i].scale;
+        w->col[i] = (column){.name = hsi_series[i].name, .units = hsi_series[i].units, .ds = -1};
+        if (scale) w->col[i].width = (hsize_t)(strcmp(scale, "probe_angle") == 0 ? c->n_probes
+                                               : strcmp(scale, "mode_a") == 0    ? c->params.modes + 1
+                                                                                 : c->params.modes);
+    }
+    int s = 0;
+    for (int i = 0; i < NCOL && !s; i++) {
+        const hsize_t width = w->col[i].width ? w->col[i].width : 1;
+        w->col[i].buf = malloc(CHUNK * width * sizeof(double));
+        s = w->col[i].buf == NULL;
+    }
+    if (s) {
+        hs_run_writer_free(w);
+        return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    }
+    w->ncol = elastic ? NCOL : NSCALAR;
+    unlink(path);
+    errno = 0;
+    w->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    s = w->file < 0;
+    if (!s) s = write_parameters(w->file, c, nd);
+    if (!s) s = (w->series = H5Gcreate2(w->file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0;
+    for (int i = 0; i < w->ncol && !s; i++) {
+        /* strains with no probes are skipped: an empty second dimension helps nobody */
+        if (i >= C_EIN && i <= C_EMEM && c->n_probes == 0) continue;
+        w->col[i].ds = extendable(w->series, w->col[i].name, w->col[i].width, CHUNK);
+        s = w->col[i].ds < 0 || hsi_h5_attr_str(w->col[i].ds, "units", w->col[i].units);
+    }
+    if (!s && elastic && c->n_probes > 0)
+        s = hsi_h5_ds_vector(w->series, "probe_angle", (size_t)c->n_probes, w->probes_deg, "degree");
+    if (!s && elastic) {
+        const int N = c->params.modes;
+        double *k = malloc(((size_t)N + 1) * sizeof *k);
+        if (k == NULL) s = 1;
+        for (int n = 0; !s && n <= N; n++) k[n] = n;
+        if (!s) s = hsi_h5_ds_vector(w->series, "mode_a", (size_t)N + 1, k, "1") || hsi_h5_ds_vector(w->series, "mode_b", (size_t)N, k + 1, "1");
+        free(k);
+    }
+    if (s) {
+        hsi_h5_fail(msg, msglen, "cannot write the scratch file", path);
+        hs_run_writer_free(w);
+        return HS_EINVAL;
+    }
+    *out = w;
+    return HS_SUCCESS;
+}
+
+static int flush_rows(hs_run_writer *w)
+{
+    if (w->fill == 0) return 0;
+    for (int i = 0; i < w->ncol; i++) {
+        if (w->col[i].ds < 0) continue;
+        if (append_rows(w->col[i].ds, w->rows, w->fill, w->col[i].width, w->col[i].buf)) return -1;
+    }
+    w->rows += w->fill;
+    w->fill = 0;
+    return 0;
+}
+
+int hs_run_writer_sample(hs_run_writer *w, const hs_sample *s)
+{
+    if (!(s->time > w->last_t)) return HS_SUCCESS;
+    w->last_t = s->time;
+    const double scalars[NSCALAR] = {s->time, s->time_nd, s->contact_half_width, s->wetting_speed,
+                                     s->contact_pressure, s->jet_thickness, s->centre_pressure,
+                                     s->centre_position, s->lowest_position, s->lowest_x, s->force};
+    for (int i = 0; i < NSCALAR; i++) w->col[i].buf[w->fill] = scalars[i];
+    if (w->ncol == NCOL) {
+        const double *vec[5] = {s->strain_inner, s->strain_outer, s->strain_membrane, s->modal_a, s->modal_b};
+        for (int i = NSCALAR; i < NCOL; i++)
+            if (w->col[i].width)
+                memcpy(w->col[i].buf + w->fill * w->col[i].width, vec[i - NSCALAR], w->col[i].width * sizeof(double));
+    }
+    if (++w->fill == CHUNK && flush_rows(w)) return HS_EINVAL;
+    return HS_SUCCESS;
+}
+
+int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, const double *f,
+                           const double *u, const double *p)
+{
+    static const char *const names[5] = {"time", "x", "shape", "velocity", "pressure"};
+    static const char *const units[5] = {"s", "m", "m", "m/s", "Pa"};
+    if (n != w->snap_points) return HS_EINVAL;
+    if (w->snap_group < 0) {
+        w->snap_group = H5Gcreate2(w->file, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        if (w->snap_group < 0) return HS_EINVAL;
+        for (int i = 0; i < 5; i++) {
+            w->snap_ds[i] = extendable(w->snap_group, names[i], i ? (hsize_t)n : 0, 8);
+            if (w->snap_ds[i] < 0 || hsi_h5_attr_str(w->snap_ds[i], "units", units[i])) return HS_EINVAL;
+        }
+        /* the point index: a scale for dimension 1, without which netCDF-4 cannot map the
+         * (time x point) datasets onto dimensions */
+        double *k = malloc((size_t)n * sizeof *k);
+        if (k == NULL) return HS_ENOMEM;
+        for (int j = 0; j < n; j++) k[j] = j;
+        const int s = hsi_h5_ds_vector(w->snap_group, "point", (size_t)n, k, "1");
+        free(k);
+        if (s) return HS_EINVAL;
+    }
+    const double *data[5] = {&t, x, f, u, p};
+    for (int i = 0; i < 5; i++)
+        if (append_rows(w->snap_ds[i], (hsize_t)w->snaps, 1, i ? (hsize_t)n : 0, data[i])) return HS_EINVAL;
+    w->snaps++;
+    return HS_SUCCESS;
+}
+
+/* The settings as run (resolved) and the statistics. */
+static int write_solver(hid_t file, const hs_run_result *res, double T, double L)
+{
+    hid_t g = H5Gcreate2(file, "solver", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) return -1;
+    const hs_run_options *ro = &res->options;
+    int s = hsi_h5_attr_str(g, "integrator", hs_integrator_name(ro->integrator)) ||
+            hsi_h5_attr_str(g, "method", hs_method_name(ro->method)) ||
+            hsi_h5_attr_str(g, "linear_solver", hs_linear_solver_name(ro->linear_solver)) ||
+            hsi_h5_ds_double(g, "rtol", ro->rtol, "1") || hsi_h5_ds_double(g, "atol_displacement", ro->atol_displacement, "1") ||
+            hsi_h5_ds_double(g, "atol_velocity", ro->atol_velocity, "1") || hsi_h5_ds_double(g, "atol_contact", ro->atol_contact, "1") ||
+            hsi_h5_ds_double(g, "time_step", ro->rk4_step * T, "s") || hsi_h5_ds_double(g, "end_time", ro->t_end * T, "s") ||
+            hsi_h5_ds_double(g, "start_time", ro->t0 * T, "s") ||
+            hsi_h5_ds_double(g, "max_contact_angle", ro->max_contact_angle, "rad") ||
+            hsi_h5_ds_double(g, "contact_gap", ro->contact_gap * L, "m") ||
+            hsi_h5_ds_double(g, "capture_angle", ro->capture_angle, "rad") || hsi_h5_ds_double(g, "entry_depth", ro->entry_depth * L, "m") ||
+            hsi_h5_ds_long(g, "max_steps", ro->max_steps, "1") || hsi_h5_ds_double(g, "max_step", ro->max_step * T, "s") ||
+            hsi_h5_ds_long(g, "max_order", ro->max_order, "1");
+    hid_t st = s ? -1 : H5Gcreate2(g, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (st < 0) s = 1;
+    const hs_stats *x = &res->stats;
+    if (!s)
+        s = hsi_h5_ds_long(st, "steps", x->steps, "1") || hsi_h5_ds_long(st, "rhs_evals", x->rhs_evals, "1") ||
+            hsi_h5_ds_long(st, "rhs_evals_jacobian", x->rhs_evals_jacobian, "1") ||
+            hsi_h5_ds_long(st, "jacobian_evals", x->jacobian_evals, "1") || hsi_h5_ds_long(st, "linear_setups", x->linear_setups, "1") ||
+            hsi_h5_ds_long(st, "nonlinear_iters", x->nonlinear_iters, "1") ||
+            hsi_h5_ds_long(st, "nonlinear_fails", x->nonlinear_fails, "1") ||
+            hsi_h5_ds_long(st, "error_test_fails", x->error_test_fails, "1") || hsi_h5_ds_long(st, "root_evals", x->root_evals, "1") ||
+            hsi_h5_ds_long(st, "stability_order_reductions", x->stability_order_reductions, "1") ||
+            hsi_h5_ds_double(st, "wall_time", x->wall_seconds, "s");
+    if (st >= 0) H5Gclose(st);
+    H5Gclose(g);
+    return s ? -1 : 0;
+}
+
+typedef struct event_row {
+    char kind[24];
+    double time, x, theta;
+} event_row;
+
+static int write_events(hid_t file, const hs_run_result *res, double T, double L)
+{
+    hid_t kind = H5Tcopy(H5T_C_S1);
+    H5Tset_size(kind, sizeof ((event_row *)0)->kind);
+    hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(event_row));
+    H5Tinsert(t, "kind", HOFFSET(event_row, kind), kind);
+    H5Tinsert(t, "time", HOFFSET(event_row, time), H5T_NATIVE_DOUBLE);
+    H5Tinsert(t, "x", HOFFSET(event_row, x), H5T_NATIVE_DOUBLE);
+    H5Tinsert(t, "theta", HOFFSET(event_row, theta), H5T_NATIVE_DOUBLE);
+    event_row row;
+    memset(&row, 0, sizeof row);
+    snprintf(row.kind, sizeof row.kind, "%s", hs_event_name(res->end.kind));
+    row.time = res->end.t * T;
+    row.x = res->end.x * L;
+    row.theta = res->end.theta;
+    const hsize_t dims[1] = {1};
+    hid_t sp = H5Screate_simple(1, dims, NULL);
+    hid_t d = H5Dcreate2(file, "events", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int s = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &row) < 0 ||
+            hsi_h5_attr_str(d, "units", "kind: 1, time: s, x: m, theta: rad");
+    if (d >= 0) H5Dclose(d);
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Tclose(kind);
+    return s ? -1 : 0;
+}
+
+int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const double *y, size_t ny, char *msg,
+                         size_t msglen)
+{
+    errno = 0;
+    double T = 0.0, L = 0.0;
+    {
+        hid_t g = H5Gopen2(w->file, "parameters", H5P_DEFAULT), d;
+        d = H5Dopen2(g, "time_scale", H5P_DEFAULT);
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &T);
+        H5Dclose(d);
+        d = H5Dopen2(g, "length_scale", H5P_DEFAULT);
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &L);
+        H5Dclose(d);
+        H5Gclose(g);
+    }
+    int s = flush_rows(w) || write_solver(w->file, res, T, L) || write_events(w->file, res, T, L) ||
+            hsi_h5_ds_vector(w->file, "final_state", ny, y, "1") ||
+            hsi_h5_ds_double(w->file, "max_penetration", (1.0 - res->min_gap) * L, "m");
+    for (int i = 0; i < NCOL; i++)
+        if (w->col[i].ds >= 0) H5Dclose(w->col[i].ds), w->col[i].ds = -1;
+    for (int i = 0; w->snap_group >= 0 && i < 5; i++) H5Dclose(w->snap_ds[i]);
+    if (w->snap_group >= 0) H5Gclose(w->snap_group), w->snap_group = -1;
+    if (w->series >= 0) H5Gclose(w->series), w->series = -1;
+    if (H5Fclose(w->file) < 0) s = 1;
+    w->file = -1;
+    return s ? hsi_h5_fail(msg, msglen, "cannot write the scratch file", w->path) : HS_SUCCESS;
+}
+
+void hs_run_writer_free(hs_run_writer *w)
+{
+    if (w == NULL) return;
+    for (int i = 0; i < NCOL; i++) {
+        if (w->col[i].ds >= 0) H5Dclose(w->col[i].ds);
+        free(w->col[i].buf);
+    }
+    for (int i = 0; w->snap_group >= 0 && i < 5; i++)
+        if (w->snap_ds[i] >= 0) H5Dclose(w->snap_ds[i]);
+    if (w->snap_group >= 0) H5Gclose(w->snap_group);
+    if (w->series >= 0) H5Gclose(w->series);
+    if (w->file >= 0) H5Fclose(w->file);
+    free(w->path);
+    free(w);
+}
