@@ -7,10 +7,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "hydroshell/batch.h"
-#include "hydroshell/hydroshell.h"
-#include "hydroshell/output.h"
-#include "hydroshell/study.h"
+#include "hydroshell/io.h"
 
 static double now(void)
 {

@@ -7,8 +7,7 @@
 
 #include "config_keys.h"
 #include "harness.h"
-#include "hydroshell/hydroshell.h"
-#include "hydroshell/study.h"
+#include "hydroshell/io.h"
 #include "units.h"
 
 #define PI 3.14159265358979323846

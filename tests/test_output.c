@@ -10,10 +10,7 @@
 #include <unistd.h>
 
 #include "harness.h"
-#include "hydroshell/batch.h"
-#include "hydroshell/hydroshell.h"
-#include "hydroshell/output.h"
-#include "hydroshell/study.h"
+#include "hydroshell/io.h"
 
 static char dir[64];
 

@@ -9,10 +9,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "hydroshell/batch.h"
-#include "hydroshell/hydroshell.h"
-#include "hydroshell/output.h"
-#include "hydroshell/study.h"
+#include "hydroshell/io.h"
 #include "git_commit.h"
 
 enum { EXIT_OK = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_RUNS_FAILED = 3, EXIT_INTERRUPTED = 130 };
