@@ -103,20 +103,23 @@ int main(int argc, char **argv)
     const int reps = tiny ? 1 : 7;
     const double hz = best_of(clock_hz, it, reps);
     const double sse2 = best_of(sse2_gflops, it, reps);
-    double avx = 0.0;
-#if HAVE_X86
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f")) avx = best_of(avx512_gflops, it, reps);
-#endif
     printf("| quantity | measured (one core) | per cycle |\n|---|---|---|\n");
     printf("| clock | %.3f GHz | |\n", hz * 1e-9);
     printf("| SSE2 multiply + add, 2-wide (what the release build emits) | %.2f GFLOP/s | %.2f flops |\n",
            sse2, hz > 0 ? sse2 * 1e9 / hz : 0.0);
-    if (avx > 0)
+    double avx = 0.0;
+#if HAVE_X86
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f")) {
+        avx = best_of(avx512_gflops, it, reps);
         printf("| AVX-512 FMA, 8-wide (the hardware's peak) | %.2f GFLOP/s | %.2f flops |\n", avx,
                hz > 0 ? avx * 1e9 / hz : 0.0);
-    else
+    } else {
         printf("| AVX-512 FMA | not available on this CPU | |\n");
+    }
+#else
+    printf("| AVX-512 FMA | not available on this CPU | |\n");
+#endif
     printf("\nPEAK clock_ghz=%.4f sse2_gflops=%.3f avx512_gflops=%.3f\n", hz * 1e-9, sse2, avx);
     return 0;
 }

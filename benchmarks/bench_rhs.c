@@ -135,7 +135,7 @@ static errs hs_errors(const hs_nondim *nd, int Q, const double *y, const double 
     hs_model_options o = hs_model_options_default();
     o.quadrature_nodes = Q;
     hs_model *m = NULL;
-    errs e = {INFINITY, INFINITY};
+    errs e = {HUGE_VAL, HUGE_VAL};
     double *K = calloc(n1, sizeof *K), *S = calloc(n1 * n1, sizeof *S);
     if (K && S && !hs_model_alloc(nd, &o, &m, NULL, 0) && !hs_model_hydro(m, 0.0, y, K, S)) {
         e.K = rel_err(K, Kr, n1);
@@ -150,7 +150,7 @@ static errs hs_errors(const hs_nondim *nd, int Q, const double *y, const double 
 static errs lit_errors(const hs_nondim *nd, int M, const double *y, const double *Kr, const double *Sr)
 {
     const size_t n1 = (size_t)nd->modes + 1;
-    errs e = {INFINITY, INFINITY};
+    errs e = {HUGE_VAL, HUGE_VAL};
     lit_model *l = lit_alloc(nd, M);
     double *K = calloc(n1, sizeof *K), *S = calloc(n1 * n1, sizeof *S);
     if (l && K && S && !lit_hydro(l, y, K, S)) {
@@ -500,7 +500,7 @@ static int section_runs(void)
         hs_run_options o = hs_run_options_default();
         o.integrator = HS_INTEGRATOR_RK4;
         o.rk4_step = 2e-5;
-        pk[j] = -INFINITY;
+        pk[j] = -HUGE_VAL;
         hs_run(m, &o, 1e-3, peak_obs, &pk[j], y, &rs[j]);
         te[j] = rs[j].end.t;
         ce[j] = y[l.c];

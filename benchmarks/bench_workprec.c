@@ -140,7 +140,7 @@ static int run_once(const wcase *wc, const config *c, int sampled, outcome *out)
     if (!y) return 1;
     hs_run_options o = options_for(c);
     if (wc->t_end > 0) o.t_end = wc->t_end;
-    obs_ctx oc = {-INFINITY, 0.0, 0};
+    obs_ctx oc = {-HUGE_VAL, 0.0, 0};
     hs_run_result r;
     hs_run(m, &o, sampled ? wc->ds : 0.0, sampled ? peak_obs : NULL, &oc, y, &r);
     out->ok = r.end.kind != HS_EVENT_FAILURE;
@@ -369,7 +369,7 @@ int main(int argc, char **argv)
         return ref.ok && o.ok ? 0 : 1;
     }
     int rc = 0;
-    if (!rc && (strcmp(which, "all") == 0 || strcmp(which, "steel") == 0)) {
+    if (strcmp(which, "all") == 0 || strcmp(which, "steel") == 0) {
         wcase wc = make_case("steel");
         wc.csv = csv;
         rc = run_case(&wc, quick);

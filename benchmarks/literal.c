@@ -252,20 +252,21 @@ int ref_hydro(const hs_nondim *nd, const double *y, int panels, double *Kout, do
             co[0] = 1.0;
             s[0] = 0.0;
             if (!(H > 0.0)) goto done;
-            const long double wh = (long double)wq / H;
+            const long double wh = (long double)wq / (long double)H;
             const double u = U / H;
             /* K: -(1/2) int u^2 cos(m x/R) and -int U f_t Phi_m / H^2 */
-            const long double wa = -0.5L * wq * u * u, wb = -(long double)wq * U * ft / (H * H);
+            const long double wa = -0.5L * (long double)wq * (long double)u * (long double)u;
+            const long double wb = -(long double)wq * (long double)U * (long double)ft / (long double)(H * H);
             KA[0] += wa;
-            KB[0] += wb * x;
+            KB[0] += wb * (long double)x;
             for (int m = 1; m <= N; m++) {
-                KA[m] += wa * co[m];
-                KB[m] += wb * (R / m) * s[m];
+                KA[m] += wa * (long double)co[m];
+                KB[m] += wb * (long double)(R / m) * (long double)s[m];
             }
-            T[0] += wh * x * x;
+            T[0] += wh * (long double)x * (long double)x;
             for (int m = 1; m <= N; m++) {
-                T[m] += wh * x * s[m];
-                for (int k = m; k <= N; k++) T[(size_t)m * n1 + k] += wh * s[m] * s[k];
+                T[m] += wh * (long double)x * (long double)s[m];
+                for (int k = m; k <= N; k++) T[(size_t)m * n1 + k] += wh * (long double)s[m] * (long double)s[k];
             }
         }
     {
@@ -280,17 +281,17 @@ int ref_hydro(const hs_nondim *nd, const double *y, int panels, double *Kout, do
         if (Kout)
             for (int m = 0; m <= N; m++) {
                 const double phic = m == 0 ? c : R / m * sin(m * c / R);
-                Kout[m] = (double)(2.0L / (PI * R) * (edge * phic + KA[m] + KB[m]));
+                Kout[m] = (double)(2.0L / (long double)(PI * R) * ((long double)(edge * phic) + KA[m] + KB[m]));
             }
     }
     if (Sout) {
-        Sout[0] = (double)(T[0] / (PI * R));
+        Sout[0] = (double)(T[0] / (long double)(PI * R));
         for (int m = 1; m <= N; m++) {
-            Sout[(size_t)m * n1] = (double)(T[m] / (PI * m));
-            Sout[m] = (double)(2.0L * T[m] / (PI * m));
+            Sout[(size_t)m * n1] = (double)(T[m] / (long double)(PI * m));
+            Sout[m] = (double)(2.0L * T[m] / (long double)(PI * m));
             for (int k = m; k <= N; k++)
                 Sout[(size_t)m * n1 + k] = Sout[(size_t)k * n1 + m] =
-                    (double)(2.0L * R / (PI * m * k) * T[(size_t)m * n1 + k]);
+                    (double)(2.0L * (long double)R / (long double)(PI * m * k) * T[(size_t)m * n1 + k]);
         }
     }
     rc = 0;

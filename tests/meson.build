@@ -41,3 +41,7 @@ mpirun = find_program('mpirun', required : false)
 if mpi_dep.found() and mpirun.found()
   test('mpi', system_python, args : [files('test_mpi.py'), hydroshell_exe], suite : 'mpi', timeout : 900)
 endif
+
+# Static analysis of the sources (cppcheck, installed by scripts/setup.sh).
+test('lint', find_program('bash'), args : [meson.project_source_root() / 'scripts' / 'lint.sh'], suite : 'lint',
+  timeout : 300)

@@ -95,6 +95,7 @@ def basics(d):
     check(r.returncode == 0 and "Usage: hydroshell" in r.stdout and r.stderr == "", "--help on stdout, exit 0")
     r = run("--version")
     check(r.returncode == 0 and r.stdout.startswith("hydroshell 0.1.0"), "--version: " + r.stdout.strip())
+    mpi = "MPI: yes" in r.stdout
     r = run()
     check(r.returncode == 2 and "Usage" in r.stderr, "no command: usage on stderr, exit 2")
     r = run("frobnicate")
@@ -107,6 +108,13 @@ def basics(d):
     r = run("check", cfg)
     check(r.returncode == 0 and "2 runs" in r.stdout and "\na " in r.stdout, "check prints the run table")
     bad = write(d, "bad.cfg", "defaults = {\n  shell = { thicknes = \"2 mm\"; };\n};\n")
+    if not mpi:
+        # without MPI support, a launch by mpirun is refused rather than letting every process
+        # write the same file
+        before = set(os.listdir(d))
+        r = run("run", cfg, cwd=d, env=dict(os.environ, OMPI_COMM_WORLD_SIZE="2"))
+        check(r.returncode == 1 and "no MPI support" in r.stderr and set(os.listdir(d)) == before,
+              "a build without MPI refuses an MPI launch: " + r.stderr.strip())
     r = run("check", bad)
     check(r.returncode == 1 and f"{bad}:2:" in r.stderr and "shell.thickness" in r.stderr,
           "check of a bad config: file:line and the suggestion on stderr, exit 1")

@@ -73,7 +73,7 @@ static void units(ht *t)
               {"-30 deg", "rad", -PI / 6},     {"0.5", "rad", 0.5},          {"2 ms", "s", 2e-3},
               {"1e-3", "1", 1e-3},             {"25 um", "m", 25e-6},        {" 7 mm ", "m", 7e-3}};
     for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
-        double v = NAN;
+        double v = (double)NAN;
         const int s = hs_units_parse(u, ok[i].text, ok[i].si, &v, msg, sizeof msg);
         char what[96];
         snprintf(what, sizeof what, "\"%s\" in %s", ok[i].text, ok[i].si);
@@ -276,7 +276,8 @@ static void errors(ht *t)
 static void documented(ht *t, const char *doc)
 {
     FILE *f = fopen(doc, "r");
-    if (!ht_check(t, f != NULL, "docs/config.md opens (%s)", doc)) return;
+    ht_check(t, f != NULL, "docs/config.md opens (%s)", doc);
+    if (f == NULL) return;
     static char text[1 << 17];
     const size_t n = fread(text, 1, sizeof text - 1, f);
     text[n] = '\0';

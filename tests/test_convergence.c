@@ -41,18 +41,24 @@ int main(void)
     double *y = calloc(size, sizeof *y);
     double *Kr = calloc((size_t)nm, sizeof *Kr), *Sr = calloc((size_t)(nm * nm), sizeof *Sr);
     double *K = calloc((size_t)nm, sizeof *K), *S = calloc((size_t)(nm * nm), sizeof *S);
-    if (!y || !Kr || !Sr || !K || !S) return 2;
-    ht_rng rng = {4242};
-    random_state(m0, &rng, 0.6 * nd.R, y);
+    int failed = !y || !Kr || !Sr || !K || !S;
+    if (!failed) {
+        ht_rng rng = {4242};
+        random_state(m0, &rng, 0.6 * nd.R, y);
+        failed = eval(&nd, 512, y, Kr, Sr);
+    }
     hs_model_free(m0);
-    if (eval(&nd, 512, y, Kr, Sr)) return 2;
     const int Qs[] = {8, 16, 32, 64};
-    double eK[4], eS[4], sK, sS;
-    for (int i = 0; i < 4; i++) {
-        if (eval(&nd, Qs[i], y, K, S)) return 2;
+    double eK[4] = {0}, eS[4] = {0}, sK, sS;
+    for (int i = 0; i < 4 && !failed; i++) {
+        if ((failed = eval(&nd, Qs[i], y, K, S))) break;
         eK[i] = maxdiff(K, Kr, nm, &sK) / sK;
         eS[i] = maxdiff(S, Sr, nm * nm, &sS) / sS;
         printf("Q = %3d: rel error K %.3e  S %.3e\n", Qs[i], eK[i], eS[i]);
+    }
+    if (failed) {
+        free(y), free(Kr), free(Sr), free(K), free(S);
+        return 2;
     }
     /* Spectral, not algebraic: the gain per doubling grows (an order-p rule would give a
      * constant 2^p), to round-off at Q = 32 for 50 modes at c/R = 0.6. */

@@ -37,7 +37,7 @@ int main(void)
     ht_close(&t, j.p_c, 9.0 / (2 * 1.44 * 1.44 * 0.2), 1e-14, 0, "p_c = U_c^2 / (2 H_c^2 (sqrt H_c - 1))");
     ht_check(&t, hs_jetroot_solve(1.0, 1.0, &j) == 3, "H_c = 1 is outside the model");
     ht_check(&t, hs_jetroot_solve(0.5, 1.0, &j) == 3, "H_c < 1 is outside the model");
-    ht_check(&t, hs_jetroot_solve(NAN, 1.0, &j) == 3, "NaN gap rejected");
+    ht_check(&t, hs_jetroot_solve((double)NAN, 1.0, &j) == 3, "NaN gap rejected");
     ht_check(&t, hs_jetroot_solve(1.5, -1.0, &j) == 0 && j.c_dot < 0, "U_c < 0 gives c' < 0 (reversal)");
     return ht_finish(&t, "jetroot");
 }

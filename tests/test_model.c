@@ -98,7 +98,7 @@ int main(void)
     yc[l.c] = 0.3; /* contact point still inside the undisturbed layer: H_c < 1 */
     ht_check(&t, hs_model_rhs(m, 0.1, yc, yd) == HS_EDOMAIN, "H_c <= 1 is outside the model");
     memcpy(yc, y, l.size * sizeof *y);
-    yc[l.a + 3] = NAN;
+    yc[l.a + 3] = (double)NAN;
     ht_check(&t, hs_model_rhs(m, 0.1, yc, yd) == HS_EDOMAIN, "NaN state rejected");
     double pr;
     ht_check(&t, hs_model_pressure(m, 0.0, &pr) == HS_EINVAL, "no pressure without a current point");

@@ -51,14 +51,14 @@ int main(void)
     hs_params b;
     b = p; b.radius = 0.0; expect_reject(&t, b, "radius");
     b = p; b.depth = -1.0; expect_reject(&t, b, "depth");
-    b = p; b.velocity = NAN; expect_reject(&t, b, "velocity");
+    b = p; b.velocity = (double)NAN; expect_reject(&t, b, "velocity");
     b = p; b.thickness = 0.0; expect_reject(&t, b, "thickness");
     b = p; b.thickness = 0.2; expect_reject(&t, b, "thickness");
     b = p; b.youngs_modulus = -5; expect_reject(&t, b, "youngs_modulus");
     b = p; b.poisson_ratio = 0.5; expect_reject(&t, b, "poisson_ratio");
     b = p; b.poisson_ratio = -1.0; expect_reject(&t, b, "poisson_ratio");
     b = p; b.shell_density = 0; expect_reject(&t, b, "shell_density");
-    b = p; b.water_density = INFINITY; expect_reject(&t, b, "water_density");
+    b = p; b.water_density = HUGE_VAL; expect_reject(&t, b, "water_density");
     b = p; b.modes = 0; expect_reject(&t, b, "modes");
     b = p; b.modes = HS_MODES_MAX + 1; expect_reject(&t, b, "modes");
     return ht_finish(&t, "params");

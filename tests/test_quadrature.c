@@ -35,7 +35,7 @@ int main(void)
         if (q <= 16) {
             double s = 0.0, lf = lgamma(q + 1.0), l2f = lgamma(2.0 * q + 1.0);
             for (int j = 0; j < q; j++) s += w[j] * pow(x[j], 2 * q);
-            const double remainder = exp((2 * q + 1) * log(2.0) + 4 * lf - log(2.0 * q + 1) - 2 * l2f);
+            const double remainder = exp((2 * q + 1) * log(2.0) + 4 * lf - log1p(2.0 * q) - 2 * l2f);
             ht_close(&t, 2.0 / (2 * q + 1) - s, remainder, 1e-5, 0, "Gauss remainder for x^(2q)");
         }
         free(x);

@@ -65,6 +65,8 @@ void hs_batch_summary_free(hs_batch_summary *sum);
 /* 1 if this process was started by an MPI launcher (mpirun/mpiexec), with or without MPI
  * support in this build (hs_batch_mpi_init then fails). */
 int hs_batch_mpi_launched(void);
+/* 1 if this build has MPI support (meson option mpi). */
+int hs_batch_mpi_supported(void);
 /* hs_batch_run spread over the processes of MPI_COMM_WORLD with dynamic load balancing; rank 0
  * writes the file (the same file hs_batch_run writes) and fills sum, the other ranks compute.
  * Call between MPI_Init and MPI_Finalize (hs_batch_mpi_init / _finalize); every rank returns

@@ -38,7 +38,7 @@ int hs_error(char *buf, size_t len, int status, const char *fmt, ...)
  * set it. Member names are unique across hs_params, hs_model_options and hs_run_options.
  *
  * hs_check_range refuses v outside the interval from lo to hi (open ends per lo_open, hi_open;
- * hi = INFINITY for none) and any non-finite v, with the message
+ * hi = HUGE_VAL for none) and any non-finite v, with the message
  *     "NAME = V UNIT is out of range: it must lie in (lo, hi) UNIT"   ("must be positive", ...)
  * (no unit printed for "1"). HS_SUCCESS or HS_EINVAL. */
 int hs_check_range(double v, double lo, double hi, int lo_open, int hi_open, const char *name,

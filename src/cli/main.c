@@ -360,7 +360,7 @@ static int dispatch(int argc, char **argv, int rank, int size)
         return EXIT_OK;
     }
     if (strcmp(cmd, "--version") == 0) {
-        printf("hydroshell %s (%s)\n", HS_VERSION, HS_GIT_COMMIT);
+        printf("hydroshell %s (%s), MPI: %s\n", HS_VERSION, HS_GIT_COMMIT, hs_batch_mpi_supported() ? "yes" : "no");
         return EXIT_OK;
     }
     for (int i = 2; i < argc; i++)

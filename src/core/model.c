@@ -534,10 +534,8 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
         L[i * nm + i] += wi;
     }
     const int imposed = m->opt.motion == HS_MOTION_CONSTANT_VELOCITY;
-    double b1acc = 0.0;
     if (imposed) {
-        b1acc = -(m->kab[1] * m->a[1] + m->kbb[1] * m->bcur[1]);
-        const double a1acc = -b1acc;
+        const double a1acc = m->kab[1] * m->a[1] + m->kbb[1] * m->bcur[1]; /* -b_1'' */
         for (size_t i = 0; i < nm; i++) {
             if (i == 1) continue;
             x[i] -= m->G[i * nm + 1] * gamma * a1acc;

@@ -57,7 +57,7 @@ int hs_params_check(const hs_params *p, const char **field, char *msg, size_t le
                     {"shell_density", "kg/m3", p->shell_density},
                     {"water_density", "kg/m3", p->water_density}};
     for (size_t i = 0; i < sizeof positive / sizeof positive[0]; i++)
-        if (hs_check_range(positive[i].v, 0.0, INFINITY, 1, 1, positive[i].name, positive[i].unit, field, msg, len))
+        if (hs_check_range(positive[i].v, 0.0, HUGE_VAL, 1, 1, positive[i].name, positive[i].unit, field, msg, len))
             return HS_EINVAL;
     if (hs_check_range(p->poisson_ratio, -1.0, 0.5, 1, 1, "poisson_ratio", "1", field, msg, len)) return HS_EINVAL;
     if (!(p->thickness < p->radius))

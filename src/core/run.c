@@ -75,15 +75,15 @@ static int check_common(const hs_run_options *o, const hs_model_options *mo, con
         int lo_open, hi_open;
     } ranges[] = {
         {"rtol", o->rtol, 0.0, 1.0, 1, 1},
-        {"atol_displacement", o->atol_displacement, 0.0, INFINITY, 1, 1},
-        {"atol_velocity", o->atol_velocity, 0.0, INFINITY, 1, 1},
-        {"atol_contact", o->atol_contact, 0.0, INFINITY, 1, 1},
-        {"rk4_step", o->rk4_step, 0.0, INFINITY, 0, 1},
-        {"event_tolerance", o->event_tolerance, 0.0, INFINITY, 1, 1},
+        {"atol_displacement", o->atol_displacement, 0.0, HUGE_VAL, 1, 1},
+        {"atol_velocity", o->atol_velocity, 0.0, HUGE_VAL, 1, 1},
+        {"atol_contact", o->atol_contact, 0.0, HUGE_VAL, 1, 1},
+        {"rk4_step", o->rk4_step, 0.0, HUGE_VAL, 0, 1},
+        {"event_tolerance", o->event_tolerance, 0.0, HUGE_VAL, 1, 1},
         /* the rigid-body start state is an asymptotic one (docs/integration.md, "Start") */
         {"t0", o->t0, 0.0, 1e-2, 0, 0},
-        {"t_end", o->t_end, 0.0, INFINITY, 1, 1},
-        {"max_step", o->max_step, 0.0, INFINITY, 0, 1},
+        {"t_end", o->t_end, 0.0, HUGE_VAL, 1, 1},
+        {"max_step", o->max_step, 0.0, HUGE_VAL, 0, 1},
         {"max_contact_angle", o->max_contact_angle, 0.0, HS_PI / 2, 1, 1},
         {"contact_gap", o->contact_gap, 0.0, 1.0, 1, 1},
         {"capture_angle", o->capture_angle, 0.0, HS_PI / 2, 1, 1},
@@ -134,7 +134,7 @@ int hsi_run_sample(hsi_run_ctx *ctx, double t, const double *y)
 static double snapshot_time(const hsi_run_ctx *ctx)
 {
     const hs_run_options *o = ctx->opt;
-    return ctx->next_snapshot < o->n_snapshot_times ? o->snapshot_times[ctx->next_snapshot] : (double)INFINITY;
+    return ctx->next_snapshot < o->n_snapshot_times ? o->snapshot_times[ctx->next_snapshot] : (double)HUGE_VAL;
 }
 
 int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y)
@@ -230,10 +230,10 @@ static hsi_run_ctx context_for(hs_model *m, const hs_run_options *o, double samp
         .obs_ctx = obs_ctx,
         .sample_interval = sample_interval,
         .next_sample_grid =
-            sample_interval > 0.0 ? (floor(o->t0 / sample_interval) + 1.0) * sample_interval : (double)INFINITY,
+            sample_interval > 0.0 ? (floor(o->t0 / sample_interval) + 1.0) * sample_interval : (double)HUGE_VAL,
         .n = hs_model_layout(m).size,
         .res = res,
-        .min_gap = (double)INFINITY,
+        .min_gap = (double)HUGE_VAL,
     };
     while (snapshot_time(&ctx) <= o->t0) ctx.next_snapshot++;
     ctx.next_out = fmin(ctx.next_sample_grid, snapshot_time(&ctx));

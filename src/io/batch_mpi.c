@@ -17,6 +17,15 @@ int hs_batch_mpi_launched(void)
     return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
 }
 
+int hs_batch_mpi_supported(void)
+{
+#ifdef HS_HAVE_MPI
+    return 1;
+#else
+    return 0;
+#endif
+}
+
 #ifndef HS_HAVE_MPI
 
 int hs_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
@@ -91,7 +100,6 @@ typedef struct coordinator {
     int stop, fatal;
     char *msg;
     size_t msglen;
-    int size;
 } coordinator;
 
 static int may_assign(const coordinator *c)
@@ -174,7 +182,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
                            hs_batch_summary *sum, int size, char *msg, size_t msglen)
 {
     char *partial = hsi_batch_path(opt->output, ".partial");
-    coordinator c = {.opt = opt, .sel = sel, .active = size - 1, .msg = msg, .msglen = msglen, .size = size};
+    coordinator c = {.opt = opt, .sel = sel, .active = size - 1, .msg = msg, .msglen = msglen};
     int s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, msg, msglen)
                     : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     int ok = s == HS_SUCCESS;

@@ -168,9 +168,10 @@ static int apply_value(reader *r, builder *b, const hsi_key *k, const config_set
         if (t != CONFIG_TYPE_STRING) return fail(r, s, "%s must be a string, not %s", k->path, type_name(s));
         const char *v = config_setting_get_string(s);
         const int found = hs_names_find(k->names, v);
-        char list[256];
-        if (found < 0)
+        if (found < 0) {
+            char list[256];
             return fail(r, s, "%s: unknown value \"%s\" (one of: %s)", k->path, v, hs_names_join(k->names, list, sizeof list));
+        }
         hsi_key_set_int(k, &b->c, found);
         break;
     }
@@ -327,11 +328,11 @@ hs_case hs_case_default(void)
         .params = hs_params_steel_default(),
         .model = hs_model_options_default(),
         .run = hs_run_options_default(),
-        .time_step = NAN,
-        .end_time = NAN,
-        .max_step = NAN,
-        .contact_gap = NAN,
-        .entry_depth = NAN,
+        .time_step = (double)NAN,
+        .end_time = (double)NAN,
+        .max_step = (double)NAN,
+        .contact_gap = (double)NAN,
+        .entry_depth = (double)NAN,
         .sample_interval = 1e-5,
         .n_probes = 4,
         .snapshot_points = 101,

@@ -17,9 +17,9 @@ _Static_assert(sizeof(hs_structure) == sizeof(int) && sizeof(hs_motion) == sizeo
  * SI value as not given (hs_case_setup). */
 static void set_atol(hs_case *c, double v) { c->run.atol_displacement = c->run.atol_velocity = c->run.atol_contact = v; }
 static void set_step(hs_case *c, double v) { c->time_step = v; }
-static void set_step_nd(hs_case *c, double v) { c->run.rk4_step = v, c->time_step = NAN; }
+static void set_step_nd(hs_case *c, double v) { c->run.rk4_step = v, c->time_step = (double)NAN; }
 static void set_end(hs_case *c, double v) { c->end_time = v; }
-static void set_end_nd(hs_case *c, double v) { c->run.t_end = v, c->end_time = NAN; }
+static void set_end_nd(hs_case *c, double v) { c->run.t_end = v, c->end_time = (double)NAN; }
 
 static void set_probes(hs_case *c, const double *v, int n)
 {
@@ -80,9 +80,9 @@ static const hsi_key keys[] = {
     INT("solver.max_order", "max_order", run.max_order),
     REAL("solver.max_step", "s", "max_step", max_step),
     STRING("output.file", 1),
-    IO_REAL("output.sample_interval", "s", 0, INFINITY, sample_interval),
+    IO_REAL("output.sample_interval", "s", 0, HUGE_VAL, sample_interval),
     IO_LIST("output.probe_angles", "rad", -HS_PI, HS_PI, set_probes, HS_PROBES_MAX),
-    IO_LIST("output.snapshot_times", "s", 0, INFINITY, set_snapshots, HS_SNAPSHOTS_MAX),
+    IO_LIST("output.snapshot_times", "s", 0, HUGE_VAL, set_snapshots, HS_SNAPSHOTS_MAX),
     IO_INT("output.snapshot_points", 2, 100000, snapshot_points),
 };
 

@@ -113,7 +113,7 @@ static int read_peaks(hid_t run, hs_results_run *info)
 int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, char *msg, size_t msglen)
 {
     *info = (hs_results_run){.status = HS_RUN_STATUS_COUNT, .regime = HS_REGIME_COUNT, .end_event = HS_EVENT_COUNT,
-                             .end_time = NAN};
+                             .end_time = (double)NAN};
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
     snprintf(info->name, sizeof info->name, "%s", r->names[i]);
     hid_t run = H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
