@@ -273,7 +273,7 @@ static int run_case(const wcase *wc, int quick)
            "in-vacuo frequency (membrane branch of mode %d): w_max = %.1f V/h' (%.0f Hz); RK4 is "
            "stable for h w_max < 2 sqrt(2) (its reach along the imaginary axis), i.e. h < %.2e.\n\n",
            rel(oa.t_end, ob.t_end), rel(oa.c_end, ob.c_end), rel(oa.peak, ob.peak), nd.modes, omega_max,
-           omega_max / (2.0 * 3.14159265358979 * nd.time_scale), HS_RK4_STABILITY_LIMIT / omega_max);
+           omega_max / (2.0 * HS_PI * nd.time_scale), HS_RK4_STABILITY_LIMIT / omega_max);
 
     config cs[64];
     int n = 0;

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
+#define PI HS_PI
 
 struct lit_model {
     hs_nondim nd;

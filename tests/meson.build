@@ -1,4 +1,4 @@
-reference_lib = static_library('hsreference', 'reference.c', dependencies : [m_dep])
+reference_lib = static_library('hsreference', 'reference.c', dependencies : [m_dep], include_directories : inc)
 
 unit_tests = {
   'params' : 'test_params.c',

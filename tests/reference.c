@@ -3,7 +3,9 @@
 #include <math.h>
 #include <stdlib.h>
 
-static const double PI = 3.14159265358979323846;
+#include "hydroshell/params.h"
+
+static const double PI = HS_PI;
 
 double ref_H(const ref_shell *s, double x)
 {

@@ -10,7 +10,7 @@
 #include "hydroshell/io.h"
 #include "units.h"
 
-#define PI 3.14159265358979323846
+#define PI HS_PI
 
 static char dir[64];
 

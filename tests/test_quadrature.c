@@ -2,6 +2,7 @@
 #include <stdlib.h>
 
 #include "harness.h"
+#include "hydroshell/params.h"
 #include "hydroshell/quadrature.h"
 
 int main(void)
@@ -46,7 +47,7 @@ int main(void)
     /* Smooth non-polynomial: int_0^pi sin = 2 on a mapped 16-point rule. */
     double xx[16], ww[16], s = 0.0;
     hs_gauss_legendre(16, xx, ww);
-    for (int j = 0; j < 16; j++) s += ww[j] * sin(0.5 * 3.14159265358979323846 * (xx[j] + 1.0));
-    ht_close(&t, s * 0.5 * 3.14159265358979323846, 2.0, 1e-14, 0, "int_0^pi sin");
+    for (int j = 0; j < 16; j++) s += ww[j] * sin(0.5 * HS_PI * (xx[j] + 1.0));
+    ht_close(&t, s * 0.5 * HS_PI, 2.0, 1e-14, 0, "int_0^pi sin");
     return ht_finish(&t, "quadrature");
 }

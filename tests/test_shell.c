@@ -49,7 +49,7 @@ int main(void)
     const double D = p.youngs_modulus * p.thickness * p.thickness /
                      (12 * p.shell_density * pow(p.radius, 4) * (1 - 0.09));
     ht_close(&t, hs_shell_frequency_hz(&nd, 4.0 * 9.0 / 5.0 * nd.beta),
-             sqrt(D * 36.0 / 5.0) / (2 * 3.14159265358979323846), 1e-12, 0,
+             sqrt(D * 36.0 / 5.0) / (2 * HS_PI), 1e-12, 0,
              "f from nondimensional beta = f from SI bending stiffness");
 
     /* The right-hand side uses exactly these blocks: with the water made negligible

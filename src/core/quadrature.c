@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "hydroshell/error.h"
+#include "hydroshell/params.h"
 
 /* P_q(z) by the three-term recurrence (stable upward) and P_q'(z) from P_q and P_{q-1}:
  * (1 - z^2) P_q' = q (P_{q-1} - z P_q). */
@@ -23,7 +24,7 @@ static void legendre(int q, double z, double *p, double *dp)
 int hs_gauss_legendre(int q, double *x, double *w)
 {
     if (q < 1 || q > HS_QUADRATURE_MAX || x == NULL || w == NULL) return HS_EINVAL;
-    const double pi = 3.14159265358979323846;
+    const double pi = HS_PI;
     for (int i = 0; i < (q + 1) / 2; i++) {
         double z = cos(pi * (i + 0.75) / (q + 0.5));
         double p, dp;

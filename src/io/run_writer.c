@@ -122,7 +122,7 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
     w->n_probes = c->n_probes;
     w->modes = c->params.modes;
     w->snap_points = c->snapshot_points;
-    for (int i = 0; i < c->n_probes; i++) w->probes_deg[i] = c->probe_angles[i] * 180.0 / 3.14159265358979323846;
+    for (int i = 0; i < c->n_probes; i++) w->probes_deg[i] = c->probe_angles[i] * 180.0 / HS_PI;
     const int elastic = c->model.structure == HS_STRUCTURE_ELASTIC;
     for (int i = 0; i < NCOL; i++) {
         const char *scale = hsi_series[i].scale;
