@@ -147,7 +147,7 @@ int lit_hydro(lit_model *l, const double *y, double *Kout, double *Sout)
     }
     const double sc = h / 3.0;
     for (int m = 0; m <= N; m++) K[m] *= 2.0 / (PI * R) * sc;
-    /* S, eq (22) as corrected in the notes */
+    /* S, eq (22) as corrected (docs/model.md, "Modal projection") */
     double *S = l->S;
     S[0] = T[0] * sc / (PI * R);
     for (int m = 1; m <= N; m++) {

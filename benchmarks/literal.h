@@ -3,14 +3,14 @@
  * lit_*: the paper's recipe taken literally, as the timing baseline. The pressure's known part
  *   K(x) of eq (21) (eq 10 without the a'' terms) on a uniform grid of M intervals, its nested
  *   integral int_x^c U f_t / H^2 by cumulative Simpson from c down to every grid point; each
- *   K_m (eq 20) and each S_mn (eq 22, with S_00, S_0n, S_m0 as corrected in the notes) by its
+ *   K_m (eq 20) and each S_mn (eq 22, with S_00, S_0n, S_m0 as corrected in docs/model.md) by its
  *   own composite Simpson sum over the grid, O(N^2 M); then (I + gamma S) a'' = gamma K - D1 a +
  *   D2 b (eq 25) by Gaussian elimination with partial pivoting. The baseline is written to be
  *   reasonable, not slow on purpose: cos/sin(n x/R) by the angle-addition recurrence from one
  *   libm sincos per grid point, S accumulated as one rank-1 update per grid point (row-wise,
  *   vectorisable, no reductions) and only its upper triangle for m, n >= 1 (S_mn = S_nm).
  *
- * ref_*: a very fine reference for K and S: the order-swapped single integrals of the notes
+ * ref_*: a very fine reference for K and S: the order-swapped single integrals of docs/model.md
  *   ("Modal projection"), by composite Gauss-Legendre (P panels of 16 nodes, uniform), libm
  *   cos/sin for every term, long double sums. Independent of hydroshell's code (other rule,
  *   other trigonometry, no cosine moments) and, via the order swap, of the literal baseline.

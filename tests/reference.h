@@ -30,7 +30,7 @@ int ref_pressure_grid(const ref_shell *s, int n, double *p);
  * ref_pressure_grid (n a multiple of 4). */
 int ref_modal_pressure(const ref_shell *s, int n, double *pm);
 
-/* S_mn by direct quadrature of eq (22) as corrected in the notes (Gauss-Legendre with `nodes`
+/* S_mn by direct quadrature of eq (22) as corrected in docs/model.md (Gauss-Legendre with `nodes`
  * points, integrand formed with libm sin). S row-major (N+1)^2. */
 int ref_added_mass(const ref_shell *s, int nodes, double *S);
 

@@ -1,4 +1,4 @@
-/* Test group 4: the added-mass matrix S. diag(1/2, 1, ...) S is symmetric and positive
+/* The added-mass matrix S. diag(1/2, 1, ...) S is symmetric and positive
  * semi-definite; S from the cosine moments equals S by direct quadrature of eq (22). */
 #include <stdlib.h>
 

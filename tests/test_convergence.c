@@ -1,4 +1,4 @@
-/* Test group 5: K and S converge spectrally in the number of Gauss-Legendre nodes Q. */
+/* K and S converge spectrally in the number of Gauss-Legendre nodes Q. */
 #include <stdlib.h>
 
 #include "harness.h"

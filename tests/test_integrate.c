@@ -257,7 +257,7 @@ static void start_and_jet_volume(ht *t)
         sum += v * (k == 0 || k == K ? 1.0 : (k % 2 ? 4.0 : 2.0));
     }
     sum *= 1e-3 / 3.0;
-    ht_close(t, sum, s_ref.volume, 1e-6, 0, "jet volume identity at t = 1 (notes)");
+    ht_close(t, sum, s_ref.volume, 1e-6, 0, "jet volume identity at t = 1 (docs/model.md)");
 }
 
 /* The rigid circle at unit speed */

@@ -1,4 +1,4 @@
-/* Test group 2: eqs (14)-(15) satisfy the conservation laws (11)-(13). */
+/* Eqs (14)-(15) satisfy the conservation laws (11)-(13). */
 #include "harness.h"
 #include "hydroshell/jetroot.h"
 

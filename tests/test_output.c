@@ -256,7 +256,7 @@ static void check_file(ht *t, const char *file, const hs_study *st)
     double e = 0;
     for (size_t i = 0; i < n1 && i < n2; i++) e = fmax(e, fabs(rc[i] + cs->params.velocity * rt[i]));
     ht_check(t, n1 > 10 && n1 == n2 && e < 1e-15, "rigid: centre_position = -V t (max err %.2g m)", e);
-    /* and c ~ sqrt(6 R' V t) at small t (Wagner-like parabola contact on the layer, notes) */
+    /* and c ~ sqrt(6 R' V t) at small t (the rigid-body start, docs/model.md) */
     if (n3 > 2) ht_close(t, rw[1], sqrt(6.0 * cs->params.radius * cs->params.velocity * rt[1]), 0.02, 1e-9,
                          "rigid: c = sqrt(6 R' V t) at 0.05 ms (2 %)");
     ht_check(t, H5Lexists(rs, "strain_inner", H5P_DEFAULT) == 0, "rigid: no strain series");

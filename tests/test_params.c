@@ -1,4 +1,4 @@
-/* Test group 7: nondimensionalisation against hand values, and rejection of bad input. */
+/* Nondimensionalisation against hand values, and rejection of bad input. */
 #include <string.h>
 
 #include "harness.h"
@@ -34,7 +34,7 @@ int main(void)
              1e-13, 0, "beta = E h0^2 T^2/(12 rho0 R'^4 (1-nu^2))");
     ht_close(&t, nd.time_scale, 0.025 / 3.5, 1e-15, 0, "time scale h'/V");
     ht_close(&t, nd.pressure_scale, 1000.0 * 3.5 * 3.5, 1e-15, 0, "pressure scale rho V^2");
-    /* Notes: nondimensional step 5e-4 is 3.57e-6 s at h' = 25 mm and 1.43e-5 s at 100 mm. */
+    /* The paper's slip (docs/model.md): nondimensional step 5e-4 is 3.57e-6 s at h' = 25 mm and 1.43e-5 s at 100 mm. */
     ht_close(&t, 5e-4 * nd.time_scale, 3.57e-6, 1e-3, 0, "dt 5e-4 at h' = 25 mm in seconds");
     hs_params p100 = p;
     p100.depth = 0.1;

@@ -1,4 +1,4 @@
-/* Test group 3: the projection identity p_m = K_m - sum S_mn a_n'' (order-swapped single
+/* The projection identity p_m = K_m - sum S_mn a_n'' (order-swapped single
  * integrals, Gauss-Legendre, moments) against p(x) built on a fine grid from eq (10) with the
  * nested integral done directly and projected by eq (16) (tests/reference.c). Also the
  * pressure, force and right-hand side that output and dynamics use. */

@@ -1,4 +1,4 @@
-/* Test group 6: the singular start. On the rigid-body asymptotic state c = sqrt(6 R t), the
+/* The singular start. On the rigid-body asymptotic state c = sqrt(6 R t), the
  * wetting speed tends to c/(2t) and the centre pressure to 3R (Korobkin 1995), with errors
  * shrinking like t; for a very stiff, very heavy elastic shell and for the rigid circle. */
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* Test group 1: in-vacuo modes of the ring. */
+/* In-vacuo modes of the ring. */
 #include <stdlib.h>
 
 #include "harness.h"
@@ -16,7 +16,7 @@ int main(void)
         double lam[2], vec[2][2];
         hs_shell_mode(&nd, n, lam, vec);
         const double n2 = (double)n * n;
-        /* trace and determinant of the (a_n, b_n) block (notes) */
+        /* trace and determinant of the (a_n, b_n) block (docs/model.md, "The ring in vacuo") */
         ht_close(&t, lam[0] + lam[1], al * (1 + n2) + be * (n2 * n2 + n2), 1e-13, 0, "trace");
         if (n > 1) {
             ht_close(&t, lam[0] * lam[1], al * be * n2 * (n2 - 1) * (n2 - 1), 1e-10, 0, "determinant");

@@ -79,7 +79,7 @@ hs_layout hs_model_layout(const hs_model *m);
 const hs_nondim *hs_model_nondim(const hs_model *m);
 const hs_model_options *hs_model_options_get(const hs_model *m);
 
-/* The rigid-body asymptotic state at a small t0 > 0 (notes, "The start is singular"):
+/* The rigid-body asymptotic state at a small t0 > 0 (docs/model.md, "The start is singular"):
  * c = sqrt(6 R t0) and, for the elastic ring, the undeformed shell in rigid descent,
  * a_1 = b_1 = -t0, a_1' = b_1' = -1, everything else 0. */
 int hs_model_rigid_start(const hs_model *m, double t0, double *y);
@@ -94,7 +94,7 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot);
 int hs_model_kinematics(hs_model *m, double t, const double *y);
 
 /* The paper's K (length N + 1, eq 20 after the order swap) and S (row-major (N+1) x (N+1),
- * S[m*(N+1) + n] = S_mn, eq 22 as corrected in the notes) at (t, y), such that the modal
+ * S[m*(N+1) + n] = S_mn, eq 22 as corrected in docs/model.md) at (t, y), such that the modal
  * pressure is p_m = K_m - sum_n S_mn a_n''. Also sets the current point (without a''; for
  * the rigid circle, whose a'' is zero, pressures are then available). */
 int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S);

@@ -1,4 +1,4 @@
-/* Shell deformation measures of section 7, as corrected in the notes.
+/* Shell deformation measures of section 7, as corrected (docs/model.md, "Strains").
  *
  * kappa = -(1/R'^2)(v'_theta + w'_thetatheta) with the dimensional displacements w' = h' w,
  * v' = h' v: positive where the bottom flattens. Membrane (middle-line) strain

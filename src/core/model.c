@@ -360,7 +360,7 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
     return HS_SUCCESS;
 }
 
-/* K, eq (20) with the order of integration swapped (notes, "Modal projection"), at the point
+/* K, eq (20) with the order of integration swapped (docs/model.md, "Modal projection"), at the point
  * evaluate_flow set:
  * K_m = (2/(pi R)) [ (p_c + u_c^2/2) Phi_m(c) - (1/2) int u^2 cos(m x/R)
      *                   - int U f_t Phi_m / H^2 ],   Phi_0 = xi, Phi_m = (R/m) sin(m xi/R). */
@@ -393,7 +393,7 @@ static void build_projection(hs_model *m)
     m->point = POINT_PROJECTED;
 }
 
-/* G = diag(1/2, 1, ...) S (eq 22, notes), from the cosine moments C_k = int_0^c cos(k xi/R)/H,
+/* G = diag(1/2, 1, ...) S (eq 22 as corrected in docs/model.md), from the cosine moments C_k = int_0^c cos(k xi/R)/H,
  * k = 0..2N, via sin a sin b = (cos(a - b) - cos(a + b))/2, and the row with xi:
  *     G_mn = (R/(pi m n)) (C_|m-n| - C_{m+n})          m, n >= 1
  *     G_m0 = G_0m = (1/(pi m)) int_0^c xi sin(m xi/R)/H

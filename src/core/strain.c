@@ -2,7 +2,7 @@
 
 #include <math.h>
 
-/* Section 7 (iv)-(vi) with the notes' corrections; w_thetatheta and v_theta mode by mode. */
+/* Section 7 (iv)-(vi) as corrected (docs/model.md, "Strains"); w_thetatheta and v_theta mode by mode. */
 hs_strain hs_strain_at(const hs_nondim *nd, const hs_layout *l, const double *y, double theta)
 {
     const double *a = y + l->a, *b = y + l->b;
