@@ -121,10 +121,9 @@ static int observe(void *ctx, double t, const double *y, hs_model *m)
     return 0;
 }
 
-static void check_file(ht *t, const char *file, const hs_study *st)
+/* Provenance attributes and the config text at the root. */
+static void check_provenance(ht *t, hid_t f)
 {
-    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (!ht_check(t, f >= 0, "results file opens with the HDF5 C API")) return;
     char a[4096];
     static const char *const root_attrs[] = {"program", "version", "git_commit", "created", "hdf5_version",
                                              "sundials_version"};
@@ -134,18 +133,20 @@ static void check_file(ht *t, const char *file, const hs_study *st)
     }
     read_attr(f, "version", a, sizeof a);
     ht_check(t, strcmp(a, HS_VERSION) == 0, "version attribute is HS_VERSION");
-    {
-        hid_t d = H5Dopen2(f, "config", H5P_DEFAULT), ty = H5Tcopy(H5T_C_S1);
-        H5Tset_size(ty, H5T_VARIABLE);
-        H5Tset_cset(ty, H5T_CSET_UTF8);
-        char *text = NULL;
-        H5Dread(d, ty, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text);
-        ht_check(t, text && strcmp(text, config_text) == 0, "/config holds the config text verbatim");
-        if (text) H5free_memory(text);
-        H5Tclose(ty);
-        H5Dclose(d);
-    }
-    hid_t runs = H5Gopen2(f, "runs", H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, "config", H5P_DEFAULT), ty = H5Tcopy(H5T_C_S1);
+    H5Tset_size(ty, H5T_VARIABLE);
+    H5Tset_cset(ty, H5T_CSET_UTF8);
+    char *text = NULL;
+    H5Dread(d, ty, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text);
+    ht_check(t, text && strcmp(text, config_text) == 0, "/config holds the config text verbatim");
+    if (text) H5free_memory(text);
+    H5Tclose(ty);
+    H5Dclose(d);
+}
+
+/* The runs in order, with units everywhere and the status, regime and event each should have. */
+static void check_runs(ht *t, hid_t f, hid_t runs)
+{
     order_ctx o = {.n = 0};
     H5Literate(runs, H5_INDEX_CRT_ORDER, H5_ITER_INC, NULL, list_runs, &o);
     ht_check(t, o.n == 4 && !strcmp(o.names[0], "elastic") && !strcmp(o.names[1], "rigid") &&
@@ -154,7 +155,6 @@ static void check_file(ht *t, const char *file, const hs_study *st)
     visit_ctx v = {0, 0};
     H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, visit, &v);
     ht_check(t, v.datasets > 100 && v.without_units == 0, "every one of %d datasets has a units attribute", v.datasets);
-
     static const struct {
         const char *run, *status, *regime, *event;
     } want[] = {{"elastic", "completed", "time_limit", "end_time"},
@@ -171,15 +171,17 @@ static void check_file(ht *t, const char *file, const hs_study *st)
                  "%s: status %s, regime %s, end event %s", want[i].run, s, r, e);
         H5Gclose(g);
     }
-    {
-        hid_t g = H5Gopen2(runs, "fails", H5P_DEFAULT);
-        read_attr(g, "message", a, sizeof a);
-        ht_check(t, strstr(a, "CVODE") != NULL, "the failed run keeps the solver's message: %s", a);
-        H5Gclose(g);
-    }
+    char a[4096];
+    hid_t g = H5Gopen2(runs, "fails", H5P_DEFAULT);
+    read_attr(g, "message", a, sizeof a);
+    ht_check(t, strstr(a, "CVODE") != NULL, "the failed run keeps the solver's message: %s", a);
+    H5Gclose(g);
+}
 
-    /* the elastic run against the library, sampled by our own observer */
-    const hs_case *cs = hs_study_find(st, "elastic");
+/* The elastic run's series, scales, snapshot and parameters against the library, sampled by the
+ * test's own observer. */
+static void check_elastic(ht *t, hid_t runs, const hs_case *cs)
+{
     hs_nondim nd;
     hs_run_options ro;
     double dt, snaps[HS_SNAPSHOTS_MAX];
@@ -234,34 +236,48 @@ static void check_file(ht *t, const char *file, const hs_study *st)
     H5Gclose(sn);
     free(time), free(c), free(ein), free(tnd);
     H5Gclose(se);
-    {
-        hid_t p = H5Gopen2(runs, "elastic/parameters", H5P_DEFAULT);
-        size_t n1;
-        double *th = read_all(p, "thickness", &n1);
-        hid_t d = H5Dopen2(p, "thickness", H5P_DEFAULT);
-        read_attr(d, "units", a, sizeof a);
-        ht_check(t, th && n1 == 1 && th[0] == 5.1e-3 && !strcmp(a, "m"), "parameters/thickness = 5.1e-3 m");
-        H5Dclose(d);
-        free(th);
-        H5Gclose(p);
-    }
+    hid_t p = H5Gopen2(runs, "elastic/parameters", H5P_DEFAULT);
+    size_t n1;
+    double *th = read_all(p, "thickness", &n1);
+    hid_t d = H5Dopen2(p, "thickness", H5P_DEFAULT);
+    char a[64];
+    read_attr(d, "units", a, sizeof a);
+    ht_check(t, th && n1 == 1 && th[0] == 5.1e-3 && !strcmp(a, "m"), "parameters/thickness = 5.1e-3 m");
+    H5Dclose(d);
+    free(th);
+    H5Gclose(p);
     free(y);
     hs_model_free(m);
+}
 
-    /* the rigid circle: f(0, t) = -t, so centre_position = -V t exactly */
+/* The rigid circle: f(0, t) = -t, so centre_position = -V t exactly, and c = sqrt(6 R' V t) at
+ * small t (the rigid-body start, docs/model.md). */
+static void check_rigid(ht *t, hid_t runs, const hs_params *pr)
+{
     hid_t rs = H5Gopen2(runs, "rigid/series", H5P_DEFAULT);
     size_t n1, n2, n3;
     double *rt = read_all(rs, "time", &n1), *rc = read_all(rs, "centre_position", &n2);
     double *rw = read_all(rs, "contact_half_width", &n3);
     double e = 0;
-    for (size_t i = 0; i < n1 && i < n2; i++) e = fmax(e, fabs(rc[i] + cs->params.velocity * rt[i]));
+    for (size_t i = 0; i < n1 && i < n2; i++) e = fmax(e, fabs(rc[i] + pr->velocity * rt[i]));
     ht_check(t, n1 > 10 && n1 == n2 && e < 1e-15, "rigid: centre_position = -V t (max err %.2g m)", e);
-    /* and c ~ sqrt(6 R' V t) at small t (the rigid-body start, docs/model.md) */
-    if (n3 > 2) ht_close(t, rw[1], sqrt(6.0 * cs->params.radius * cs->params.velocity * rt[1]), 0.02, 1e-9,
+    if (n3 > 2) ht_close(t, rw[1], sqrt(6.0 * pr->radius * pr->velocity * rt[1]), 0.02, 1e-9,
                          "rigid: c = sqrt(6 R' V t) at 0.05 ms (2 %)");
     ht_check(t, H5Lexists(rs, "strain_inner", H5P_DEFAULT) == 0, "rigid: no strain series");
     free(rt), free(rc), free(rw);
     H5Gclose(rs);
+}
+
+static void check_file(ht *t, const char *file, const hs_study *st)
+{
+    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (!ht_check(t, f >= 0, "results file opens with the HDF5 C API")) return;
+    check_provenance(t, f);
+    hid_t runs = H5Gopen2(f, "runs", H5P_DEFAULT);
+    check_runs(t, f, runs);
+    const hs_case *cs = hs_study_find(st, "elastic");
+    check_elastic(t, runs, cs);
+    check_rigid(t, runs, &hs_study_find(st, "rigid")->params);
     H5Gclose(runs);
     H5Fclose(f);
 }

@@ -21,7 +21,7 @@ int main(void)
     char msg[256];
     ht_check(&t, hs_params_nondim(&p, &nd, msg, sizeof msg) == HS_SUCCESS,
              "steel case is valid");
-    /* Hand values (issue 2): h' 25 mm, V 3.5 m/s, h0 5.1 mm. */
+    /* Hand values: h' 25 mm, V 3.5 m/s, h0 5.1 mm. */
     ht_close(&t, nd.R, 6.24, 1e-12, 0, "R = R'/h'");
     ht_close(&t, nd.alpha, 5.883e4, 5e-4, 0, "alpha");
     ht_close(&t, nd.beta, 5.24, 5e-4, 0, "beta");
