@@ -1,4 +1,5 @@
-/* Random but admissible shell states for the model tests (shared by several test programs). */
+/* Random but admissible shell states for the model tests, and the steel case they start from
+ * (shared by several test programs). */
 #ifndef HS_TEST_STATES_H
 #define HS_TEST_STATES_H
 
@@ -6,6 +7,16 @@
 
 #include "harness.h"
 #include "hydroshell/model.h"
+
+/* The paper's steel shell (hs_params_steel_default) with `modes` modes, nondimensional. */
+static inline hs_nondim steel_nondim(int modes)
+{
+    hs_params p = hs_params_steel_default();
+    p.modes = modes;
+    hs_nondim nd;
+    hs_params_nondim(&p, &nd, NULL, 0);
+    return nd;
+}
 
 /* Fills y with a deformed, descending shell wetted up to c (c/R <= 0.6): a_1 = b_1 near half
  * the circle's sag d at c, a_1' = b_1' near -1, the other coefficients random, of size d/10 and

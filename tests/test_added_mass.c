@@ -10,10 +10,7 @@
 int main(void)
 {
     ht t = {0, 0};
-    hs_params p = hs_params_steel_default();
-    p.modes = 20;
-    hs_nondim nd;
-    hs_params_nondim(&p, &nd, NULL, 0);
+    const hs_nondim nd = steel_nondim(20);
     hs_model *m = NULL;
     if (hs_model_alloc(&nd, NULL, &m, NULL, 0)) return 2;
     const hs_layout l = hs_model_layout(m);

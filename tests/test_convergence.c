@@ -30,10 +30,7 @@ static double maxdiff(const double *a, const double *b, int n, double *scale)
 int main(void)
 {
     ht t = {0, 0};
-    hs_params p = hs_params_steel_default();
-    p.modes = 50;
-    hs_nondim nd;
-    hs_params_nondim(&p, &nd, NULL, 0);
+    const hs_nondim nd = steel_nondim(50);
     const int N = nd.modes, nm = N + 1;
     hs_model *m0 = NULL;
     if (hs_model_alloc(&nd, NULL, &m0, NULL, 0)) return 2;

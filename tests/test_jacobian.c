@@ -10,10 +10,7 @@
 int main(void)
 {
     ht t = {0, 0};
-    hs_params p = hs_params_steel_default();
-    p.modes = 8;
-    hs_nondim nd;
-    hs_params_nondim(&p, &nd, NULL, 0);
+    const hs_nondim nd = steel_nondim(8);
     for (int motion = 0; motion < 2; motion++) {
         hs_model_options o = hs_model_options_default();
         o.motion = motion ? HS_MOTION_CONSTANT_VELOCITY : HS_MOTION_FREE;

@@ -17,26 +17,27 @@ const char *hs_strerror(int status)
     }
 }
 
+static void format(char *buf, size_t len, const char *fmt, va_list ap)
+{
+    if (buf != NULL && len > 0) vsnprintf(buf, len, fmt, ap);
+}
+
 int hs_error(char *buf, size_t len, int status, const char *fmt, ...)
 {
-    if (buf != NULL && len > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(buf, len, fmt, ap);
-        va_end(ap);
-    }
+    va_list ap;
+    va_start(ap, fmt);
+    format(buf, len, fmt, ap);
+    va_end(ap);
     return status;
 }
 
 int hs_check_fail(const char *name, const char **field, char *msg, size_t len, const char *fmt, ...)
 {
     if (field != NULL) *field = name;
-    if (msg != NULL && len > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(msg, len, fmt, ap);
-        va_end(ap);
-    }
+    va_list ap;
+    va_start(ap, fmt);
+    format(msg, len, fmt, ap);
+    va_end(ap);
     return HS_EINVAL;
 }
 

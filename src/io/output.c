@@ -49,32 +49,41 @@ static int names_equal(hid_t loc, const char *name, const char *const *names, si
     return eq;
 }
 
-static hs_output *output_new(const char *path)
+/* A new handle (no file yet) for path; *out is cleared and errno too, so that a failure names
+ * the system's reason. */
+static hs_output *output_new(const char *path, hs_output **out)
 {
+    *out = NULL;
+    errno = 0;
     hs_output *o = calloc(1, sizeof *o);
     if (o != NULL && (o->path = strdup(path)) == NULL) {
         free(o);
-        o = NULL;
+        return NULL;
     }
+    if (o) o->file = o->runs = -1;
     return o;
+}
+
+/* Frees a handle whose file could not be made ready (status s is returned). */
+static int output_abandon(hs_output *o, int s)
+{
+    if (o->runs >= 0) H5Gclose(o->runs);
+    if (o->file >= 0) H5Fclose(o->file);
+    free(o->path);
+    free(o);
+    return s;
 }
 
 int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n,
                      const char *shard, hs_output **out, char *msg, size_t msglen)
 {
-    *out = NULL;
-    hs_output *o = output_new(path);
+    hs_output *o = output_new(path, out);
     if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    errno = 0;
     hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
     H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
     o->file = H5Fcreate(path, H5F_ACC_EXCL, fcpl, H5P_DEFAULT);
     H5Pclose(fcpl);
-    if (o->file < 0) {
-        free(o->path);
-        free(o);
-        return hsi_h5_fail(msg, msglen, "cannot create the results file", path);
-    }
+    if (o->file < 0) return output_abandon(o, hsi_h5_fail(msg, msglen, "cannot create the results file", path));
     char when[32], hdf5v[32], sunv[32];
     unsigned maj, min, rel;
     H5get_libversion(&maj, &min, &rel);
@@ -105,12 +114,8 @@ int hs_output_create(const char *path, const hs_study *study, const char *const 
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     if (s) {
         hsi_h5_fail(msg, msglen, "cannot write the results file", path);
-        if (o->runs > 0) H5Gclose(o->runs);
-        H5Fclose(o->file);
         unlink(path);
-        free(o->path);
-        free(o);
-        return HS_EINVAL;
+        return output_abandon(o, HS_EINVAL);
     }
     *out = o;
     return HS_SUCCESS;
@@ -119,10 +124,8 @@ int hs_output_create(const char *path, const hs_study *study, const char *const 
 int hs_output_open(const char *path, const hs_study *study, const char *const *names, size_t n,
                    const char *shard, hs_output **out, char *msg, size_t msglen)
 {
-    *out = NULL;
-    hs_output *o = output_new(path);
+    hs_output *o = output_new(path, out);
     if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    errno = 0;
     o->file = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
     int s = HS_SUCCESS;
     char program[64];
@@ -151,13 +154,7 @@ int hs_output_open(const char *path, const hs_study *study, const char *const *n
         if (!s && (o->runs = H5Gopen2(o->file, "runs", H5P_DEFAULT)) < 0)
             s = hs_error(msg, msglen, HS_EINVAL, "%s: has no /runs group", path);
     }
-    if (s) {
-        if (o->runs > 0) H5Gclose(o->runs);
-        if (o->file >= 0) H5Fclose(o->file);
-        free(o->path);
-        free(o);
-        return s;
-    }
+    if (s) return output_abandon(o, s);
     *out = o;
     return HS_SUCCESS;
 }
