@@ -12,6 +12,7 @@
 typedef struct series {
     int n;
     double t[MAXS], c[MAXS], centre[MAXS], strain[MAXS], a2[MAXS], jet[MAXS], volume;
+    double com[MAXS], hold[MAXS], force[MAXS]; /* centre of mass (a_1 + b_1)/2, holding and pressure force */
 } series;
 
 static int record(void *ctx, double t, const double *y, hs_model *m)
@@ -24,10 +25,13 @@ static int record(void *ctx, double t, const double *y, hs_model *m)
     s->t[s->n] = t;
     s->c[s->n] = f->c;
     s->jet[s->n] = f->h_j * f->c_dot;
+    hs_model_holding_force(m, &s->hold[s->n]);
+    hs_model_force(m, &s->force[s->n]);
     if (hs_model_options_get(m)->structure == HS_STRUCTURE_ELASTIC) {
         s->centre[s->n] = hs_centre_position(nd, &l, y);
         s->strain[s->n] = hs_strain_at(nd, &l, y, 0.0).inner;
         s->a2[s->n] = y[l.a + 2];
+        s->com[s->n] = 0.5 * (y[l.a + 1] + y[l.b]);
     }
     /* -int_0^c f dx by a 200-point Gauss rule */
     double z[200], w[200], v = 0.0;
@@ -307,6 +311,79 @@ static void rigid_circle(ht *t)
              fabs(s_cmp.c[s_cmp.n - 1] - cref) / cref);
 }
 
+/* The imposed speed (the body-force reading, docs/model.md). The centre of mass, at height
+ * (a_1 + b_1)/2, is at -t to round-off at every sample of the steel run, and the holding force
+ * is downward throughout. A shell 1e4 times denser (gamma 1e4 times smaller: the pressure can
+ * no longer deform it) is held by the force on the rigid circle of the same size (its own code
+ * path, f = circle - t), up to the O((c/R)^2) by which eq (17)'s modal descent
+ * (f_t = -cos(x/R)) and p_1 (weight cos(x/R)) differ from the circle's f_t = -1 and p_0. */
+static void imposed_speed(ht *t)
+{
+    const hs_params steel = hs_params_steel_default();
+    const hs_model_options el = hs_model_options_default();
+    hs_model_options imp = el;
+    imp.motion = HS_MOTION_CONSTANT_VELOCITY;
+    hs_run_options o = hs_run_options_default();
+    hs_run_result r = run(&steel, imp, o, 0.01, &s_cmp, NULL);
+    double dev = 0.0, minhold = INFINITY;
+    for (int i = 0; i < s_cmp.n; i++) {
+        dev = fmax(dev, fabs(s_cmp.com[i] + s_cmp.t[i]) / fmax(1.0, s_cmp.t[i]));
+        if (s_cmp.t[i] > 0.005) minhold = fmin(minhold, s_cmp.hold[i]);
+    }
+    ht_check(t, r.end.kind != HS_EVENT_FAILURE && s_cmp.n > 50, "steel, imposed speed: %s at t = %.6g, %d samples",
+             hs_event_name(r.end.kind), r.end.t, s_cmp.n);
+    ht_check(t, dev <= 1e-12, "imposed speed: centre of mass at -t to round-off (max deviation %.2g h')", dev);
+    ht_check(t, minhold > 0.0, "imposed speed: the holding force points down throughout (min %.4g rho V^2 h')", minhold);
+    hs_params heavy = steel;
+    heavy.shell_density *= 1e4;
+    o.t_end = 0.2;
+    run(&heavy, imp, o, 0.05, &s_rk[0], NULL);
+    hs_model_options ro = el;
+    ro.structure = HS_STRUCTURE_RIGID;
+    hs_run_options orr = hs_run_options_default();
+    orr.method = HS_METHOD_BDF;
+    orr.linear_solver = HS_LINSOL_DENSE;
+    orr.t_end = 0.2;
+    run(&steel, ro, orr, 0.05, &s_ref, NULL);
+    hs_nondim nd;
+    hs_params_nondim(&steel, &nd, NULL, 0);
+    for (int i = 1; i < s_ref.n && i < s_rk[0].n; i++) {
+        const double th = s_ref.c[i] / nd.R, rel = fabs(s_rk[0].hold[i] / s_ref.force[i] - 1.0);
+        ht_check(t, s_rk[0].t[i] == s_ref.t[i] && rel <= th * th,
+                 "heavy shell, t = %.2f: holding force %.6g vs rigid circle's %.6g (rel %.2g <= (c/R)^2 = %.2g)",
+                 s_ref.t[i], s_rk[0].hold[i], s_ref.force[i], rel, th * th);
+    }
+    /* the free shell under the same load slows down: its centre of mass lags -t */
+    run(&steel, el, o, 0.01, &s_ref, NULL);
+    ht_check(t, s_ref.com[s_ref.n - 1] > -s_ref.t[s_ref.n - 1] && s_ref.hold[s_ref.n - 1] == 0.0,
+             "free: centre of mass at %.4g above -t = %.4g, no holding force", s_ref.com[s_ref.n - 1],
+             -s_ref.t[s_ref.n - 1]);
+}
+
+/* The rigid circle is the same under either reading (its speed is kinematic), and its validity
+ * limit is at c = R theta_max with theta = x/R, the event's angle too (run.h). */
+static void rigid_either_reading(ht *t)
+{
+    const hs_params steel = hs_params_steel_default();
+    hs_model_options ro = hs_model_options_default(), rc = ro;
+    ro.structure = rc.structure = HS_STRUCTURE_RIGID;
+    rc.motion = HS_MOTION_CONSTANT_VELOCITY;
+    hs_run_options o = hs_run_options_default();
+    o.method = HS_METHOD_BDF;
+    o.linear_solver = HS_LINSOL_DENSE;
+    hs_run_result a = run(&steel, ro, o, 0.0, NULL, NULL), b = run(&steel, rc, o, 0.0, NULL, NULL);
+    ht_check(t, a.end.kind == b.end.kind && a.end.t == b.end.t && a.stats.rhs_evals == b.stats.rhs_evals,
+             "rigid circle: the same run under both readings (%s at %.12g, %ld rhs)", hs_event_name(a.end.kind), a.end.t,
+             a.stats.rhs_evals);
+    o.max_contact_angle = 0.5;
+    hs_nondim nd;
+    hs_params_nondim(&steel, &nd, NULL, 0);
+    a = run(&steel, ro, o, 0.0, NULL, NULL);
+    ht_check(t, a.regime == HS_REGIME_VALIDITY_LIMIT && fabs(a.end.x - 0.5 * nd.R) <= 1e-9 * nd.R &&
+                    fabs(a.end.theta - 0.5) <= 1e-9,
+             "validity limit theta_max = 0.5 rad: ends at c = %.10g R, event theta %.10g rad", a.end.x / nd.R, a.end.theta);
+}
+
 /* Glass-fibre plastic, h0 2 mm, h' 10 mm, V 1.5 m/s: 50 modes completes in an event;
  * 35 and 50 modes agree on the end time to 1 % */
 static void gfp_50_modes(ht *t)
@@ -364,7 +441,8 @@ static void regimes_of_the_paper(ht *t)
              hs_regime_name(r.regime), r.end.t * ms);
     /* Fig. 10: glass-fibre plastic 1 mm, h' 10 mm, V 3.5 m/s, 30 modes "does not enter the
      * water": the wetting stops at 24.0 ms (c' = 94 mm) with the lowest point never deeper
-     * than 0.17 h' */
+     * than 0.17 h'. The label no_entry rests on the entry_depth convention (docs/integration.md),
+     * so this agrees with the paper only for entry_depth above 0.167 h'. */
     const hs_params g1 = gfp(1e-3, 0.01, 3.5, 30);
     r = run(&g1, el, o, 0.0, NULL, NULL);
     ht_check(t, r.regime == HS_REGIME_NO_ENTRY && r.end.kind == HS_EVENT_REVERSAL && 1.0 - r.min_gap < 0.2,
@@ -372,7 +450,10 @@ static void regimes_of_the_paper(ht *t)
              hs_regime_name(r.regime), hs_event_name(r.end.kind), r.end.t * 1e3 * 0.01 / 3.5, 1.0 - r.min_gap);
     /* "below 0.75 m/s ... reflected before reaching the bottom", for "relatively deep water"
      * (section 8; Fig. 11's caption gives h' 25 mm): gfp 2 mm, h' 25 mm, V 0.7 m/s, 20 modes
-     * (35 modes: the same end to 2e-4) reverses at 149.6 ms after entering to 0.74 h' */
+     * (35 modes: the same end to 2e-4) reverses at 149.6 ms after entering to 0.74 h'. Only the
+     * label matches the paper: the features it describes (a late fast descent, the lowest point
+     * rising, a local maximum at theta = 0) do not occur (docs/validation.md, Fig. 14); this
+     * asserts the label, which an earlier note counted as agreement. */
     const hs_params g2 = gfp(2e-3, 0.025, 0.7, 20);
     r = run(&g2, el, o, 0.0, NULL, NULL);
     ht_check(t, r.regime == HS_REGIME_REFLECTION && 1.0 - r.min_gap > o.entry_depth,
@@ -388,6 +469,8 @@ int main(void)
     rk4_order(&t);
     start_and_jet_volume(&t);
     rigid_circle(&t);
+    imposed_speed(&t);
+    rigid_either_reading(&t);
     gfp_50_modes(&t);
     regime_steel(&t);
     regimes_of_the_paper(&t);

@@ -1,10 +1,11 @@
-/* The right-hand side as a whole: it solves eq (25) exactly, honours the motion option and
- * the rigid structure, and reports states outside the model as recoverable errors. */
+/* The right-hand side as a whole: it solves eq (25) exactly, honours the motion option (free,
+ * or the imposed speed held by a body force) and the rigid structure, and reports states outside the model as recoverable errors. */
 #include <stdlib.h>
 #include <string.h>
 
 #include "harness.h"
 #include "hydroshell/hydroshell.h"
+#include "reference.h"
 #include "states.h"
 
 int main(void)
@@ -61,20 +62,128 @@ int main(void)
     hs_model_modal_pressure(m, pm);
     ht_close(&t, yd[l.da + 1] + yd[l.db], nd.gamma * pm[1], 1e-9, 0, "free shell: (a_1 + b_1)'' = gamma p_1");
     ht_check(&t, fabs(pm[1]) > 0.1, "the water does load mode 1 (p_1 = %.3g)", pm[1]);
-    /* imposed descent: (a_1 + b_1)'' = 0, and the other modes still satisfy their equations */
+    /* Imposed speed (the body-force reading, docs/model.md "Imposed speed"). A uniform
+     * downward body force F per unit shell mass adds -F to eqs (23) and (24) of mode 1 only.
+     * Checked against the pressure of the literal reference (tests/reference.c) built from the
+     * model's own accelerations: every equation n = 0..N holds with that force, the centre of
+     * mass -(a_1 + b_1)/2 does not accelerate, and F is the pressure's vertical resultant.
+     * (This replaces the checks of an earlier variant that froze a_1 = b_1 = -t, which dropped
+     * the a_1 equation and with it the n = 1 deformation.) */
     ht_check(&t, hs_model_rhs(mc, 0.1, y, yc) == 0, "constant-velocity rhs succeeds");
-    ht_check(&t, fabs(yc[l.da + 1] + yc[l.db]) <= 1e-12 * fabs(yc[l.db]), "imposed descent: (a_1 + b_1)'' = 0 (%.2g)",
+    ht_check(&t, yc[l.da + 1] + yc[l.db] == 0.0, "imposed speed: (a_1 + b_1)'' = 0 exactly (%.2g)",
              yc[l.da + 1] + yc[l.db]);
-    hs_model_modal_pressure(mc, pm);
-    res = 0.0;
+    double hold = 0.0, hold_free = -1.0;
+    ht_check(&t, hs_model_holding_force(mc, &hold) == 0, "holding force available");
+    const double F = nd.gamma * hold / (2.0 * HS_PI * nd.R); /* per unit shell mass */
+    double *pref = calloc((size_t)nm, sizeof *pref), *pfree = calloc((size_t)nm, sizeof *pfree);
+    if (!pref || !pfree) return 2;
+    ref_shell rs = {nd.R, N, y[l.c], y + l.a, y + l.da, hs_model_acceleration(mc)};
+    ref_modal_pressure(&rs, 8000, pref);
+    double ra = 0.0, rb = 0.0, sa = 0.0;
     for (int n = 0; n <= N; n++) {
-        if (n == 1) continue;
+        hs_stiffness k = hs_shell_stiffness(&nd, n);
+        const double b = n ? y[l.b + n - 1] : 0.0, force = n == 1 ? F : 0.0;
+        ra = fmax(ra, fabs(yc[l.da + n] + k.k_aa * y[l.a + n] + k.k_ab * b - nd.gamma * pref[n] + force));
+        sa = fmax(sa, fabs(k.k_aa * y[l.a + n]) + fabs(nd.gamma * pref[n]));
+        if (n >= 1) rb = fmax(rb, fabs(yc[l.db + n - 1] + k.k_ab * y[l.a + n] + k.k_bb * b + force));
+    }
+    ht_check(&t, ra <= 1e-8 * sa, "imposed speed: eq (23) with -F on mode 1 holds for n = 0..N (rel %.2g)", ra / sa);
+    ht_check(&t, rb <= 1e-8 * sa, "imposed speed: eq (24) with -F on mode 1 holds for n = 1..N (rel %.2g)", rb / sa);
+    ht_close(&t, hold, HS_PI * nd.R * pref[1], 1e-8, 0,
+             "holding force = vertical resultant pi R p_1 of the reference pressure");
+    /* The n = 1 deformation is loaded: from a state without it (a_1 = b_1, as at the start),
+     * (a_1 - b_1)'' = gamma p_1, where freezing it would give 0. */
+    {
+        double *y1 = calloc(l.size, sizeof *y1), *yd1 = calloc(l.size, sizeof *yd1), *p1 = calloc((size_t)nm, sizeof *p1);
+        if (!y1 || !yd1 || !p1) return 2;
+        memcpy(y1, y, l.size * sizeof *y);
+        y1[l.b] = y1[l.a + 1];
+        y1[l.db] = y1[l.da + 1];
+        hs_model_rhs(mc, 0.1, y1, yd1);
+        ref_shell r1 = {nd.R, N, y1[l.c], y1 + l.a, y1 + l.da, hs_model_acceleration(mc)};
+        ref_modal_pressure(&r1, 8000, p1);
+        ht_close(&t, yd1[l.da + 1] - yd1[l.db], nd.gamma * p1[1], 1e-8, 0,
+                 "imposed speed, a_1 = b_1: the n = 1 deformation starts at (a_1 - b_1)'' = gamma p_1");
+        ht_check(&t, fabs(nd.gamma * p1[1]) > 1.0, "... which is not small (gamma p_1 = %.3g)", nd.gamma * p1[1]);
+        free(y1);
+        free(yd1);
+        free(p1);
+    }
+    /* free motion: the same equations with F = 0 */
+    hs_model_rhs(m, 0.1, y, yd);
+    ht_check(&t, hs_model_holding_force(m, &hold_free) == 0 && hold_free == 0.0, "free motion: no holding force");
+    ref_shell rf = {nd.R, N, y[l.c], y + l.a, y + l.da, hs_model_acceleration(m)};
+    ref_modal_pressure(&rf, 8000, pfree);
+    ra = rb = 0.0;
+    for (int n = 0; n <= N; n++) {
         hs_stiffness k = hs_shell_stiffness(&nd, n);
         const double b = n ? y[l.b + n - 1] : 0.0;
-        res = fmax(res, fabs(yc[l.da + n] + k.k_aa * y[l.a + n] + k.k_ab * b - nd.gamma * pm[n]) /
-                            (fabs(k.k_aa * y[l.a + n]) + 1.0));
+        ra = fmax(ra, fabs(yd[l.da + n] + k.k_aa * y[l.a + n] + k.k_ab * b - nd.gamma * pfree[n]));
+        if (n >= 1) rb = fmax(rb, fabs(yd[l.db + n - 1] + k.k_ab * y[l.a + n] + k.k_bb * b));
     }
-    ht_check(&t, res < 1e-10, "imposed descent: modes n != 1 obey eq (23) (%.2g)", res);
+    ht_check(&t, ra <= 1e-8 * sa && rb <= 1e-8 * sa, "free motion: eqs (23)-(24) with F = 0 (rel %.2g, %.2g)", ra / sa,
+             rb / sa);
+    /* The two readings differ by the force term only: (I + gamma S)(a''_cv - a''_free) = -F e_1
+     * with S from hs_model_hydro, b_1'' by -F, everything else identical. */
+    res = 0.0;
+    for (int i = 0; i < nm; i++) {
+        double lhs = yc[l.da + i] - yd[l.da + i];
+        for (int j = 0; j < nm; j++) lhs += nd.gamma * S[i * nm + j] * (yc[l.da + j] - yd[l.da + j]);
+        res = fmax(res, fabs(lhs + (i == 1 ? F : 0.0)));
+    }
+    ht_check(&t, res <= 1e-10 * fabs(F), "the readings differ by the body force alone: (I + gamma S) da'' = -F e_1 (rel %.2g)",
+             res / fabs(F));
+    ht_close(&t, yc[l.db] - yd[l.db], -F, 1e-12, 0, "b_1'' differs by -F");
+    int same = 1;
+    for (size_t i = 0; i < l.size; i++)
+        if (!(i >= l.da && i < l.da + (size_t)nm) && i != l.db) same &= yc[i] == yd[i];
+    ht_check(&t, same, "every other component of y' is the same in both readings");
+    /* Without water (gamma -> 0) the force vanishes and the readings coincide. */
+    {
+        hs_params pw = p;
+        pw.water_density = 1e-9;
+        hs_nondim ndw;
+        hs_params_nondim(&pw, &ndw, NULL, 0);
+        hs_model *mw = NULL, *mwc = NULL;
+        if (hs_model_alloc(&ndw, NULL, &mw, NULL, 0) || hs_model_alloc(&ndw, &oc, &mwc, NULL, 0)) return 2;
+        double *y1 = calloc(l.size, sizeof *y1), *y2 = calloc(l.size, sizeof *y2);
+        if (!y1 || !y2) return 2;
+        hs_model_rhs(mw, 0.1, y, y1);
+        hs_model_rhs(mwc, 0.1, y, y2);
+        double hw = 0.0;
+        hs_model_holding_force(mwc, &hw);
+        double dmax = 0.0, smax = 0.0;
+        for (size_t i = 0; i < l.size; i++) {
+            dmax = fmax(dmax, fabs(y1[i] - y2[i]));
+            smax = fmax(smax, fabs(y1[i]));
+        }
+        ht_check(&t, dmax <= 1e-9 * smax, "water density 1e-9 kg/m3: the readings' y' agree (rel %.2g)", dmax / smax);
+        /* per unit shell mass: the holding force's own unit rho V^2 h' shrinks with the water */
+        const double Fw = ndw.gamma * hw / (2.0 * HS_PI * ndw.R);
+        ht_check(&t, fabs(Fw) <= 1e-9 * fabs(F),
+                 "water density 1e-9 kg/m3: body force %.2g V^2/h' per unit shell mass (against %.3g with water)", Fw, F);
+        free(y1);
+        free(y2);
+        hs_model_free(mw);
+        hs_model_free(mwc);
+    }
+    free(pref);
+    free(pfree);
+
+    /* The rigid circle descends at unit speed by construction: either reading gives the same
+     * right-hand side, bit for bit, and no holding force. */
+    {
+        hs_model_options rc = orig;
+        rc.motion = HS_MOTION_CONSTANT_VELOCITY;
+        hs_model *mrc = NULL;
+        if (hs_model_alloc(&nd, &rc, &mrc, NULL, 0)) return 2;
+        double yr0 = 1.5, d_free = 0.0, d_cv = 1.0, hr = -1.0;
+        hs_model_rhs(mr, 0.05, &yr0, &d_free);
+        hs_model_rhs(mrc, 0.05, &yr0, &d_cv);
+        ht_check(&t, d_free == d_cv, "rigid circle: c' identical under both readings (%.17g)", d_free);
+        ht_check(&t, hs_model_holding_force(mrc, &hr) == 0 && hr == 0.0, "rigid circle: no holding force");
+        hs_model_free(mrc);
+    }
 
     /* rigid structure: c' from the exact circle, compared by hand with eq (15) */
     double yr = 1.5, ydr;

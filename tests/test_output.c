@@ -25,7 +25,8 @@ static const char *config_text =
     "  { name = \"elastic\"; },\n"
     "  { name = \"rigid\"; model = { structure = \"rigid\"; }; solver = { linear_solver = \"dense\"; }; },\n"
     "  { name = \"fails\"; solver = { max_steps = 3; }; },\n"
-    "  { name = \"after\"; model = { modes = 4; }; solver = { end_time = \"0.3 ms\"; }; }\n"
+    "  { name = \"after\"; model = { modes = 4; }; impact = { motion = \"constant_velocity\"; };\n"
+    "    solver = { end_time = \"0.3 ms\"; }; }\n"
     ");\n";
 
 static char *path_in(const char *name)
@@ -250,6 +251,28 @@ static void check_elastic(ht *t, hid_t runs, const hs_case *cs)
     hs_model_free(m);
 }
 
+/* The imposed speed writes the holding force (N/m); the free run does not. At the start, before
+ * the shell deforms and with c/R about 2e-3, it is the pressure's resultant, the same as `force`
+ * to O((c/R)^2). */
+static void check_holding_force(ht *t, hid_t runs)
+{
+    hid_t sa = H5Gopen2(runs, "after/series", H5P_DEFAULT), sfree = H5Gopen2(runs, "elastic/series", H5P_DEFAULT);
+    size_t nh, nf;
+    double *hold = read_all(sa, "holding_force", &nh), *force = read_all(sa, "force", &nf);
+    char u[32] = "";
+    if (H5Lexists(sa, "holding_force", H5P_DEFAULT) > 0) {
+        hid_t d = H5Dopen2(sa, "holding_force", H5P_DEFAULT);
+        read_attr(d, "units", u, sizeof u);
+        H5Dclose(d);
+    }
+    ht_check(t, nh > 2 && nh == nf && !strcmp(u, "N/m"), "imposed speed: series/holding_force, %zu samples, units %s", nh,
+             u);
+    ht_check(t, H5Lexists(sfree, "holding_force", H5P_DEFAULT) == 0, "free motion: no holding_force series");
+    if (nh > 2 && nh == nf) ht_close(t, hold[0], force[0], 1e-4, 0, "holding force at t0 = the pressure's resultant");
+    free(hold), free(force);
+    H5Gclose(sa), H5Gclose(sfree);
+}
+
 /* The rigid circle: f(0, t) = -t, so centre_position = -V t exactly, and c = sqrt(6 R' V t) at
  * small t (the rigid-body start, docs/model.md). */
 static void check_rigid(ht *t, hid_t runs, const hs_params *pr)
@@ -277,6 +300,7 @@ static void check_file(ht *t, const char *file, const hs_study *st)
     check_runs(t, f, runs);
     const hs_case *cs = hs_study_find(st, "elastic");
     check_elastic(t, runs, cs);
+    check_holding_force(t, runs);
     check_rigid(t, runs, &hs_study_find(st, "rigid")->params);
     H5Gclose(runs);
     H5Fclose(f);

@@ -102,6 +102,38 @@ int main(void)
         ht_close(&t, hs_model_velocity(m, 0.7 * c),
                  ref_U(&rs2, y + l.da, 0.7 * c) / ref_H(&rs2, 0.7 * c), 1e-13, 0, "u(x), eq (18)");
     }
+
+    /* u(x) = U/H (eq 18) over -c <= x <= c against the reference's term-by-term modal series,
+     * for states whose centre rises (f_t > 0 near x = 0), so that u < 0 over an inner part of
+     * the wetted region and u > 0 beyond: f_t = -cos(x/R) + A cos(2x/R) plus noise gives
+     * U = R sin(x/R) (1 - A cos(x/R)) + ..., negative while cos(x/R) > 1/A. (An earlier
+     * hs_model_velocity returned |u| for x > 0; the single point above has u > 0.) */
+    {
+        const double As[] = {1.02, 1.05, 1.2};
+        int npos = 0, nneg = 0;
+        double err = 0.0, big = 0.0;
+        for (int k = 0; k < 3; k++) {
+            random_state(m, &rng, 3.1, y);
+            y[l.da + 1] = -1.0;
+            y[l.da + 2] = As[k];
+            ht_check(&t, hs_model_kinematics(m, 0.3, y) == 0, "rising centre, A = %.2f: state inside the model", As[k]);
+            ref_shell rk = {nd.R, N, 3.1, y + l.a, y + l.da, NULL};
+            for (int i = -20; i <= 20; i++) {
+                const double x = 3.1 * i / 20.0;
+                const double want = ref_U(&rk, y + l.da, x) / ref_H(&rk, x), got = hs_model_velocity(m, x);
+                err = fmax(err, fabs(got - want));
+                big = fmax(big, fabs(want));
+                if (x > 0.0) {
+                    npos += want > 0.0;
+                    nneg += want < 0.0;
+                }
+            }
+        }
+        ht_check(&t, npos >= 10 && nneg >= 10, "the states have u < 0 at %d and u > 0 at %d of the points x > 0", nneg,
+                 npos);
+        ht_check(&t, err <= 1e-13 * big, "u(x) over -c..c equals the reference modal series, signs included (rel %.2g)",
+                 err / big);
+    }
     free(y); free(yd); free(K); free(S); free(acc); free(pl); free(pr); free(pgrid);
     hs_model_free(m);
     return ht_finish(&t, "projection");

@@ -4,9 +4,10 @@
  *   rows a_n  : column a_n' (value 1)          rows b_n  : column b_n' (value 1)
  *   rows a_n'': columns a, b, a', c (dense)    rows b_n'': columns a_n, b_n (the stiffness)
  *   row  c    : columns a, a', c
- * The linear structural entries are exact; the hydrodynamic rows (a'' and c') come from
- * forward differences of hs_model_rhs over the columns a, b, a', c (a'' and c' do not depend
- * on b'). */
+ * Under the imposed speed (HS_MOTION_CONSTANT_VELOCITY) row b_1'' = -a_1'' is dense like the
+ * a'' rows. The linear structural entries are exact; the hydrodynamic rows (a'', c' and that
+ * b_1'') come from forward differences of hs_model_rhs over the columns a, b, a', c (none of
+ * them depends on b'). */
 #ifndef HYDROSHELL_JACOBIAN_H
 #define HYDROSHELL_JACOBIAN_H
 

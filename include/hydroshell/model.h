@@ -32,8 +32,12 @@ extern "C" {
 /* structure: HS_STRUCTURE_ELASTIC, the ring of eqs (23)-(24), or HS_STRUCTURE_RIGID, the rigid
  * circle at constant unit speed (state (c) only). motion, for the elastic ring:
  *   HS_MOTION_FREE: the water slows its rigid descent through mode 1, (a_1 + b_1)'' = gamma p_1
- *     (the paper's setting);
- *   HS_MOTION_CONSTANT_VELOCITY: the rigid-body part of the descent is imposed, (a_1 + b_1)'' = 0.
+ *     (the paper's setting in its section 7: the shell "falls with initial impact velocity");
+ *   HS_MOTION_CONSTANT_VELOCITY: the abstract's reading ("penetrates the liquid layer at a
+ *     constant vertical velocity"): a uniform vertical body force on the shell, chosen at every
+ *     instant so that its centre of mass descends at exactly V, (a_1 + b_1)'' = 0, while every
+ *     elastic mode, the n = 1 deformation a_1 - b_1 included, responds to the pressure;
+ *     hs_model_holding_force gives the force (docs/model.md, "Imposed speed").
  * The names are in names.h. */
 typedef struct hs_model_options {
     hs_structure structure;
@@ -118,6 +122,12 @@ int hs_model_pressure(const hs_model *m, double x, double *p);
  * per unit length int_{-c}^{c} p dx = pi R p_0 (eq 16 with theta = x/R). */
 int hs_model_modal_pressure(const hs_model *m, double *p);
 int hs_model_force(const hs_model *m, double *force);
+/* The body force per unit length that holds the shell's centre of mass at the impact speed
+ * (HS_MOTION_CONSTANT_VELOCITY), positive downward, in units of rho V^2 h', from the last
+ * hs_model_rhs: 2 pi R F / gamma for the force F per unit shell mass, which equals the
+ * vertical resultant pi R p_1 of the pressure on the ring (eq 16). 0 for free motion and for
+ * the rigid circle (whose speed is a kinematic constraint). HS_EINVAL without accelerations. */
+int hs_model_holding_force(const hs_model *m, double *force);
 
 #ifdef __cplusplus
 }

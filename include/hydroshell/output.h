@@ -65,6 +65,7 @@ typedef struct hs_sample {
     double time, time_nd;
     double contact_half_width, wetting_speed, contact_pressure, jet_thickness;
     double centre_pressure, centre_position, lowest_position, lowest_x, force;
+    double holding_force; /* N/m, downward; written for the imposed speed only */
     const double *strain_inner, *strain_outer, *strain_membrane; /* [n_probes] */
     const double *modal_a; /* [modes + 1] (m) */
     const double *modal_b; /* [modes] (m) */

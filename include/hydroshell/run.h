@@ -1,6 +1,10 @@
 /* A whole impact: from the rigid-body start state to the event that ends it, with CVODE or the
  * fixed-step RK4 reference behind one interface, events located by root finding, and the
- * regime the impact fell into. Times are nondimensional (units of h'/V). */
+ * regime the impact fell into. Times are nondimensional (units of h'/V).
+ *
+ * Angles: one convention, theta = x/R, the model's own identification of the shell point over
+ * the horizontal position x (eq 17, the projections of eqs 19-22, the strains). The event
+ * angle, the capture angle and the validity limit (c = R theta_max) all use it. */
 #ifndef HYDROSHELL_RUN_H
 #define HYDROSHELL_RUN_H
 
@@ -45,7 +49,7 @@ typedef struct hs_run_options {
     double event_tolerance;   /* RK4 event location, in time (nondimensional) */
     double t0;                /* start time, at most 1e-2; 0 selects HS_T0_DEFAULT */
     double t_end;             /* end time */
-    double max_contact_angle; /* theta_max [rad]: the run ends at c = R sin(theta_max) */
+    double max_contact_angle; /* theta_max [rad] in (0, 1): the run ends at c = R theta_max */
     double contact_gap;       /* bottom contact when min H reaches this gap (units of h') */
     double capture_angle;     /* theta* above this [rad] at bottom contact is fluid capture */
     double entry_depth;       /* a wetting reversal before the shell's lowest point has ever been
@@ -90,7 +94,7 @@ typedef struct hs_event {
     hs_event_kind kind;
     double t;      /* nondimensional time */
     double x;      /* where (bottom contact: x* of the minimum gap; others: c) */
-    double theta;  /* x / R */
+    double theta;  /* x / R: the shell point the model puts over x (eq 17) */
 } hs_event;
 
 typedef struct hs_run_result {

@@ -15,7 +15,7 @@ int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g)
     g[HS_ROOT_REVERSAL] = f->U_c;
     g[HS_ROOT_BOTTOM] = Hmin - opt->contact_gap;
     g[HS_ROOT_JET] = f->H_c - 1.0;
-    g[HS_ROOT_VALIDITY] = R * sin(opt->max_contact_angle) - f->c;
+    g[HS_ROOT_VALIDITY] = R * opt->max_contact_angle - f->c; /* theta = x/R (run.h) */
     for (int i = 0; i < HS_NROOTS; i++)
         if (!isfinite(g[i])) return HS_EINVAL;
     return HS_SUCCESS;

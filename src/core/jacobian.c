@@ -11,6 +11,7 @@
 struct hs_jacobian {
     hs_layout l;
     int N;
+    int imposed; /* HS_MOTION_CONSTANT_VELOCITY: b_1'' = -a_1'' is a hydrodynamic row */
     size_t n, nnz;
     size_t *colptr, *rowind;
     double *yp, *fp; /* perturbed state and its rhs */
@@ -39,12 +40,21 @@ static size_t mode_of(const hs_layout *l, size_t i)
     }
 }
 
+/* Rows that come from forward differences: a'' and c', and b_1'' under the imposed speed. */
+static int hydro_row(const hs_jacobian *j, size_t row)
+{
+    const int br = block_of(&j->l, row);
+    return br == BLK_DA || br == BLK_C || (j->imposed && br == BLK_DB && mode_of(&j->l, row) == 1);
+}
+
 /* The pattern described in the header. */
-static int in_pattern(const hs_layout *l, size_t row, size_t col)
+static int in_pattern(const hs_jacobian *j, size_t row, size_t col)
 {
     if (row == col) return 1;
+    const hs_layout *l = &j->l;
     const int br = block_of(l, row), bc = block_of(l, col);
     const size_t mr = mode_of(l, row), mc = mode_of(l, col);
+    if (j->imposed && br == BLK_DB && mr == 1) return bc != BLK_DB;
     switch (br) {
     case BLK_A: return bc == BLK_DA && mc == mr;
     case BLK_B: return bc == BLK_DB && mc == mr;
@@ -63,11 +73,12 @@ int hs_jacobian_alloc(const hs_model *m, hs_jacobian **out)
     if (j == NULL) return HS_ENOMEM;
     j->l = hs_model_layout(m);
     j->N = hs_model_nondim(m)->modes;
+    j->imposed = hs_model_options_get(m)->motion == HS_MOTION_CONSTANT_VELOCITY;
     j->n = j->l.size;
     const size_t n = j->n;
     size_t nnz = 0;
     for (size_t c = 0; c < n; c++)
-        for (size_t r = 0; r < n; r++) nnz += (size_t)in_pattern(&j->l, r, c);
+        for (size_t r = 0; r < n; r++) nnz += (size_t)in_pattern(j, r, c);
     j->nnz = nnz;
     j->colptr = malloc((n + 1) * sizeof *j->colptr);
     j->rowind = malloc(nnz * sizeof *j->rowind);
@@ -81,7 +92,7 @@ int hs_jacobian_alloc(const hs_model *m, hs_jacobian **out)
     for (size_t c = 0; c < n; c++) {
         j->colptr[c] = k;
         for (size_t r = 0; r < n; r++)
-            if (in_pattern(&j->l, r, c)) j->rowind[k++] = r;
+            if (in_pattern(j, r, c)) j->rowind[k++] = r;
     }
     j->colptr[n] = k;
     *out = j;
@@ -111,7 +122,7 @@ int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, con
     memcpy(j->yp, y, n * sizeof *y);
     for (size_t col = 0; col < n; col++) {
         const int bc = block_of(l, col);
-        const int hydro = bc != BLK_DB; /* columns the a'' and c' rows depend on */
+        const int hydro = bc != BLK_DB; /* columns the hydrodynamic rows depend on */
         double inc = 0.0;
         if (hydro) {
             /* sqrt(eps) relative, with a floor of sqrt(eps) in the O(1) nondimensional scale;
@@ -133,7 +144,7 @@ int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, con
             const int br = block_of(l, row);
             const size_t mr = mode_of(l, row);
             double v = 0.0;
-            if (br == BLK_DA || br == BLK_C) {
+            if (hydro_row(j, row)) {
                 v = hydro ? (j->fp[row] - fy[row]) / inc : 0.0;
             } else if (br == BLK_A) {
                 v = bc == BLK_DA ? 1.0 : 0.0;

@@ -38,8 +38,10 @@ struct hs_model {
     double *a, *da; /* a and a' of the current point */
     double *bcur;   /* b of the current point, b_n at n (b_0 = 0) */
     double *rinv;   /* 1/n, n = 1..N (rinv[0] = 0) */
+    double *zunit;  /* a'' answering a unit downward body force alone (imposed speed) */
 
     hs_flow flow;
+    double body_force; /* F of the last hs_model_rhs: downward body force per unit shell mass */
     int point;
 };
 
@@ -128,6 +130,7 @@ static size_t carve(hs_model *m, double *base)
     CARVE(m->da, r8nm);
     CARVE(m->bcur, r8nm);
     CARVE(m->rinv, r8nm);
+    CARVE(m->zunit, r8nm);
 #undef CARVE
     return round8(off);
 }
@@ -511,14 +514,23 @@ int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S)
 /* Eqs (25)-(28). (I + gamma S) a'' = gamma K - D1 a + D2 b is solved in its symmetric form
  *     (W^-1 + gamma G) a'' = W^-1 (gamma K - D1 a + D2 b),   S = W G, W = diag(2, 1, ...),
  * whose matrix is positive definite, so a Cholesky factorisation suffices and fails exactly
- * when the model does. With the descent imposed, a_1'' = -b_1'' is known and the system is
- * solved for the other modes. */
+ * when the model does.
+ *
+ * A uniform downward body force F per unit shell mass enters eqs (23)-(24) of mode 1 only, as
+ * -F in both (docs/model.md, "Imposed speed"). The accelerations are linear in F:
+ *     a'' = a''_free + F z,   (W^-1 + gamma G) z = -e_1,   b_1'' = s_1 - F,
+ * with s_1 = (D2 a - D3 b)_1 the force-free b_1'' of eq (26). Free motion is F = 0.
+ * The imposed speed picks the F for which the centre of mass, whose downward displacement is
+ * -(a_1 + b_1)/2, does not accelerate: a_1'' + b_1'' = 0 gives F = (a''_free,1 + s_1)/(1 - z_1),
+ * and 1 - z_1 >= 1 because z_1 = -[(W^-1 + gamma G)^-1]_11 < 0. b_1'' is then stored as
+ * -a_1'' so that the centre of mass keeps its speed to round-off. */
 int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
 {
     int s = evaluate_flow(m, t, y);
     if (s) return s;
     build_projection(m);
     const hs_layout *l = &m->lay;
+    m->body_force = 0.0;
     if (m->opt.structure == HS_STRUCTURE_RIGID) {
         ydot[l->c] = m->flow.c_dot;
         return HS_SUCCESS;
@@ -533,18 +545,6 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
         for (size_t j = 0; j <= i; j++) L[i * nm + j] = gamma * m->G[i * nm + j];
         L[i * nm + i] += wi;
     }
-    const int imposed = m->opt.motion == HS_MOTION_CONSTANT_VELOCITY;
-    if (imposed) {
-        const double a1acc = m->kab[1] * m->a[1] + m->kbb[1] * m->bcur[1]; /* -b_1'' */
-        for (size_t i = 0; i < nm; i++) {
-            if (i == 1) continue;
-            x[i] -= m->G[i * nm + 1] * gamma * a1acc;
-        }
-        for (size_t j = 0; j < nm; j++) L[1 * nm + j] = 0.0;
-        for (size_t i = 2; i < nm; i++) L[i * nm + 1] = 0.0;
-        L[1 * nm + 1] = 1.0;
-        x[1] = a1acc;
-    }
     s = hs_cholesky(nm, L);
     if (s) {
         m->point = POINT_NONE;
@@ -554,9 +554,20 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
 
     memcpy(ydot + l->a, y + l->da, nm * sizeof *ydot);
     memcpy(ydot + l->b, y + l->db, (nm - 1) * sizeof *ydot);
-    memcpy(ydot + l->da, x, nm * sizeof *ydot);
     for (size_t n = 1; n < nm; n++)
         ydot[l->db + n - 1] = -(m->kab[n] * m->a[n] + m->kbb[n] * m->bcur[n]);
+    if (m->opt.motion == HS_MOTION_CONSTANT_VELOCITY) {
+        double *z = m->zunit;
+        memset(z, 0, nm * sizeof *z);
+        z[1] = -1.0;
+        hs_cholesky_solve(nm, L, z);
+        const double s1 = ydot[l->db];
+        const double F = (x[1] + s1) / (1.0 - z[1]);
+        for (size_t i = 0; i < nm; i++) x[i] += F * z[i];
+        ydot[l->db] = -x[1];
+        m->body_force = F;
+    }
+    memcpy(ydot + l->da, x, nm * sizeof *ydot);
     ydot[l->c] = m->flow.c_dot;
     m->point = POINT_ACCELERATION;
     return HS_SUCCESS;
@@ -569,10 +580,12 @@ double hs_model_shape(const hs_model *m, double x)
     return kinematics_at(m, fabs(x), 0).H - 1.0;
 }
 
+/* u is odd in x: U(-x) = -U(x), H(-x) = H(x). */
 double hs_model_velocity(const hs_model *m, double x)
 {
     const point_kin k = kinematics_at(m, fabs(x), 0);
-    return copysign(k.U / k.H, x);
+    const double u = k.U / k.H;
+    return x < 0.0 ? -u : u;
 }
 
 const double *hs_model_acceleration(const hs_model *m)
@@ -633,5 +646,14 @@ int hs_model_force(const hs_model *m, double *force)
     if (m->opt.structure == HS_STRUCTURE_ELASTIC)
         for (size_t j = 0; j < m->nm; j++) s += m->G[j] * m->acc[j];
     *force = HS_PI * m->nd.R * (m->K[0] - 2.0 * s);
+    return HS_SUCCESS;
+}
+
+/* The body force in units of rho V^2 h' per unit length: the shell's mass per unit length
+ * 2 pi R' rho0 h0 times F V^2/h', i.e. 2 pi R F / gamma. */
+int hs_model_holding_force(const hs_model *m, double *force)
+{
+    if (!has_acceleration(m)) return HS_EINVAL;
+    *force = m->opt.structure == HS_STRUCTURE_ELASTIC ? 2.0 * HS_PI * m->nd.R * m->body_force / m->nd.gamma : 0.0;
     return HS_SUCCESS;
 }

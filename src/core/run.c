@@ -30,7 +30,7 @@ hs_run_options hs_run_options_default(void)
         .event_tolerance = 1e-13,
         .t0 = 0.0,
         .t_end = 100.0,
-        .max_contact_angle = 80.0 * HS_PI / 180.0,
+        .max_contact_angle = 55.0 * HS_PI / 180.0, /* c = 0.960 R */
         .contact_gap = 1e-3,
         .capture_angle = 1e-4,
         .entry_depth = 0.3,
@@ -84,7 +84,8 @@ static int check_common(const hs_run_options *o, const hs_model_options *mo, con
         {"t0", o->t0, 0.0, 1e-2, 0, 0},
         {"t_end", o->t_end, 0.0, HUGE_VAL, 1, 1},
         {"max_step", o->max_step, 0.0, HUGE_VAL, 0, 1},
-        {"max_contact_angle", o->max_contact_angle, 0.0, HS_PI / 2, 1, 1},
+        /* theta = x/R (run.h): the run ends at c = R theta_max, and c < R */
+        {"max_contact_angle", o->max_contact_angle, 0.0, 1.0, 1, 1},
         {"contact_gap", o->contact_gap, 0.0, 1.0, 1, 1},
         {"capture_angle", o->capture_angle, 0.0, HS_PI / 2, 1, 1},
         {"entry_depth", o->entry_depth, 0.0, 1.0, 1, 1},

@@ -37,9 +37,10 @@ static int record_sample(void *ctx, double t, const double *y, hs_model *m)
     const hs_nondim *nd = r->nd;
     const double L = nd->length_scale, V = nd->velocity_scale, P = nd->pressure_scale, T = nd->time_scale;
     const hs_flow *f = hs_model_flow(m);
-    double p0 = 0.0, force = 0.0, xmin, Hmin;
+    double p0 = 0.0, force = 0.0, holding = 0.0, xmin, Hmin;
     hs_model_pressure(m, 0.0, &p0);
     hs_model_force(m, &force);
+    hs_model_holding_force(m, &holding);
     hs_model_gap_minimum(m, &xmin, &Hmin);
     const hs_sample s = {
         .time = t * T,
@@ -53,6 +54,7 @@ static int record_sample(void *ctx, double t, const double *y, hs_model *m)
         .lowest_position = (Hmin - 1.0) * L,
         .lowest_x = xmin * L,
         .force = force * P * L,
+        .holding_force = holding * P * L,
         .strain_inner = r->ein,
         .strain_outer = r->eout,
         .strain_membrane = r->emem,

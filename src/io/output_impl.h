@@ -27,7 +27,7 @@ struct hs_results {
 
 /* The series of a run (run_writer.c): each a dataset of /runs/<name>/series with units, 1-D in
  * time or 2-D with `scale` (probe_angle, mode_a, mode_b) the scale of its second dimension. */
-#define HSI_SERIES_COUNT 16
+#define HSI_SERIES_COUNT 17
 typedef struct hsi_series_column {
     const char *name, *units, *scale;
 } hsi_series_column;

@@ -11,7 +11,7 @@
 
 #define CHUNK 256
 
-enum { C_TIME, C_TIME_ND, C_C, C_CDOT, C_PC, C_HJ, C_P0, C_CENTRE, C_LOW, C_LOWX, C_FORCE, NSCALAR };
+enum { C_TIME, C_TIME_ND, C_C, C_CDOT, C_PC, C_HJ, C_P0, C_CENTRE, C_LOW, C_LOWX, C_FORCE, C_HOLD, NSCALAR };
 enum { C_EIN = NSCALAR, C_EOUT, C_EMEM, C_A, C_B, NCOL };
 
 /* The series of a run, in the order of the enum above (and of hs_sample). */
@@ -27,6 +27,7 @@ const hsi_series_column hsi_series[HSI_SERIES_COUNT] = {
     [C_LOW] = {"lowest_position", "m", NULL},
     [C_LOWX] = {"lowest_x", "m", NULL},
     [C_FORCE] = {"force", "N/m", NULL},
+    [C_HOLD] = {"holding_force", "N/m", NULL},
     [C_EIN] = {"strain_inner", "1", "probe_angle"},
     [C_EOUT] = {"strain_outer", "1", "probe_angle"},
     [C_EMEM] = {"strain_membrane", "1", "probe_angle"},
@@ -151,6 +152,8 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
     for (int i = 0; i < w->ncol && !s; i++) {
         /* strains with no probes are skipped: an empty second dimension helps nobody */
         if (i >= C_EIN && i <= C_EMEM && c->n_probes == 0) continue;
+        /* the holding force exists only where a force holds the speed */
+        if (i == C_HOLD && !(elastic && c->model.motion == HS_MOTION_CONSTANT_VELOCITY)) continue;
         w->col[i].ds = extendable(w->series, w->col[i].name, w->col[i].width, CHUNK);
         s = w->col[i].ds < 0 || hsi_h5_attr_str(w->col[i].ds, "units", w->col[i].units);
     }
@@ -191,7 +194,8 @@ int hs_run_writer_sample(hs_run_writer *w, const hs_sample *s)
     w->last_t = s->time;
     const double scalars[NSCALAR] = {s->time, s->time_nd, s->contact_half_width, s->wetting_speed,
                                      s->contact_pressure, s->jet_thickness, s->centre_pressure,
-                                     s->centre_position, s->lowest_position, s->lowest_x, s->force};
+                                     s->centre_position, s->lowest_position, s->lowest_x, s->force,
+                                     s->holding_force};
     for (int i = 0; i < NSCALAR; i++) w->col[i].buf[w->fill] = scalars[i];
     if (w->ncol == NCOL) {
         const double *vec[5] = {s->strain_inner, s->strain_outer, s->strain_membrane, s->modal_a, s->modal_b};
