@@ -234,18 +234,31 @@ def shipped_configs():
 
 def rigid_report(d):
     """The rigid-body rows of docs/validation.md, through the whole pipeline: config/paper/rigid.cfg
-    run by the CLI, read back by tools/validation_report (c = sqrt(6 R' V t), p(0) = 3 rho V^2 R'/h')."""
+    run by the CLI under both readings of the motion (the imposed-speed twin made as scripts/paper.sh
+    makes it), read back by tools/validation_report (c = sqrt(6 R' V t), p(0) = 3 rho V^2 R'/h'):
+    both verdicts agree, and the two readings' runs are identical."""
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     res = os.path.join(d, "paper")
-    os.makedirs(res)
-    r = run("run", os.path.join(root, "config", "paper", "rigid.cfg"), "-o", os.path.join(res, "rigid.h5"), "--quiet")
+    os.makedirs(os.path.join(res, "imposed"))
+    cfg = os.path.join(root, "config", "paper", "rigid.cfg")
+    twin = os.path.join(res, "imposed", "rigid.cfg")
+    with open(cfg) as f:
+        text = f.read()
+    with open(twin, "w") as f:
+        f.write(text.replace('motion = "free";', 'motion = "constant_velocity";'))
+    r = run("run", cfg, "-o", os.path.join(res, "rigid.h5"), "--quiet")
+    r2 = run("run", twin, "-o", os.path.join(res, "imposed", "rigid.h5"), "--quiet")
     out = os.path.join(d, "validation.md")
     v = subprocess.run(["/usr/bin/python3", os.path.join(root, "tools", "validation_report"), res, out],
                        capture_output=True, text=True)
     text = open(out).read() if os.path.exists(out) else ""
     rows = [l for l in text.splitlines() if l.startswith("| Rigid circle")]
-    check(r.returncode == 0 and v.returncode == 0 and len(rows) == 2 and all("| agree |" in l for l in rows),
-          "validation_report: both rigid-body limits agree " + v.stderr.strip())
+    check(text.count('motion = "free";') == 0 and open(twin).read().count('motion = "constant_velocity";') == 1,
+          "the imposed-speed twin of config/paper/rigid.cfg changes its one motion setting")
+    check(r.returncode == 0 and r2.returncode == 0 and v.returncode == 0 and len(rows) == 2 and
+          all(l.count("**agree**:") == 2 for l in rows) and all("identical, sample for sample" in l for l in rows),
+          "validation_report: both rigid-body limits agree under both readings, which give identical runs " +
+          v.stderr.strip())
 
 
 def main():
