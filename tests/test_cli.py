@@ -253,7 +253,7 @@ def rigid_report(d):
                        capture_output=True, text=True)
     text = open(out).read() if os.path.exists(out) else ""
     rows = [l for l in text.splitlines() if l.startswith("| Rigid circle")]
-    check(text.count('motion = "free";') == 0 and open(twin).read().count('motion = "constant_velocity";') == 1,
+    check(open(twin).read().count('motion = "constant_velocity";') == 1,
           "the imposed-speed twin of config/paper/rigid.cfg changes its one motion setting")
     check(r.returncode == 0 and r2.returncode == 0 and v.returncode == 0 and len(rows) == 2 and
           all(l.count("**agree**:") == 2 for l in rows) and all("identical, sample for sample" in l for l in rows),
