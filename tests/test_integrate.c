@@ -325,7 +325,7 @@ static void imposed_speed(ht *t)
     imp.motion = HS_MOTION_CONSTANT_VELOCITY;
     hs_run_options o = hs_run_options_default();
     hs_run_result r = run(&steel, imp, o, 0.01, &s_cmp, NULL);
-    double dev = 0.0, minhold = INFINITY;
+    double dev = 0.0, minhold = HUGE_VAL;
     for (int i = 0; i < s_cmp.n; i++) {
         dev = fmax(dev, fabs(s_cmp.com[i] + s_cmp.t[i]) / fmax(1.0, s_cmp.t[i]));
         if (s_cmp.t[i] > 0.005) minhold = fmin(minhold, s_cmp.hold[i]);
