@@ -7,6 +7,7 @@
 #include "hydroshell/batch.h"
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/output.h"
+#include "hydroshell/maps.h"
 #include "hydroshell/study.h"
 
 #endif

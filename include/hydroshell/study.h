@@ -51,6 +51,8 @@ typedef struct hs_study {
     char *output_file;  /* output.file of `defaults`, or NULL */
     size_t n;
     hs_case *cases;     /* in expansion order: `runs` as written, then each sweep's product */
+    size_t n_maps;
+    struct hs_map_spec *maps; /* the `maps`, in order (maps.h): their runs are made as they go */
 } hs_study;
 
 /* Reads and validates path. On error *out is NULL and msg holds "file:line: message" (or

@@ -34,19 +34,21 @@ static void usage(FILE *f)
             "        compute the runs of config FILE into the HDF5 file OUT (default: the\n"
             "        config's output.file, else FILE's name with .h5 in the current directory).\n"
             "        OUT is written as OUT.partial and renamed when the batch ends.\n"
-            "        --only NAME  run only NAME (repeatable)\n"
+            "        --only NAME  run only NAME, a run or a map (repeatable)\n"
             "        --shard I/N  run only the runs I, I+N, I+2N, ... (0 <= I < N) of the\n"
             "                     selection, for job arrays; combine with `merge`\n"
             "        --resume     continue OUT.partial (or OUT), skipping completed runs\n"
             "        --force      replace an existing OUT\n"
             "        --quiet      no progress on stderr\n"
             "        Under mpirun (mpirun -n K hydroshell run ...) the runs are spread over the\n"
-            "        K processes; the file is the same as a serial run's.\n"
-            "  check FILE    validate FILE and print the expanded run table; computes nothing\n"
+            "        K processes; the file is the same as a serial run's. The config's maps\n"
+            "        (thresholds, adaptive maps) run after its runs, level by level.\n"
+            "  check FILE    validate FILE and print the expanded run table and the maps;\n"
+            "                computes nothing\n"
             "  merge OUT SHARD... [--force]\n"
             "                combine the shard files of one batch into OUT\n"
             "  info OUT      table of the runs in results file OUT: status, regime, end event,\n"
-            "                peak inner strain at each probe\n"
+            "                peak inner strain at each probe; the thresholds and maps\n"
             "  materials     the material presets\n"
             "  --help        this text;  --version  the version\n"
             "\n"
@@ -116,6 +118,7 @@ static int cmd_check(const char *path)
                c->params.depth * 1e3, c->params.velocity, c->params.modes, hs_structure_name(c->model.structure), integ,
                tol);
     }
+    hs_cli_check_maps(st);
     hs_study_free(st);
     return EXIT_OK;
 }
@@ -283,10 +286,12 @@ static int cmd_run(int argc, char **argv, int rank, int size)
                                  .n_only = a.n_only, .shard_index = a.shard_i, .shard_count = a.shard_n,
                                  .progress = progress, .progress_ctx = &ps, .interrupt = &interrupted};
     hs_batch_summary sum;
-    const int s = size > 1 ? hs_batch_run_mpi(st, &bo, &sum, msg, sizeof msg) : hs_batch_run(st, &bo, &sum, msg, sizeof msg);
+    /* the runs, then the maps (docs/config.md, "Maps") */
+    const int s = hs_study_run(st, &bo, size > 1, &sum, msg, sizeof msg);
     if (rank == 0) {
         if (ps.tty && !a.quiet) fprintf(stderr, "\r\033[K");
         rc = report(&sum, a.out, s, msg);
+        if (!s && !sum.partial && st->n_maps && hs_cli_maps(a.out)) rc = EXIT_ERROR;
     } else {
         /* the other ranks computed; rank 0 reports */
         rc = s ? EXIT_ERROR : EXIT_OK;

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "config_impl.h"
 #include "config_keys.h"
 #include "suggest.h"
 #include "hydroshell/error.h"
@@ -307,10 +308,7 @@ static int member_fail(reader *r, const builder *b, const char *field, const cha
 static int finish(reader *r, builder *b, hs_case *out)
 {
     hs_case *c = &b->c;
-    const hs_material *mat = hs_material_find(c->material);
-    if (!b->line[key_index(hsi_key_find("shell.youngs_modulus"))]) c->params.youngs_modulus = mat->youngs_modulus;
-    if (!b->line[key_index(hsi_key_find("shell.poisson_ratio"))]) c->params.poisson_ratio = mat->poisson_ratio;
-    if (!b->line[key_index(hsi_key_find("shell.density"))]) c->params.shell_density = mat->density;
+    hsi_config_fill_material(b);
     hs_nondim nd;
     hs_run_options ro;
     double dt, snaps[HS_SNAPSHOTS_MAX];
@@ -611,21 +609,21 @@ static int load(reader *r, hs_study *st, table *t)
                         config_error_line(cfg), config_error_text(cfg));
     }
     const config_setting_t *root = config_root_setting(cfg);
-    static const char *const top[] = {"defaults", "runs", "sweeps"};
+    static const char *const top[] = {"defaults", "runs", "sweeps", "maps"};
     for (int i = 0; i < config_setting_length(root); i++) {
         const config_setting_t *s = config_setting_get_elem(root, (unsigned)i);
         const char *name = config_setting_name(s);
         int ok = 0;
         const char *best = NULL;
         size_t bd = 3;
-        for (int k = 0; k < 3; k++) {
+        for (int k = 0; k < 4; k++) {
             ok |= strcmp(name, top[k]) == 0;
             const size_t d = hsi_edit_distance(name, top[k]);
             if (d < bd) bd = d, best = top[k];
         }
         if (!ok && best) return fail(r, s, "unknown top-level key '%s' (did you mean '%s'?)", name, best);
         if (!ok)
-            return fail(r, s, "unknown top-level key '%s' (the file holds `defaults`, `runs` and `sweeps`)", name);
+            return fail(r, s, "unknown top-level key '%s' (the file holds `defaults`, `runs`, `sweeps` and `maps`)", name);
     }
     builder *base = calloc(1, sizeof *base);
     if (base == NULL) return hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
@@ -653,13 +651,16 @@ static int load(reader *r, hs_study *st, table *t)
         for (int i = 0; !s && i < config_setting_length(sweeps); i++)
             s = read_sweep(r, t, base, config_setting_get_elem(sweeps, (unsigned)i), i);
     }
-    if (!s && !runs && !sweeps) {
+    /* the maps' runs are made as they go (maps.c); the reader checks their corners */
+    const config_setting_t *maps = config_setting_get_member(root, "maps");
+    if (!s && maps) s = hsi_config_maps(r, st, base, maps, t->v, t->n);
+    if (!s && !runs && !sweeps && !maps) {
         builder b = *base;
         b.origin = defaults;
         stem_name(r->path, b.c.name, sizeof b.c.name);
         s = add_case(r, t, &b, defaults);
     }
-    if (!s && t->n == 0) s = fail(r, runs ? runs : sweeps, "the file describes no runs");
+    if (!s && t->n == 0 && st->n_maps == 0) s = fail(r, runs ? runs : sweeps ? sweeps : maps, "the file describes no runs");
     free(base);
     return s;
 }
@@ -705,6 +706,7 @@ void hs_study_free(hs_study *s)
     free(s->text);
     free(s->output_file);
     free(s->cases);
+    free(s->maps);
     free(s);
 }
 
@@ -737,3 +739,58 @@ int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *s
     ro->n_snapshot_times = (size_t)c->n_snapshots;
     return hs_run_options_check(ro, nd, &c->model, field, msg, msglen);
 }
+
+/* ---- for the maps' reader (config_impl.h) ---- */
+
+int hsi_config_fail(reader *r, const config_setting_t *s, const char *fmt, ...)
+{
+    char text[768];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    return fail(r, s, "%s", text);
+}
+
+const char *hsi_config_type_name(const config_setting_t *s) { return type_name(s); }
+int hsi_config_valid_name(const char *s) { return valid_name(s); }
+int hsi_config_unknown_key(reader *r, const config_setting_t *s, const char *path) { return unknown_key(r, s, path); }
+
+int hsi_config_real(reader *r, const hsi_key *k, const config_setting_t *s, double *v) { return parse_real(r, k, s, v); }
+
+builder *hsi_builder_clone(reader *r, const builder *b, const config_setting_t *origin)
+{
+    builder *c = malloc(sizeof *c);
+    if (c == NULL) {
+        hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
+        return NULL;
+    }
+    *c = *b;
+    if (origin) c->origin = origin;
+    return c;
+}
+
+hs_case *hsi_builder_case(builder *b) { return &b->c; }
+
+int hsi_config_layer(reader *r, builder *b, const config_setting_t *g, const char *const *extra, const char *what)
+{
+    return apply_layer(r, b, g, extra, what);
+}
+
+void hsi_config_set(reader *r, builder *b, const hsi_key *k, double v, const config_setting_t *where)
+{
+    if (k->type == HSI_KEY_REAL) hsi_key_set_real(k, &b->c, v);
+    else hsi_key_set_int(k, &b->c, (long long)llround(v));
+    note_set(r, b, k, where);
+}
+
+void hsi_config_fill_material(builder *b)
+{
+    hs_case *c = &b->c;
+    const hs_material *mat = hs_material_find(c->material);
+    if (!b->line[key_index(hsi_key_find("shell.youngs_modulus"))]) c->params.youngs_modulus = mat->youngs_modulus;
+    if (!b->line[key_index(hsi_key_find("shell.poisson_ratio"))]) c->params.poisson_ratio = mat->poisson_ratio;
+    if (!b->line[key_index(hsi_key_find("shell.density"))]) c->params.shell_density = mat->density;
+}
+
+int hsi_config_finish(reader *r, builder *b, hs_case *out) { return finish(r, b, out); }

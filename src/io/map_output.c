@@ -1,0 +1,487 @@
+/* The results file's side of the maps (layout in docs/output.md, "/maps"): what a map reads of
+ * its runs, the /maps/<name>/ group it writes when it ends, and reading that group back
+ * (hydroshell info). */
+#include <errno.h>
+#include <hdf5.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "h5util.h"
+#include "hydroshell/error.h"
+#include "maps_impl.h"
+#include "output_impl.h"
+
+/* ---- the runs' outcomes ---- */
+
+static double scalar(hid_t g, const char *name)
+{
+    double v = (double)NAN;
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    if (d < 0) return v;
+    hid_t sp = H5Dget_space(d);
+    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 || H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+        v = (double)NAN;
+    if (sp >= 0) H5Sclose(sp);
+    H5Dclose(d);
+    return v;
+}
+
+/* Column `col` of the series `name` (1-D: col 0), malloc'd into *out; its length, 0 if absent. */
+static size_t column(hid_t series, const char *name, hsize_t col, double **out)
+{
+    *out = NULL;
+    if (H5Lexists(series, name, H5P_DEFAULT) <= 0) return 0;
+    hid_t d = H5Dopen2(series, name, H5P_DEFAULT);
+    if (d < 0) return 0;
+    hid_t sp = H5Dget_space(d);
+    hsize_t dims[2] = {0, 1};
+    const int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+    size_t n = 0;
+    if ((rank == 1 || rank == 2) && H5Sget_simple_extent_dims(sp, dims, NULL) >= 0 && col < (rank == 2 ? dims[1] : 1) &&
+        dims[0] > 0 && dims[0] < ((hsize_t)1 << 28)) {
+        double *v = malloc(dims[0] * sizeof *v);
+        const hsize_t off[2] = {0, col}, cnt[2] = {dims[0], 1};
+        hid_t ms = H5Screate_simple(1, dims, NULL);
+        const int bad = v == NULL || ms < 0 || H5Sselect_hyperslab(sp, H5S_SELECT_SET, off, NULL, cnt, NULL) < 0 ||
+                        H5Dread(d, H5T_NATIVE_DOUBLE, ms, sp, H5P_DEFAULT, v) < 0;
+        if (ms >= 0) H5Sclose(ms);
+        if (bad) free(v);
+        else *out = v, n = dims[0];
+    }
+    if (sp >= 0) H5Sclose(sp);
+    H5Dclose(d);
+    return n;
+}
+
+static void read_series(hid_t run, hsi_map_outcome *o)
+{
+    hid_t p = H5Lexists(run, "parameters", H5P_DEFAULT) > 0 ? H5Gopen2(run, "parameters", H5P_DEFAULT) : -1;
+    const double R = p >= 0 ? scalar(p, "radius") : (double)NAN, V = p >= 0 ? scalar(p, "velocity") : (double)NAN;
+    const double h = p >= 0 ? scalar(p, "depth") : (double)NAN;
+    if (p >= 0) H5Gclose(p);
+    o->penetration = scalar(run, "max_penetration") / h;
+    if (H5Lexists(run, "series", H5P_DEFAULT) <= 0) return;
+    hid_t s = H5Gopen2(run, "series", H5P_DEFAULT);
+    if (s < 0) return;
+    double *c = NULL, *cd = NULL, *a2 = NULL;
+    const size_t n = column(s, "contact_half_width", 0, &c), nd = column(s, "wetting_speed", 0, &cd);
+    if (n > 0 && n == nd && R > 0.0 && V > 0.0) {
+        double m = HUGE_VAL;
+        for (size_t i = 0; i < n; i++) m = fmin(m, c[i] * cd[i] / (3.0 * R * V));
+        o->margin = m;
+    }
+    const size_t na = column(s, "modal_a", 2, &a2);
+    if (na > 0 && R > 0.0) {
+        double m = 0.0;
+        for (size_t i = 0; i < na; i++) m = fmax(m, fabs(a2[i]));
+        o->ovalisation = m / R;
+    }
+    free(c), free(cd), free(a2);
+    H5Gclose(s);
+}
+
+int hsi_map_read_outcomes(const char *path, size_t n, const char *const *names, hsi_map_outcome *out, char *msg,
+                          size_t msglen)
+{
+    errno = 0;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t runs = f < 0 ? -1 : H5Gopen2(f, "runs", H5P_DEFAULT);
+    if (runs < 0) {
+        if (f >= 0) H5Fclose(f);
+        return hsi_h5_fail(msg, msglen, "cannot read the map's runs", path);
+    }
+    int s = HS_SUCCESS;
+    for (size_t i = 0; !s && i < n; i++) {
+        hsi_map_outcome *o = &out[i];
+        *o = (hsi_map_outcome){.status = HS_RUN_STATUS_COUNT, .regime = HS_REGIME_FAILED, .end_time = (double)NAN,
+                               .penetration = (double)NAN, .margin = (double)NAN, .ovalisation = (double)NAN};
+        hid_t g = H5Lexists(runs, names[i], H5P_DEFAULT) > 0 ? H5Gopen2(runs, names[i], H5P_DEFAULT) : -1;
+        if (g < 0) {
+            s = hs_error(msg, msglen, HS_EINVAL, "%s: the map's run %s is missing", path, names[i]);
+            break;
+        }
+        char text[64];
+        if (!hsi_h5_read_attr_str(g, "status", text, sizeof text)) hs_run_status_parse(text, &o->status);
+        if (!hsi_h5_read_attr_str(g, "regime", text, sizeof text) && hs_regime_parse(text, &o->regime))
+            o->regime = HS_REGIME_FAILED;
+        hsi_h5_read_attr_double(g, "end_time", &o->end_time);
+        if (o->status != HS_RUN_COMPLETED) o->regime = HS_REGIME_FAILED;
+        else read_series(g, o);
+        H5Gclose(g);
+    }
+    H5Gclose(runs);
+    H5Fclose(f);
+    return s;
+}
+
+/* ---- writing /maps/<name>/ ---- */
+
+/* A 1-D dataset of n values of type t (strings: char* pointers) with units. */
+static int vec(hid_t g, const char *name, hid_t t, size_t n, const void *v, const char *units)
+{
+    const hsize_t dims[1] = {n};
+    return hsi_h5_ds_write(g, name, t, 1, dims, n ? v : NULL, units);
+}
+
+/* The axes' names and units as two string datasets. */
+static int write_axes(hid_t g, const char *name, const char *units_name, const hs_map_axis *a, int n)
+{
+    const char *keys[HS_MAP_AXES_MAX], *units[HS_MAP_AXES_MAX];
+    for (int i = 0; i < n; i++) keys[i] = a[i].key, units[i] = a[i].unit;
+    return hsi_h5_write_names(g, name, keys, (size_t)n) || hsi_h5_write_names(g, units_name, units, (size_t)n);
+}
+
+/* The key and unit of coordinate column i: a map or threshold axis, then an over axis. */
+static const hs_map_axis *column_axis(const hs_map_spec *m, int i)
+{
+    return i < m->n_axes ? &m->axes[i] : &m->over[i - m->n_axes];
+}
+
+static int write_points(hid_t g, const hsi_map_report *rep)
+{
+    const hs_map_spec *m = rep->m;
+    const size_t n = rep->n_rec;
+    hid_t p = H5Gcreate2(g, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (p < 0) return -1;
+    double *x = calloc(n + 1, sizeof *x);
+    long *l = calloc(n + 1, sizeof *l);
+    const char **str = calloc(n + 1, sizeof *str);
+    int s = !x || !l || !str;
+    for (int i = 0; !s && i < m->n_axes + m->n_over; i++) {
+        for (size_t k = 0; k < n; k++) x[k] = rep->rec[k].x[i];
+        const hs_map_axis *a = column_axis(m, i);
+        s = vec(p, a->key, H5T_NATIVE_DOUBLE, n, x, a->unit);
+    }
+    for (size_t k = 0; !s && k < n; k++) str[k] = rep->rec[k].run;
+    if (!s) s = hsi_h5_write_names(p, "run", str, n);
+    for (size_t k = 0; !s && k < n; k++) str[k] = hs_regime_name(rep->rec[k].out.regime);
+    if (!s) s = hsi_h5_write_names(p, "regime", str, n);
+    for (size_t k = 0; !s && k < n; k++) l[k] = rep->rec[k].level;
+    if (!s) s = vec(p, m->kind == HS_MAP_THRESHOLD ? "step" : "level", H5T_NATIVE_LONG, n, l, "1");
+    if (!s && m->kind == HS_MAP_THRESHOLD) {
+        for (size_t k = 0; k < n; k++) l[k] = rep->rec[k].line;
+        s = vec(p, "line", H5T_NATIVE_LONG, n, l, "1");
+    }
+    static const char *const dnames[] = {"end_time", "penetration", "margin", "ovalisation"};
+    static const char *const dunits[] = {"s", "1", "1", "1"};
+    for (int j = 0; !s && j < 4; j++) {
+        for (size_t k = 0; k < n; k++) {
+            const hsi_map_outcome *o = &rep->rec[k].out;
+            x[k] = j == 0 ? o->end_time : j == 1 ? o->penetration : j == 2 ? o->margin : o->ovalisation;
+        }
+        s = vec(p, dnames[j], H5T_NATIVE_DOUBLE, n, x, dunits[j]);
+    }
+    free(x), free(l), free(str);
+    H5Gclose(p);
+    return s;
+}
+
+static int write_thresholds(hid_t g, const hsi_map_report *rep)
+{
+    const hs_map_spec *m = rep->m;
+    const size_t n = hs_map_lines(m);
+    hid_t t = H5Gcreate2(g, "thresholds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (t < 0) return -1;
+    double *x = calloc(n + 1, sizeof *x);
+    long *l = calloc(n + 1, sizeof *l);
+    const char **str = calloc(n + 1, sizeof *str);
+    int s = !x || !l || !str;
+    for (int i = 0; !s && i < m->n_over; i++) {
+        for (size_t k = 0; k < n; k++) {
+            size_t rest = k;
+            for (int j = m->n_over - 1; j >= 0; j--) {
+                if (j == i) x[k] = hs_map_axis_value(&m->over[i], (int)(rest % (size_t)m->over[j].n));
+                rest /= (size_t)m->over[j].n;
+            }
+        }
+        s = vec(t, m->over[i].key, H5T_NATIVE_DOUBLE, n, x, m->over[i].unit);
+    }
+    /* lower and upper: the bracket's ends by value (the search runs from `from` to `to`) */
+    for (int end = 0; !s && end < 2; end++) {
+        for (size_t k = 0; k < n; k++) {
+            const hsi_map_line *ln = &rep->lines[k];
+            const int bracketed = ln->line.status != HS_SEARCH_NOT_BRACKETED && ln->lo_rec >= 0 && ln->hi_rec >= 0;
+            const double a = bracketed ? rep->rec[ln->lo_rec].x[0] : (double)NAN;
+            const double b = bracketed ? rep->rec[ln->hi_rec].x[0] : (double)NAN;
+            x[k] = end == 0 ? fmin(a, b) : fmax(a, b);
+            if (!bracketed) x[k] = (double)NAN;
+        }
+        s = vec(t, end == 0 ? "lower" : "upper", H5T_NATIVE_DOUBLE, n, x, m->axes[0].unit);
+    }
+    static const char *const none = "";
+    for (int j = 0; !s && j < 4; j++) {
+        for (size_t k = 0; k < n; k++) {
+            const hsi_map_line *ln = &rep->lines[k];
+            const int bracketed = ln->line.status != HS_SEARCH_NOT_BRACKETED && ln->lo_rec >= 0 && ln->hi_rec >= 0;
+            /* the run at the lower end by value */
+            long lo = ln->lo_rec, hi = ln->hi_rec;
+            if (bracketed && rep->rec[lo].x[0] > rep->rec[hi].x[0]) lo = ln->hi_rec, hi = ln->lo_rec;
+            const long r = j % 2 == 0 ? lo : hi;
+            str[k] = !bracketed ? none : j < 2 ? rep->rec[r].run : hs_regime_name(rep->rec[r].out.regime);
+        }
+        static const char *const names[] = {"lower_run", "upper_run", "lower_regime", "upper_regime"};
+        s = hsi_h5_write_names(t, names[j], str, n);
+    }
+    for (size_t k = 0; !s && k < n; k++) str[k] = hs_search_status_name(rep->lines[k].line.status);
+    if (!s) s = hsi_h5_write_names(t, "status", str, n);
+    for (size_t k = 0; !s && k < n; k++) l[k] = rep->lines[k].line.steps;
+    if (!s) s = vec(t, "runs", H5T_NATIVE_LONG, n, l, "1");
+    free(x), free(l), free(str);
+    H5Gclose(t);
+    return s;
+}
+
+static int write_cells(hid_t g, const hsi_map_report *rep)
+{
+    const hs_map_spec *m = rep->m;
+    const hs_map_result *r = rep->result;
+    hid_t c = H5Gcreate2(g, "cells", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (c < 0) return -1;
+    const size_t n = r->n_cells;
+    double *x = calloc(2 * n + 2, sizeof *x);
+    int s = x == NULL;
+    for (int i = 0; !s && i < m->n_axes + m->n_over; i++) {
+        for (size_t k = 0; k < n; k++) {
+            x[2 * k] = hs_map_coordinate(m, i, r->cells[k].lo[i]);
+            x[2 * k + 1] = hs_map_coordinate(m, i, r->cells[k].hi[i]);
+        }
+        const hsize_t dims[2] = {n, 2};
+        const hs_map_axis *a = column_axis(m, i);
+        s = hsi_h5_ds_write(c, a->key, H5T_NATIVE_DOUBLE, 2, dims, n ? x : NULL, a->unit);
+    }
+    free(x);
+    H5Gclose(c);
+    return s;
+}
+
+static int write_group(hid_t file, const hsi_map_report *rep)
+{
+    const hs_map_spec *m = rep->m;
+    hid_t maps = H5Lexists(file, "maps", H5P_DEFAULT) > 0 ? H5Gopen2(file, "maps", H5P_DEFAULT)
+                                                          : H5Gcreate2(file, "maps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (maps < 0) return -1;
+    int s = H5Lexists(maps, m->name, H5P_DEFAULT) > 0 && H5Ldelete(maps, m->name, H5P_DEFAULT) < 0;
+    hid_t g = s ? -1 : H5Gcreate2(maps, m->name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    s = g < 0;
+    char regimes[256];
+    hs_map_regimes_text(m->regimes, regimes, sizeof regimes);
+    const double uniform = m->kind == HS_MAP_THRESHOLD
+                               ? (double)hs_map_lines(m) * (ceil(fabs(m->axes[0].to - m->axes[0].from) / m->tolerance - 1e-9) + 1.0)
+                               : rep->result->uniform;
+    if (!s)
+        s = hsi_h5_attr_str(g, "kind", hs_map_kind_name(m->kind)) ||
+            hsi_h5_attr_str(g, "method", m->kind == HS_MAP_THRESHOLD ? hs_search_method_name(m->method) : "adaptive") ||
+            hsi_h5_attr_str(g, "status", rep->status) || hsi_h5_attr_str(g, "regimes", regimes) ||
+            hsi_h5_ds_long(g, "runs", (long)rep->n_rec, "1") || hsi_h5_ds_long(g, "max_runs", m->max_runs, "1") ||
+            hsi_h5_ds_double(g, "uniform_runs", uniform, "1") || write_axes(g, "axes", "axis_units", m->axes, m->n_axes) ||
+            write_axes(g, "over", "over_units", m->over, m->n_over) || write_points(g, rep);
+    if (!s && m->kind == HS_MAP_THRESHOLD)
+        s = hsi_h5_ds_double(g, "tolerance", m->tolerance, m->axes[0].unit) || write_thresholds(g, rep);
+    if (!s && m->kind == HS_MAP_ADAPTIVE)
+        s = hsi_h5_ds_long(g, "levels_done", rep->result->levels_done, "1") ||
+            hsi_h5_ds_long(g, "finest_level", rep->result->finest, "1") || write_cells(g, rep);
+    if (g >= 0) H5Gclose(g);
+    H5Gclose(maps);
+    return s;
+}
+
+int hsi_map_write(const char *output, const hsi_map_report *rep, char *msg, size_t msglen)
+{
+    const size_t n = strlen(output) + 16;
+    char *partial = malloc(n);
+    if (partial == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    snprintf(partial, n, "%s.partial", output);
+    /* the file is modified as OUT.partial only, as a batch modifies it (docs/output.md) */
+    int s = access(partial, F_OK) != 0 && rename(output, partial) != 0
+                ? hs_error(msg, msglen, HS_EINVAL, "%s: cannot rename to %s: %s", output, partial, strerror(errno))
+                : HS_SUCCESS;
+    if (!s) {
+        errno = 0;
+        hid_t f = H5Fopen(partial, H5F_ACC_RDWR, H5P_DEFAULT);
+        const int bad = f < 0 || write_group(f, rep) || H5Fflush(f, H5F_SCOPE_GLOBAL) < 0;
+        if (f >= 0 && H5Fclose(f) < 0 && !bad) s = hsi_h5_fail(msg, msglen, "cannot finish the map", partial);
+        if (bad) s = hsi_h5_fail(msg, msglen, "cannot write the map", partial);
+    }
+    if (!s && rename(partial, output) != 0)
+        s = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", partial, output, strerror(errno));
+    free(partial);
+    return s;
+}
+
+/* ---- reading /maps (hydroshell info) ---- */
+
+static int read_axes(hid_t g, const char *name, const char *units_name, char (*keys)[HS_MAP_KEY_MAX], char (*units)[16],
+                     int *n)
+{
+    size_t nk = 0, nu = 0;
+    char **k = hsi_h5_read_names(g, name, &nk), **u = hsi_h5_read_names(g, units_name, &nu);
+    const int s = k == NULL || u == NULL || nk != nu || nk > HS_MAP_AXES_MAX;
+    for (size_t i = 0; !s && i < nk; i++) {
+        snprintf(keys[i], HS_MAP_KEY_MAX, "%s", k[i]);
+        snprintf(units[i], 16, "%s", u[i]);
+    }
+    *n = s ? 0 : (int)nk;
+    hsi_h5_free_names(k, nk);
+    hsi_h5_free_names(u, nu);
+    return s;
+}
+
+/* A 1-D numeric dataset of exactly n values into v (doubles). */
+static int read_vec(hid_t g, const char *name, size_t n, double *v)
+{
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return -1;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    if (d < 0) return -1;
+    hid_t sp = H5Dget_space(d);
+    const int s = sp < 0 || H5Sget_simple_extent_npoints(sp) != (hssize_t)n ||
+                  (n > 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0);
+    if (sp >= 0) H5Sclose(sp);
+    H5Dclose(d);
+    return s ? -1 : 0;
+}
+
+/* The strings of a dataset of exactly n into out (len each). */
+static int read_strs(hid_t g, const char *name, size_t n, char *out, size_t len)
+{
+    size_t m = 0;
+    char **v = hsi_h5_read_names(g, name, &m);
+    const int s = v == NULL || m != n;
+    for (size_t i = 0; !s && i < n; i++) snprintf(out + i * len, len, "%s", v[i]);
+    hsi_h5_free_names(v, m);
+    return s ? -1 : 0;
+}
+
+static int read_thresholds(hid_t g, hs_map_info *mi)
+{
+    hid_t t = H5Lexists(g, "thresholds", H5P_DEFAULT) > 0 ? H5Gopen2(g, "thresholds", H5P_DEFAULT) : -1;
+    if (t < 0) return -1;
+    hid_t d = H5Lexists(t, "lower", H5P_DEFAULT) > 0 ? H5Dopen2(t, "lower", H5P_DEFAULT) : -1;
+    hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
+    const hssize_t n = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    int s = n < 0 || n > (1 << 24);
+    const size_t nn = s ? 0 : (size_t)n;
+    double *x = s ? NULL : calloc(nn + 1, sizeof *x);
+    char *str = s ? NULL : calloc(nn + 1, 64);
+    mi->thresholds = s ? NULL : calloc(nn + 1, sizeof *mi->thresholds);
+    s = s || !x || !str || !mi->thresholds;
+    if (!s) mi->n_thresholds = nn;
+    for (int i = 0; !s && i < mi->n_over; i++) {
+        s = read_vec(t, mi->over[i], nn, x);
+        for (size_t k = 0; !s && k < nn; k++) mi->thresholds[k].over[i] = x[k];
+    }
+    for (int j = 0; !s && j < 2; j++) {
+        s = read_vec(t, j ? "upper" : "lower", nn, x);
+        for (size_t k = 0; !s && k < nn; k++) *(j ? &mi->thresholds[k].upper : &mi->thresholds[k].lower) = x[k];
+    }
+    if (!s) s = read_vec(t, "runs", nn, x);
+    for (size_t k = 0; !s && k < nn; k++) mi->thresholds[k].runs = (int)x[k];
+    static const char *const names[] = {"lower_run", "upper_run", "lower_regime", "upper_regime", "status"};
+    for (int j = 0; !s && j < 5; j++) {
+        s = read_strs(t, names[j], nn, str, 64);
+        for (size_t k = 0; !s && k < nn; k++) {
+            hs_map_threshold *th = &mi->thresholds[k];
+            const char *v = str + k * 64;
+            if (j == 0) snprintf(th->lower_run, sizeof th->lower_run, "%s", v);
+            else if (j == 1) snprintf(th->upper_run, sizeof th->upper_run, "%s", v);
+            else if (j == 2) snprintf(th->lower_regime, sizeof th->lower_regime, "%s", v);
+            else if (j == 3) snprintf(th->upper_regime, sizeof th->upper_regime, "%s", v);
+            else if (hs_search_status_parse(v, &th->status)) s = -1;
+        }
+    }
+    free(x), free(str);
+    H5Gclose(t);
+    return s;
+}
+
+static int read_map(hid_t maps, const char *name, hs_map_info *mi)
+{
+    hid_t g = H5Gopen2(maps, name, H5P_DEFAULT);
+    if (g < 0) return -1;
+    snprintf(mi->name, sizeof mi->name, "%s", name);
+    char kind[32];
+    int s = hsi_h5_read_attr_str(g, "kind", kind, sizeof kind) || hs_map_kind_parse(kind, &mi->kind) ||
+            hsi_h5_read_attr_str(g, "method", mi->method, sizeof mi->method) ||
+            hsi_h5_read_attr_str(g, "status", mi->status, sizeof mi->status);
+    hsi_h5_read_attr_str(g, "regimes", mi->regimes, sizeof mi->regimes);
+    double v = 0.0;
+    if (!s) s = read_vec(g, "runs", 1, &v);
+    mi->runs = (long)v;
+    if (!s) s = read_vec(g, "max_runs", 1, &v);
+    mi->max_runs = (long)v;
+    if (!s) s = read_vec(g, "uniform_runs", 1, &mi->uniform_runs);
+    if (!s) s = read_axes(g, "axes", "axis_units", mi->axes, mi->axis_units, &mi->n_axes);
+    if (!s) s = read_axes(g, "over", "over_units", mi->over, mi->over_units, &mi->n_over);
+    if (!s) {
+        mi->n_points = (size_t)mi->runs;
+        char *reg = calloc(mi->n_points + 1, 32);
+        s = reg == NULL || read_strs(g, "points/regime", mi->n_points, reg, 32);
+        for (size_t k = 0; !s && k < mi->n_points; k++) {
+            hs_regime r;
+            if (!hs_regime_parse(reg + 32 * k, &r)) mi->regime_count[r]++;
+        }
+        free(reg);
+    }
+    if (!s && mi->kind == HS_MAP_THRESHOLD) s = read_vec(g, "tolerance", 1, &mi->tolerance) || read_thresholds(g, mi);
+    if (!s && mi->kind == HS_MAP_ADAPTIVE) {
+        s = read_vec(g, "levels_done", 1, &v);
+        mi->levels_done = (int)v;
+        if (!s) s = read_vec(g, "finest_level", 1, &v);
+        mi->finest_level = (int)v;
+        hid_t c = s ? -1 : H5Gopen2(g, "cells", H5P_DEFAULT);
+        hid_t d = c >= 0 && mi->n_axes > 0 ? H5Dopen2(c, mi->axes[0], H5P_DEFAULT) : -1;
+        hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
+        hsize_t dims[2] = {0, 0};
+        if (sp < 0 || H5Sget_simple_extent_ndims(sp) != 2 || H5Sget_simple_extent_dims(sp, dims, NULL) < 0) s = -1;
+        mi->n_cells = (size_t)dims[0];
+        if (sp >= 0) H5Sclose(sp);
+        if (d >= 0) H5Dclose(d);
+        if (c >= 0) H5Gclose(c);
+    }
+    H5Gclose(g);
+    return s;
+}
+
+void hs_map_info_free(hs_map_info *maps, size_t n)
+{
+    for (size_t i = 0; maps && i < n; i++) free(maps[i].thresholds);
+    free(maps);
+}
+
+int hs_results_maps(const char *path, hs_map_info **maps, size_t *n, char *msg, size_t msglen)
+{
+    *maps = NULL, *n = 0;
+    errno = 0;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return hsi_h5_fail(msg, msglen, "cannot open as an HDF5 file", path);
+    if (H5Lexists(f, "maps", H5P_DEFAULT) <= 0) {
+        H5Fclose(f);
+        return HS_SUCCESS;
+    }
+    hid_t g = H5Gopen2(f, "maps", H5P_DEFAULT);
+    size_t m = 0;
+    char **names = g < 0 ? NULL : hsi_output_links(g, H5_INDEX_NAME, &m);
+    int s = names == NULL;
+    hs_map_info *v = s ? NULL : calloc(m + 1, sizeof *v);
+    if (!s && v == NULL) s = 1;
+    for (size_t i = 0; !s && i < m; i++) {
+        if (read_map(g, names[i], &v[i])) {
+            hs_error(msg, msglen, HS_EINVAL, "%s: /maps/%s cannot be read (a damaged file?)", path, names[i]);
+            hs_map_info_free(v, i + 1);
+            v = NULL;
+            s = 2;
+        }
+    }
+    hsi_h5_free_names(names, m);
+    if (g >= 0) H5Gclose(g);
+    H5Fclose(f);
+    if (s == 1) return hs_error(msg, msglen, HS_EINVAL, "%s: /maps cannot be listed", path);
+    if (s) return HS_EINVAL;
+    *maps = v, *n = m;
+    return HS_SUCCESS;
+}

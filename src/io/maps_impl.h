@@ -1,0 +1,56 @@
+/* Between the map driver (maps.c) and the results file (map_output.c), private: what a map
+ * reads of each of its runs, and what it records under /maps/<name>/ (docs/output.md). */
+#ifndef HYDROSHELL_MAPS_IMPL_H
+#define HYDROSHELL_MAPS_IMPL_H
+
+#include <stddef.h>
+
+#include "hydroshell/maps.h"
+
+/* What a map reads of a run from the results file. */
+typedef struct hsi_map_outcome {
+    hs_run_status status;
+    hs_regime regime;
+    double end_time;    /* s */
+    double penetration; /* the deepest point, max_penetration / h' */
+    /* The wetting margin: the smallest c c' / (3 R' V) over the samples, 1 for a rigid descent
+     * at the impact speed (c = sqrt(6 R' V t)), 0 where the wetting reverses; NaN if unreadable. */
+    double margin;
+    /* The largest |a_2| / R' over the run: the ring's ovalisation, which eqs (1)-(2) assume
+     * small (NaN: no modes, the rigid circle). */
+    double ovalisation;
+} hsi_map_outcome;
+
+/* The outcomes of runs names[0..n) of the results file at path. */
+int hsi_map_read_outcomes(const char *path, size_t n, const char *const *names, hsi_map_outcome *out, char *msg,
+                          size_t msglen);
+
+/* One point of a map as recorded. */
+typedef struct hsi_map_record {
+    char run[HS_NAME_MAX];
+    double x[HS_MAP_AXES_MAX]; /* the values of the map's axes, then of its over axes (SI) */
+    int level;                 /* map: the refinement level that added it; threshold: its step */
+    long line;                 /* threshold: its line; map: -1 */
+    hsi_map_outcome out;
+} hsi_map_record;
+
+/* A threshold's line as recorded: the search's result and the records of its bracket's ends. */
+typedef struct hsi_map_line {
+    hs_search_line line;
+    long lo_rec, hi_rec; /* indices into the records; -1: none */
+} hsi_map_line;
+
+typedef struct hsi_map_report {
+    const hs_map_spec *m;
+    const hsi_map_record *rec;
+    size_t n_rec;
+    const hsi_map_line *lines;    /* threshold: hs_map_lines(m) of them */
+    const hs_map_result *result;  /* map */
+    const char *status;           /* "complete", "capped" */
+} hsi_map_report;
+
+/* Writes /maps/<name>/ of report into the results file `output` (replacing an earlier one),
+ * through output.partial as a batch does. */
+int hsi_map_write(const char *output, const hsi_map_report *rep, char *msg, size_t msglen);
+
+#endif
