@@ -27,6 +27,8 @@ test('integrate', integrate, suite : 'integration', timeout : 900)
 config_test = executable('test_config', 'test_config.c', dependencies : [hydroshell_io_dep],
   include_directories : io_private_inc)
 test('config', config_test, args : [meson.project_source_root() / 'docs' / 'config.md'], suite : 'unit')
+config_maps_test = executable('test_config_maps', 'test_config_maps.c', dependencies : [hydroshell_io_dep])
+test('config_maps', config_maps_test, args : [meson.project_source_root() / 'docs' / 'config.md'], suite : 'unit')
 # The threshold search and the adaptive map on synthetic regime functions (no physics).
 map_search_test = executable('test_map_search', 'test_map_search.c', dependencies : [hydroshell_io_dep])
 test('map_search', map_search_test, suite : 'unit')

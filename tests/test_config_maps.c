@@ -1,0 +1,258 @@
+/* A config file's `maps`: what the reader makes of a threshold and an adaptive map (values in
+ * SI, levels from a resolution, the default regimes, run names, the case of a point), and every
+ * error it promises, each at its file:line. Expected values are worked by hand. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "harness.h"
+#include "hydroshell/io.h"
+
+static char dir[64];
+
+static const char *write_cfg(const char *name, const char *text)
+{
+    static char path[256];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+    return path;
+}
+
+static hs_study *load(const char *text, char *msg, size_t len)
+{
+    hs_study *s = NULL;
+    hs_study_load(write_cfg("m.cfg", text), &s, msg, len);
+    return s;
+}
+
+static void expect_error(ht *t, const char *what, const char *text, int line, const char *frag1, const char *frag2)
+{
+    char msg[1024] = "";
+    hs_study *s = load(text, msg, sizeof msg);
+    char where[32];
+    snprintf(where, sizeof where, "m.cfg:%d:", line);
+    const int ok = s == NULL && strstr(msg, where) && (!frag1 || strstr(msg, frag1)) && (!frag2 || strstr(msg, frag2));
+    ht_check(t, ok, "%s: error names line %d and '%s'%s%s (got: %s)", what, line, frag1 ? frag1 : "", frag2 ? " and " : "",
+             frag2 ? frag2 : "", msg);
+    hs_study_free(s);
+}
+
+static const char *const GOOD =
+    "defaults = { shell = { material = \"aluminium\"; }; model = { modes = 12; }; };\n"
+    "runs = ( { name = \"one\"; } );\n"
+    "maps = (\n"
+    "  { name = \"thr\"; model = { modes = 20; };\n"
+    "    threshold = { key = \"shell.thickness\"; from = \"0.5 mm\"; to = \"3 mm\"; tolerance = \"10 um\"; };\n"
+    "    over = ( { key = \"water.depth\"; values = [\"10 mm\", \"25 mm\", \"4 cm\"]; },\n"
+    "             { key = \"impact.motion\"; values = [\"free\", \"constant_velocity\"]; } );\n"
+    "    method = \"secant\"; max_runs = 300; },\n"
+    "  { name = \"grid\";\n"
+    "    map = ( { key = \"shell.thickness\"; from = \"1 mm\"; to = \"3 mm\"; steps = 5; resolution = \"0.1 mm\"; },\n"
+    "            { key = \"impact.velocity\"; from = \"0.5 m/s\"; to = \"4 m/s\"; steps = 3; } );\n"
+    "    levels = 2; regimes = [\"fluid_capture\"];\n"
+    "    over = ( { key = \"model.modes\"; from = 25; to = 35; steps = 2; } ); }\n"
+    ");\n";
+
+static void good(ht *t)
+{
+    char msg[1024] = "";
+    hs_study *s = load(GOOD, msg, sizeof msg);
+    if (!ht_check(t, s != NULL, "a file with a threshold and a map loads (%s)", msg)) return;
+    ht_check(t, s->n == 1 && s->n_maps == 2, "one run and two maps (%zu, %zu)", s->n, s->n_maps);
+    const hs_map_spec *a = &s->maps[0], *b = &s->maps[1];
+    ht_check(t, a->kind == HS_MAP_THRESHOLD && strcmp(a->axes[0].key, "shell.thickness") == 0 &&
+                    strcmp(a->axes[0].unit, "m") == 0 && a->n_axes == 1,
+             "the threshold's key and its SI unit");
+    ht_close(t, a->axes[0].from, 5e-4, 1e-14, 1, "threshold from 0.5 mm in m");
+    ht_close(t, a->axes[0].to, 3e-3, 1e-14, 1, "threshold to 3 mm in m");
+    ht_close(t, a->tolerance, 1e-5, 1e-12, 1, "tolerance 10 um in m");
+    ht_check(t, a->method == HS_SEARCH_SECANT && a->max_runs == 300, "method secant, max_runs 300");
+    ht_check(t, a->regimes == (1u << HS_REGIME_BOTTOM_CENTRE | 1u << HS_REGIME_FLUID_CAPTURE),
+             "a threshold's default side: reaching the bottom (bottom_centre, fluid_capture)");
+    ht_check(t, a->n_over == 2 && a->over[0].n_values == 3 && a->over[1].n == 2 && hs_map_lines(a) == 6,
+             "two over axes: 3 depths x 2 motions = 6 lines");
+    ht_close(t, a->over[0].values[2], 0.04, 1e-14, 1, "over value \"4 cm\" in m");
+    ht_check(t, a->over[1].values[1] == HS_MOTION_CONSTANT_VELOCITY, "an enumerated over value is its index");
+    ht_check(t, a->base.params.modes == 20 && a->base.params.modes != s->cases[0].params.modes,
+             "the map's own settings apply to its runs only (modes 20, the run 12)");
+    ht_close(t, a->base.params.youngs_modulus, 71e9, 0, 1, "the material fills E in a map's base case");
+    char name[HS_NAME_MAX];
+    hs_map_threshold_name(a, 5, 7, name, sizeof name);
+    ht_check(t, strcmp(name, "thr_005_07") == 0, "threshold run names <map>_<line>_<step> (%s)", name);
+    hs_case c;
+    const double h0 = 1.234e-3;
+    hs_map_case(a, &h0, 5, name, &c);
+    ht_check(t, c.params.thickness == h0 && c.params.depth == 0.04 && c.model.motion == HS_MOTION_CONSTANT_VELOCITY &&
+                    strcmp(c.name, name) == 0,
+             "the case of line 5 (the last depth, the second motion) at h0 1.234 mm");
+    ht_close(t, hs_map_axis_at(&a->axes[0], 0.25), 5e-4 + 0.25 * 2.5e-3, 1e-14, 1, "u = 0.25 of the threshold's range");
+
+    ht_check(t, b->kind == HS_MAP_ADAPTIVE && b->n_axes == 2 && b->n_over == 1, "the map: two axes, one over axis");
+    /* coarse spacing 0.5 mm halved to 0.0625 <= 0.1 mm: 3 levels; the other axis takes `levels` */
+    ht_check(t, b->axes[0].levels == 3 && b->axes[1].levels == 2,
+             "levels: 3 from the resolution (0.5 mm / 2^3 <= 0.1 mm), 2 from `levels` (%d, %d)", b->axes[0].levels,
+             b->axes[1].levels);
+    ht_check(t, b->regimes == 1u << HS_REGIME_FLUID_CAPTURE && b->max_runs == 0, "regimes [fluid_capture], no cap");
+    hs_map_grid g;
+    hs_map_grid_of(b, &g);
+    ht_check(t, g.d == 3 && hs_map_extent(&g, 0) == 32 && hs_map_extent(&g, 1) == 8 && g.slice[2] && g.n[2] == 2,
+             "its lattice: 33 x 9 points, the modes a slice of 2");
+    const int idx[3] = {32, 3, 1};
+    hs_map_point_name(b, idx, name, sizeof name);
+    ht_check(t, strcmp(name, "grid_32_3_1") == 0, "map run names <map>_<indices> (%s)", name);
+    ht_close(t, hs_map_coordinate(b, 1, 3), 0.5 + 3.5 * 3.0 / 8.0, 1e-14, 1, "lattice index 3 of 8 in V");
+    ht_check(t, hs_map_coordinate(b, 2, 1) == 35.0, "over index 1: 35 modes");
+    double x[2] = {2e-3, 1.0};
+    hs_map_case(b, x, 1, name, &c);
+    ht_check(t, c.params.modes == 35 && c.params.thickness == 2e-3 && c.params.velocity == 1.0,
+             "the case of a map point sets its axes and its slice");
+    hs_study_free(s);
+
+    /* a file with maps only has no runs of its own */
+    s = load("maps = ( { name = \"m\"; threshold = { key = \"water.depth\"; from = \"5 mm\"; to = \"50 mm\";\n"
+             "  tolerance = \"1 mm\"; }; } );\n",
+             msg, sizeof msg);
+    ht_check(t, s && s->n == 0 && s->n_maps == 1, "a file with only maps: no runs, one map (%s)", s ? "" : msg);
+    hs_study_free(s);
+}
+
+static void errors(ht *t)
+{
+    const char *pre = "defaults = { model = { modes = 6; }; };\n";
+    char text[2048];
+#define MAP(body) (snprintf(text, sizeof text, "%smaps = (\n%s\n);\n", pre, body), text)
+    expect_error(t, "neither threshold nor map", MAP("  { name = \"m\"; }"), 3, "needs one of `threshold`", NULL);
+    expect_error(t, "an unknown member",
+                 MAP("  { name = \"m\"; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
+                     "    level = 2; }"),
+                 4, "unknown key 'level'", "levels");
+    expect_error(t, "a threshold over an integer key",
+                 MAP("  { name = \"m\";\n    threshold = { key = \"model.modes\"; from = 5; to = 10; tolerance = 1; }; }"),
+                 4, "model.modes", "not a real-valued key");
+    expect_error(t, "an unknown over key",
+                 MAP("  { name = \"m\"; threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\"; tolerance = \"0.1 mm\"; };\n"
+                     "    over = ( { key = \"water.dept\"; values = [\"1 mm\"]; } ); }"),
+                 4, "water.dept", "water.depth");
+    expect_error(t, "no tolerance",
+                 MAP("  { name = \"m\";\n    threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\"; }; }"), 4,
+                 "needs a `tolerance`", NULL);
+    expect_error(t, "a tolerance above the range",
+                 MAP("  { name = \"m\"; threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\";\n"
+                     "    tolerance = \"2 mm\"; }; }"),
+                 4, "`tolerance` must lie", NULL);
+    expect_error(t, "a tolerance of the wrong dimension",
+                 MAP("  { name = \"m\"; threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\";\n"
+                     "    tolerance = \"2 m/s\"; }; }"),
+                 4, "is not a length", NULL);
+    expect_error(t, "a map axis of one step",
+                 MAP("  { name = \"m\"; levels = 1;\n    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02;\n    steps = 1; } ); }"),
+                 5, "`steps` must lie in [2", NULL);
+    expect_error(t, "no levels and no resolution",
+                 MAP("  { name = \"m\";\n    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 3; } ); }"), 4,
+                 "needs a `resolution`", "levels");
+    expect_error(t, "a resolution on a log axis",
+                 MAP("  { name = \"m\"; map = ( { key = \"water.depth\"; from = 0.01; to = 0.1; steps = 3; spacing = \"log\";\n"
+                     "    resolution = 0.001; } ); }"),
+                 4, "linear axis", NULL);
+    expect_error(t, "an unknown regime",
+                 MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
+                     "    regimes = [\"bottom\"]; }"),
+                 4, "not a regime", "bottom_centre");
+    expect_error(t, "failed on a threshold's side",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    regimes = [\"bottom_centre\", \"failed\"]; }"),
+                 4, "tells neither side", NULL);
+    expect_error(t, "method in a map",
+                 MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
+                     "    method = \"secant\"; }"),
+                 4, "`method` belongs to a threshold", NULL);
+    expect_error(t, "an unknown method",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    method = \"newton\"; }"),
+                 4, "bisection, secant", NULL);
+    expect_error(t, "levels in a threshold",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    levels = 3; }"),
+                 4, "`levels` belongs to a `map`", NULL);
+    expect_error(t, "an axis twice",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    over = ( { key = \"water.depth\"; values = [0.01]; } ); }"),
+                 4, "water.depth is an axis twice", NULL);
+    expect_error(t, "duplicate map names",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; },\n"
+                     "  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; }"),
+                 4, "duplicate map name 'm'", NULL);
+    expect_error(t, "a map named like a sweep's runs",
+                 "sweeps = ( { name = \"h0\"; vary = \"model.modes\"; values = [5, 6]; } );\nmaps = (\n"
+                 "  { name = \"h0\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; }\n);\n",
+                 3, "like run 'h0_000'", NULL);
+    expect_error(t, "a corner the owner's check refuses, at the line of `to`",
+                 MAP("  { name = \"m\"; shell = { radius = \"10 mm\"; };\n"
+                     "    threshold = { key = \"shell.thickness\"; from = \"1 mm\";\n      to = \"20 mm\"; tolerance = \"1 mm\"; }; }"),
+                 5, "run 'm_000_01'", "smaller than the radius");
+    expect_error(t, "an over value the owner refuses",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    over = ( { key = \"shell.poisson_ratio\";\n      values = [0.3, 0.7]; } ); }"),
+                 5, "run 'm_001_00'", "poisson_ratio");
+    expect_error(t, "an unknown enumerated over value",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    over = ( { key = \"impact.motion\"; values = [\"held\"]; } ); }"),
+                 4, "unknown value \"held\"", "constant_velocity");
+    expect_error(t, "a batch-wide key in a map",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    output = { file = \"x.h5\"; }; }"),
+                 4, "whole batch", NULL);
+    expect_error(t, "a non-positive run cap",
+                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+                     "    max_runs = 0; }"),
+                 4, "`max_runs` must be a positive integer", NULL);
+    expect_error(t, "maps not a list", "maps = { name = \"m\"; };\n", 1, "'maps' must be a list", NULL);
+    expect_error(t, "a misspelt top-level key", "map = ( );\n", 1, "did you mean 'maps'", NULL);
+#undef MAP
+}
+
+/* Every member of a map and of its axes is documented in docs/config.md's "Maps" section. */
+static void documented(ht *t, const char *doc)
+{
+    FILE *f = fopen(doc, "r");
+    if (!ht_check(t, f != NULL, "docs/config.md opens (%s)", doc)) return;
+    static char text[1 << 17];
+    const size_t n = fread(text, 1, sizeof text - 1, f);
+    text[n] = '\0';
+    fclose(f);
+    const char *sec = strstr(text, "\n## Maps");
+    if (!ht_check(t, sec != NULL, "docs/config.md has a \"Maps\" section")) return;
+    static const char *const members[] = {"name", "threshold", "map", "over", "method", "regimes", "levels", "max_runs",
+                                          "key", "from", "to", "tolerance", "steps", "spacing", "resolution", "values",
+                                          "bisection", "secant"};
+    int missing = 0;
+    for (size_t i = 0; i < sizeof members / sizeof members[0]; i++) {
+        char tick[64];
+        snprintf(tick, sizeof tick, "`%s`", members[i]);
+        if (!strstr(sec, tick)) {
+            printf("  undocumented: %s\n", members[i]);
+            missing++;
+        }
+    }
+    ht_check(t, missing == 0, "every member of a map is documented in docs/config.md, \"Maps\" (%d missing)", missing);
+}
+
+int main(int argc, char **argv)
+{
+    ht t = {0, 0};
+    snprintf(dir, sizeof dir, "/tmp/hs_maps_XXXXXX");
+    if (!mkdtemp(dir)) return 1;
+    good(&t);
+    errors(&t);
+    if (argc > 1) documented(&t, argv[1]);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
+    return ht_finish(&t, "config_maps");
+}
