@@ -38,6 +38,12 @@ test('output', output_test, suite : 'unit', timeout : 300)
 # The command line and crash behaviour (h5py from Debian's python3-h5py, hence /usr/bin).
 system_python = find_program('/usr/bin/python3', required : true)
 test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+# Maps on real runs: the rigid circle's closed-form boundary, thresholds against uniform sweeps,
+# /maps in the file, info, --only/--shard, SIGKILL and --resume, mpirun (the cli suite, so under
+# the sanitizers too); the steel threshold against a 0.01 mm sweep (integration: release only).
+test('maps', system_python, args : [files('test_maps.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+test('maps_steel', system_python, args : [files('test_maps.py'), hydroshell_exe, '--real'], suite : 'integration',
+  timeout : 900)
 # tools/plot on small results files (matplotlib from Debian's python3-matplotlib).
 test('plot', system_python, args : [files('test_plot.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 

@@ -96,8 +96,7 @@ void hs_cli_check_maps(const hs_study *st)
     for (size_t i = 0; i < st->n_maps; i++) {
         const hs_map_spec *m = &st->maps[i];
         char a[64], b[64], c[64];
-        printf("%s %s:", i ? "" : "\nmaps:\n ", m->name);
-        if (i) printf("\n");
+        printf("%s  %s:", i ? "" : "\nmaps:\n", m->name);
         hs_map_grid g;
         hs_map_grid_of(m, &g);
         const size_t lines = hs_map_lines(m);

@@ -26,10 +26,14 @@ typedef struct line_state {
     int rounds;
 } line_state;
 
+/* A bracket of width w meets the tolerance; the slack absorbs the rounding of a tolerance
+ * given as a fraction of the range (0.009375 / 0.6 for 1/64). */
+static int narrow_enough(double w, double tolerance) { return w <= tolerance * (1.0 + 1e-9); }
+
 int hs_search_bisection_steps(double tolerance)
 {
     int k = 0;
-    for (double w = 1.0; w > tolerance && k < HS_SEARCH_STEPS_MAX; w *= 0.5) k++;
+    for (double w = 1.0; !narrow_enough(w, tolerance) && k < HS_SEARCH_STEPS_MAX; w *= 0.5) k++;
     return 2 + k;
 }
 
@@ -104,7 +108,7 @@ static hs_search_status line_update(line_state *s, const hs_search_options *o, d
     if (r->side == s->side[s->lo]) s->lo = k;
     else s->hi = k;
     s->width[s->rounds++] = s->u[s->hi] - s->u[s->lo];
-    if (s->u[s->hi] - s->u[s->lo] <= o->tolerance) return HS_SEARCH_CONVERGED;
+    if (narrow_enough(s->u[s->hi] - s->u[s->lo], o->tolerance)) return HS_SEARCH_CONVERGED;
     if (s->n >= o->max_steps) return HS_SEARCH_CAPPED;
     return HS_SEARCH_ACTIVE;
 }

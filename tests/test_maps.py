@@ -1,0 +1,319 @@
+#!/usr/bin/python3
+"""Maps through the command line, on real runs: a threshold found by search has the bracket
+of the fine uniform sweep of the same points, an adaptive map's boundary cells are those of
+the uniform grid of its finest resolution and hold the boundary known in closed form, the
+results file's /maps group is complete (every dataset with units), `info` prints the
+thresholds, --only and --shard treat maps as documented, a map killed with SIGKILL resumes
+to the same file as a straight run, and under mpirun (where built) gives the same file too.
+
+The rigid circle is the test case: it descends at the impact speed, so its lowest point
+reaches the bottom (gap `contact_gap` = 1e-3 h') at t = 0.999 h'/V exactly, and a run whose end
+time comes first ends `time_limit`: the map over (end time, depth) has the boundary
+end_time = 0.999 h'/V. With --real, the steel shell's threshold thickness (15 modes, h' 25 mm,
+V 3.5 m/s) by bisection and by the secant method against a uniform sweep at 0.01 mm.
+
+Usage: test_maps.py HYDROSHELL [--real]"""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+EXE = os.path.abspath(sys.argv[1])
+REAL = "--real" in sys.argv[2:]
+results = {"passed": 0, "failed": 0}
+
+RIGID = """
+defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; };
+             output = { sample_interval = "0.01 ms"; }; };
+sweeps = (
+  { name = "u"; vary = ( { key = "water.depth"; values = ["5 mm", "10 mm"]; },
+                         { key = "model.max_contact_angle"; from = 0.3; to = 0.9; steps = 65; } ); },
+  { name = "g"; vary = ( { key = "solver.end_time"; from = "1 ms"; to = "5 ms"; steps = 17; },
+                         { key = "water.depth"; from = "5 mm"; to = "15 mm"; steps = 9; } ); } );
+maps = (
+  { name = "tb"; map = ( { key = "solver.end_time"; from = "1 ms"; to = "5 ms"; steps = 5; },
+                         { key = "water.depth"; from = "5 mm"; to = "15 mm"; steps = 3; } ); levels = 2; },
+  { name = "theta"; threshold = { key = "model.max_contact_angle"; from = 0.3; to = 0.9; tolerance = 0.009375; };
+    over = ( { key = "water.depth"; values = ["5 mm", "10 mm"]; } ); }
+);
+"""
+
+# For the crash test: the map alone, with a fine sample grid so that its runs take a while.
+RIGID_SLOW = """
+defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; };
+             output = { sample_interval = "0.0005 ms"; }; };
+maps = ( { name = "tb"; map = ( { key = "solver.end_time"; from = "1 ms"; to = "5 ms"; steps = 5; },
+                                { key = "water.depth"; from = "5 mm"; to = "15 mm"; steps = 3; } ); levels = 2; } );
+"""
+
+STEEL = """
+defaults = { shell = { material = "steel"; radius = "156 mm"; }; water = { depth = "25 mm"; };
+             impact = { velocity = "3.5 m/s"; }; model = { modes = 15; };
+             output = { sample_interval = "0.05 ms"; }; };
+sweeps = ( { name = "h0"; vary = "shell.thickness"; from = "0.66 mm"; to = "0.98 mm"; steps = 33; } );
+maps = (
+  { name = "bis"; threshold = { key = "shell.thickness"; from = "0.66 mm"; to = "0.98 mm"; tolerance = "0.01 mm"; }; },
+  { name = "sec"; method = "secant";
+    threshold = { key = "shell.thickness"; from = "0.66 mm"; to = "0.98 mm"; tolerance = "0.01 mm"; }; }
+);
+"""
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    results["passed" if ok else "failed"] += 1
+    return ok
+
+
+def run(*args, **kw):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=900, **kw)
+
+
+def write(d, name, text):
+    p = os.path.join(d, name)
+    with open(p, "w") as f:
+        f.write(text)
+    return p
+
+
+def s(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def datasets(path, group, skip_wall=True):
+    out = {}
+    with h5py.File(path, "r") as f:
+        if group not in f:
+            return out
+
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset) and not (skip_wall and name.endswith("wall_time")):
+                out[name] = obj[()]
+        f[group].visititems(visit)
+    return out
+
+
+def same(a, b):
+    if a.keys() != b.keys():
+        print("  keys differ:", sorted(set(a) ^ set(b))[:5])
+        return False
+    for k in a:
+        x, y = np.asarray(a[k]), np.asarray(b[k])
+        eq = np.array_equal(x, y, equal_nan=True) if x.dtype.kind == "f" else np.array_equal(x, y)
+        if not eq:
+            print("  differs:", k)
+            return False
+    return True
+
+
+def regimes_of(f, names):
+    return [s(f["runs"][n].attrs["regime"]) for n in names]
+
+
+def layout(f, name):
+    """Every dataset of /maps/<name> carries units; the points are the map's runs, completed."""
+    g = f["maps"][name]
+    missing = []
+
+    def visit(n, obj):
+        if isinstance(obj, h5py.Dataset) and "units" not in obj.attrs:
+            missing.append(n)
+    g.visititems(visit)
+    runs = [s(r) for r in g["points/run"][()]]
+    ok = all(r in f["runs"] and s(f["runs"][r].attrs["status"]) == "completed" for r in runs)
+    return missing, runs, ok
+
+
+def rigid(d):
+    cfg = write(d, "rigid.cfg", RIGID)
+    r = run("check", cfg)
+    check(r.returncode == 0 and "tb: map of solver.end_time" in r.stdout and "theta: threshold of" in r.stdout,
+          "check prints the maps" + ("" if r.returncode == 0 else ": " + r.stderr.strip()))
+    out = os.path.join(d, "rigid.h5")
+    r = run("run", cfg, "-o", out, "--quiet")
+    if not check(r.returncode == 0 and os.path.exists(out), "the rigid study with its two maps runs" +
+                 ("" if r.returncode == 0 else ": " + r.stderr.strip()[-300:])):
+        return None
+    with h5py.File(out, "r") as f:
+        # the threshold of the contact angle at which the validity limit comes before the bottom
+        missing, runs, ok = layout(f, "theta")
+        check(not missing and ok, f"/maps/theta: every dataset has units ({missing}); its points are its completed runs")
+        g = f["maps/theta"]
+        t = g["thresholds"]
+        depths = [0.005, 0.01]
+        for line, h in enumerate(depths):
+            sweep = [f"u_{line * 65 + k:03d}" for k in range(65)]
+            theta = np.array([float(f["runs"][n]["solver"]["max_contact_angle"][()]) for n in sweep])
+            regs = regimes_of(f, sweep)
+            bottom = np.array([x == "bottom_centre" for x in regs])
+            changes = int(np.sum(bottom[1:] != bottom[:-1]))
+            k = int(np.argmax(bottom))
+            lo, hi = float(t["lower"][line]), float(t["upper"][line])
+            check(changes == 1 and lo == theta[k - 1] and hi == theta[k],
+                  f"h' {h * 1e3:g} mm: the search's bracket [{lo:.6f}, {hi:.6f}] rad is the uniform sweep's "
+                  f"[{theta[k - 1]:.6f}, {theta[k]:.6f}] (65 runs, one change)")
+            check(int(t["runs"][line]) == 8 and s(t["status"][line]) == "converged" and
+                  s(t["lower_regime"][line]) == "validity_limit" and s(t["upper_regime"][line]) == "bottom_centre",
+                  f"h' {h * 1e3:g} mm: 8 runs = 2 + log2(64), converged, validity_limit below, bottom_centre above")
+            lr, ur = s(t["lower_run"][line]), s(t["upper_run"][line])
+            check(float(f["runs"][lr]["solver"]["max_contact_angle"][()]) == lo and
+                  float(f["runs"][ur]["solver"]["max_contact_angle"][()]) == hi,
+                  f"the two runs that bound it ({lr}, {ur}) are the bracket's ends")
+        check(float(g["uniform_runs"][()]) == 2 * 65 and int(g["runs"][()]) == 16 and g["tolerance"].attrs["units"] == "rad",
+              "the threshold records its runs (16), the uniform sweep's (130) and its tolerance in rad")
+
+        # the map over (end time, depth): boundary end_time = 0.999 h'/V
+        missing, runs, ok = layout(f, "tb")
+        check(not missing and ok, f"/maps/tb: every dataset has units ({missing}); its points are its completed runs")
+        g = f["maps/tb"]
+        p = g["points"]
+        te, h = p["solver.end_time"][()], p["water.depth"][()]
+        regs = [s(x) for x in p["regime"][()]]
+        want = ["time_limit" if a < 0.999 * b / 3.5 else "bottom_centre" for a, b in zip(te, h)]
+        check(regs == want, f"every point of the map ends as the closed form says ({len(regs)} points)")
+        cells_t, cells_h = g["cells/solver.end_time"][()], g["cells/water.depth"][()]
+        crossed = all(c0 < 0.999 * h1 / 3.5 and c1 > 0.999 * h0 / 3.5 for (c0, c1), (h0, h1) in zip(cells_t, cells_h))
+        check(len(cells_t) > 0 and crossed, f"each of the {len(cells_t)} boundary cells holds end_time = 0.999 h'/V")
+        # the uniform grid of the finest resolution (17 x 9), run as sweep g: its cells whose corners differ
+        grid = np.array([s(x) == "bottom_centre" for x in regimes_of(f, [f"g_{k:03d}" for k in range(17 * 9)])])
+        grid = grid.reshape(17, 9)
+        uni = {(i, j) for i in range(16) for j in range(8) if len({grid[i, j], grid[i + 1, j], grid[i, j + 1],
+                                                                   grid[i + 1, j + 1]}) > 1}
+        dt, dh = 4e-3 / 16, 10e-3 / 8
+        mine = {(int(round((c0 - 1e-3) / dt)), int(round((h0 - 5e-3) / dh))) for (c0, _), (h0, _) in zip(cells_t, cells_h)}
+        check(mine == uni, f"the map's boundary cells are those of the uniform grid of its finest resolution ({len(uni)})")
+        check(float(g["uniform_runs"][()]) == 153 and int(g["runs"][()]) < 153 and s(g.attrs["status"]) == "complete"
+              and int(g["levels_done"][()]) == 2,
+              f"the map: {int(g['runs'][()])} runs against 153 uniform, 2 levels, complete")
+        names = set(f["runs"])
+        check(names == {s(x) for x in f["run_table"][()]} and len(names) == 130 + 153 + int(g["runs"][()]) + 16,
+              "/run_table lists every run of the file, the maps' included")
+    r = run("info", out)
+    check(r.returncode == 0 and "map theta: threshold of model.max_contact_angle by bisection" in r.stdout and
+          "validity_limit" in r.stdout and "map tb: map of solver.end_time x water.depth" in r.stdout,
+          "info prints the maps after the run table")
+    lines = [l for l in r.stdout.splitlines() if l.strip().startswith("5 mm")]
+    with h5py.File(out, "r") as f:
+        lo = float(f["maps/theta/thresholds/lower"][0])
+    check(len(lines) == 1 and f"{lo:.6g}" in lines[0] and "converged" in lines[0],
+          "info's threshold line for h' 5 mm gives the bracket: " + (lines[0].strip() if lines else "none"))
+    return out
+
+
+def options(d):
+    cfg = write(d, "rigid.cfg", RIGID)
+    out = os.path.join(d, "only.h5")
+    r = run("run", cfg, "-o", out, "--only", "theta", "--quiet")
+    with h5py.File(out, "r") as f:
+        names = list(f["runs"])
+        maps = list(f.get("maps", {}))
+    check(r.returncode == 0 and maps == ["theta"] and all(n.startswith("theta_") for n in names) and len(names) == 16,
+          f"--only THE_MAP runs that map only ({len(names)} runs, maps {maps})")
+    r = run("run", cfg, "-o", os.path.join(d, "shard.h5"), "--shard", "0/2")
+    check(r.returncode == 1 and "maps cannot be sharded" in r.stderr, "--shard refuses maps: " + r.stderr.strip())
+    r = run("run", cfg, "-o", os.path.join(d, "shard.h5"), "--shard", "0/2", "--only", "u_000", "--quiet")
+    check(r.returncode == 0, "--shard with --only leaving the maps out runs")
+    bad = write(d, "bad.cfg", "maps = (\n  { name = \"m\";\n    threshold = { key = \"model.modes\"; from = 1; to = 9; tolerance = 1; }; }\n);\n")
+    before = set(os.listdir(d))
+    r = run("run", bad, "-o", os.path.join(d, "bad.h5"))
+    check(r.returncode == 1 and f"{bad}:3:" in r.stderr and set(os.listdir(d)) == before,
+          "a bad map: file:line on stderr, exit 1, nothing written")
+
+
+def crash(d):
+    cfg = write(d, "slow.cfg", RIGID_SLOW)
+    straight = os.path.join(d, "straight.h5")
+    r = run("run", cfg, "-o", straight, "--quiet")
+    if not check(r.returncode == 0, "the slow map runs straight"):
+        return
+    with h5py.File(straight, "r") as f:
+        p = f["maps/tb/points"]
+        level1 = [s(n) for n, l in zip(p["run"][()], p["level"][()]) if l == 1]
+    out = os.path.join(d, "killed.h5")
+    proc = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    seen, t0 = False, time.time()
+    while time.time() - t0 < 600:
+        line = proc.stderr.readline()
+        if not line:
+            break
+        if f"{level1[0]}: completed" in line:
+            seen = True
+            break
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    with h5py.File(out + ".partial", "r") as f:
+        done = sum(1 for n in f["runs"] if s(f["runs"][n].attrs["status"]) == "completed")
+        has_map = "maps" in f
+    total = len(datasets(straight, "maps")["tb/points/run"])
+    check(seen and 15 < done < total and not has_map,
+          f"SIGKILL during the map's first refinement level: {done} of {total} runs completed, no /maps yet")
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 0 and os.path.exists(out) and not os.path.exists(out + ".partial"), "--resume completes the map")
+    check(same(datasets(straight, "maps"), datasets(out, "maps")), "the resumed /maps equals the straight run's")
+    check(same(datasets(straight, "runs"), datasets(out, "runs")), "and so does every run, dataset by dataset")
+    with h5py.File(straight, "r") as a, h5py.File(out, "r") as b:
+        check(list(a["runs"]) == list(b["runs"]), "the runs in the same order")
+
+
+def mpi(d, serial):
+    r = run("--version")
+    if "MPI: yes" not in r.stdout or shutil.which("mpirun") is None or serial is None:
+        print("note: no MPI in this build; the map under mpirun is not tested")
+        return
+    cfg = write(d, "rigid.cfg", RIGID)
+    out = os.path.join(d, "mpi.h5")
+    r = subprocess.run(["mpirun", "--oversubscribe", "--allow-run-as-root", "-n", "2", EXE, "run", cfg, "-o", out,
+                        "--quiet"], capture_output=True, text=True, timeout=900)
+    check(r.returncode == 0, "the maps run under mpirun -n 2" + ("" if r.returncode == 0 else ": " + r.stderr[-300:]))
+    check(same(datasets(serial, "maps"), datasets(out, "maps")) and same(datasets(serial, "runs"), datasets(out, "runs")),
+          "mpirun -n 2 writes the serial file's maps and runs")
+
+
+def steel(d):
+    cfg = write(d, "steel.cfg", STEEL)
+    out = os.path.join(d, "steel.h5")
+    r = run("run", cfg, "-o", out, "--quiet")
+    if not check(r.returncode == 0, "the steel threshold and its sweep run" + ("" if r.returncode == 0 else r.stderr[-300:])):
+        return
+    with h5py.File(out, "r") as f:
+        sweep = [f"h0_{k:03d}" for k in range(33)]
+        h0 = np.array([float(f["runs"][n]["parameters"]["thickness"][()]) for n in sweep])
+        bottom = np.array([g in ("bottom_centre", "fluid_capture") for g in regimes_of(f, sweep)])
+        changes = int(np.sum(bottom[1:] != bottom[:-1]))
+        k = int(np.argmax(bottom))
+        t = f["maps/bis/thresholds"]
+        lo, hi = float(t["lower"][0]), float(t["upper"][0])
+        check(changes == 1 and lo == h0[k - 1] and hi == h0[k] and int(t["runs"][0]) == 7,
+              f"steel: bisection's bracket [{lo * 1e3:.2f}, {hi * 1e3:.2f}] mm in 7 runs is the 33-run sweep's "
+              f"[{h0[k - 1] * 1e3:.2f}, {h0[k] * 1e3:.2f}] mm")
+        t = f["maps/sec/thresholds"]
+        slo, shi = float(t["lower"][0]), float(t["upper"][0])
+        check(s(t["status"][0]) == "converged" and shi - slo <= 1e-5 * (1 + 1e-9) and slo < h0[k] and shi > h0[k - 1],
+              f"steel: the secant's bracket [{slo * 1e3:.4f}, {shi * 1e3:.4f}] mm ({int(t['runs'][0])} runs) meets the "
+              "sweep's and is no wider than 0.01 mm")
+
+
+def main():
+    d = tempfile.mkdtemp(prefix="hs_maps_")
+    try:
+        if REAL:
+            steel(d)
+        else:
+            serial = rigid(d)
+            options(d)
+            crash(d)
+            mpi(d, serial)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+    print(f"maps: {results['passed']} passed, {results['failed']} failed")
+    return 1 if results["failed"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
