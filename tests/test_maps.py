@@ -266,6 +266,12 @@ def mpi(d, serial):
     if "MPI: yes" not in r.stdout or shutil.which("mpirun") is None or serial is None:
         print("note: no MPI in this build; the map under mpirun is not tested")
         return
+    # Open MPI's own allocations would fail a sanitizer build's leak check (test `mpi` runs
+    # the release build only, for the same reason)
+    ldd = subprocess.run(["ldd", EXE], capture_output=True, text=True)
+    if "libasan" in ldd.stdout:
+        print("note: a sanitizer build; the map under mpirun is tested in the release build")
+        return
     cfg = write(d, "rigid.cfg", RIGID)
     out = os.path.join(d, "mpi.h5")
     r = subprocess.run(["mpirun", "--oversubscribe", "--allow-run-as-root", "-n", "2", EXE, "run", cfg, "-o", out,

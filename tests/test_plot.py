@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """tools/plot on small results files made by the hydroshell executable: a 3-run 1-D sweep with
 snapshots, a rigid run beside a run that fails at its start, a 2x2 2-D sweep, a file with a
-pending run. Checks which PNG files are written (valid PNGs of a reasonable size, the list
+pending run, a file with a map and a threshold. Checks which PNG files are written (valid PNGs of a reasonable size, the list
 printed), that runs are skipped as documented, that the shape the figure draws from the modal
 series matches the snapshots, and that errors give "plot: ..." on stderr and exit status 1.
 Does not judge how the figures look. Prints PASS/FAIL lines.
@@ -41,6 +41,18 @@ defaults = { solver = { end_time = "2 ms"; }; output = { sample_interval = "0.02
 runs = ( { name = "rigid"; model = { structure = "rigid"; };
            output = { snapshot_times = ["0.5 ms", "1 ms"]; snapshot_points = 21; }; },
          { name = "bad"; solver = { max_steps = 2; }; } );
+"""
+
+MAPS = """
+defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; };
+             output = { sample_interval = "0.05 ms"; }; };
+maps = (
+  { name = "tb"; map = ( { key = "solver.end_time"; from = "1 ms"; to = "5 ms"; steps = 3; },
+                         { key = "water.depth"; from = "5 mm"; to = "15 mm"; steps = 3; } ); levels = 1;
+    over = ( { key = "impact.velocity"; values = ["3 m/s", "3.5 m/s"]; } ); },
+  { name = "theta"; threshold = { key = "model.max_contact_angle"; from = 0.3; to = 0.9; tolerance = 0.05; };
+    over = ( { key = "water.depth"; values = ["5 mm", "10 mm", "12 mm"]; } ); }
+);
 """
 
 MAP = """
@@ -220,6 +232,27 @@ def main():
                 runs = [mod.Run(n, f["runs"][n]) for n in f["runs"]]
             check(mod.varying_axes(runs) == [["thickness"], ["depth"]],
                   f"the swept keys are found, first axis first ({mod.varying_axes(runs)})")
+
+        # A file with maps: a map figure and a threshold figure besides the study figures.
+        maps, r = simulate(tmp, "maps", MAPS)
+        if check(r.returncode == 0, "the maps run" + why(r, r.returncode == 0)):
+            out = os.path.join(tmp, "maps_figs")
+            expect_figures(plot(maps, "-o", out, "--per-run", env=env), out,
+                           ["map_tb.png", "threshold_theta.png", "regime_map.png"], [], "maps")
+            out = os.path.join(tmp, "maps_runs_figs")
+            expect_figures(plot(maps, "-o", out, "--runs", "theta_000_00", "theta_000_01", env=env), out, [],
+                           ["map_tb.png", "threshold_theta.png"], "maps with --runs (map figures left out)")
+            mod = load_plot_module()
+            with h5py.File(maps, "r") as f:
+                ms = mod.load_maps(f)
+                mp = [m for m in ms if m.name == "tb"][0]
+                panels = mod.slices(mp, [])
+            check(len(ms) == 2 and len(panels) == 2 and all(mask.sum() == mask.size // 2 for _, mask in panels),
+                  f"a map with an over axis of two values is drawn as two panels of half its points each "
+                  f"({[int(m.sum()) for _, m in panels]})")
+            mod.map_geometry(mp)
+            check(mp.axis_levels == [1, 1] and mp.axis_log == [False, False],
+                  f"the figure finds each axis's levels and spacing from the points ({mp.axis_levels})")
 
         # Errors: "plot: ..." on stderr, exit 1, nothing written.
         text_file = write(tmp, "notes.txt", "not a results file\n")
