@@ -221,7 +221,8 @@ static void errors(ht *t)
 static void documented(ht *t, const char *doc)
 {
     FILE *f = fopen(doc, "r");
-    if (!ht_check(t, f != NULL, "docs/config.md opens (%s)", doc)) return;
+    ht_check(t, f != NULL, "docs/config.md opens (%s)", doc);
+    if (f == NULL) return;
     static char text[1 << 17];
     const size_t n = fread(text, 1, sizeof text - 1, f);
     text[n] = '\0';

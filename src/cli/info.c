@@ -69,11 +69,12 @@ int hs_cli_maps(const char *path)
     }
     for (size_t i = 0; i < n; i++) {
         const hs_map_info *mi = &maps[i];
-        char tol[64];
         printf("\nmap %s: %s of ", mi->name, mi->kind == HS_MAP_THRESHOLD ? "threshold" : "map");
         for (int j = 0; j < mi->n_axes; j++) printf("%s%s", j ? " x " : "", mi->axes[j]);
-        if (mi->kind == HS_MAP_THRESHOLD)
+        if (mi->kind == HS_MAP_THRESHOLD) {
+            char tol[64];
             printf(" by %s to %s", mi->method, hs_map_value_text(mi->axes[0], mi->tolerance, tol, sizeof tol));
+        }
         for (int j = 0; j < mi->n_over; j++) printf("%s%s", j ? ", " : ", for every ", mi->over[j]);
         printf("; %s: %s\n", mi->kind == HS_MAP_THRESHOLD ? "one side" : "classes",
                mi->regimes[0] ? mi->regimes : "every regime its own");
@@ -95,13 +96,14 @@ void hs_cli_check_maps(const hs_study *st)
 {
     for (size_t i = 0; i < st->n_maps; i++) {
         const hs_map_spec *m = &st->maps[i];
-        char a[64], b[64], c[64];
+        char a[64], b[64];
         printf("%s  %s:", i ? "" : "\nmaps:\n", m->name);
         hs_map_grid g;
         hs_map_grid_of(m, &g);
         const size_t lines = hs_map_lines(m);
         if (m->kind == HS_MAP_THRESHOLD) {
             const hs_map_axis *x = &m->axes[0];
+            char c[64];
             printf(" threshold of %s from %s to %s to %s by %s", x->key, hs_map_value_text(x->key, x->from, a, sizeof a),
                    hs_map_value_text(x->key, x->to, b, sizeof b), hs_map_value_text(x->key, m->tolerance, c, sizeof c),
                    hs_search_method_name(m->method));

@@ -200,9 +200,10 @@ static int read_regimes(hsi_reader *r, const config_setting_t *s, hs_map_kind ki
     for (int i = 0; i < config_setting_length(s); i++) {
         const config_setting_t *e = config_setting_get_elem(s, (unsigned)i);
         hs_regime g;
-        char list[256];
-        if (config_setting_type(e) != CONFIG_TYPE_STRING || hs_regime_parse(config_setting_get_string(e), &g))
+        if (config_setting_type(e) != CONFIG_TYPE_STRING || hs_regime_parse(config_setting_get_string(e), &g)) {
+            char list[256];
             return hsi_config_fail(r, e, "`regimes`: not a regime (one of: %s)", hs_names_join(&hs_regime_names, list, sizeof list));
+        }
         if (kind == HS_MAP_THRESHOLD && (g == HS_REGIME_FAILED || g == HS_REGIME_TIME_LIMIT))
             return hsi_config_fail(r, e, "`regimes`: %s tells neither side of a threshold (such a run stops its line)",
                                    hs_regime_name(g));
@@ -357,9 +358,10 @@ static int read_map(hsi_reader *r, hs_study *st, const hsi_builder *base, const 
         return hsi_config_fail(r, config_setting_get_member(g, "levels"), "`levels` belongs to a `map`, not a threshold");
     if ((s = config_setting_get_member(g, "method"))) {
         if (!thr) return hsi_config_fail(r, s, "`method` belongs to a threshold (a map refines its cells)");
-        char list[64];
-        if (config_setting_type(s) != CONFIG_TYPE_STRING || hs_search_method_parse(config_setting_get_string(s), &m->method))
+        if (config_setting_type(s) != CONFIG_TYPE_STRING || hs_search_method_parse(config_setting_get_string(s), &m->method)) {
+            char list[64];
             return hsi_config_fail(r, s, "`method`: one of %s", hs_names_join(&hs_search_method_names, list, sizeof list));
+        }
     }
     m->regimes = thr ? (1u << HS_REGIME_BOTTOM_CENTRE | 1u << HS_REGIME_FLUID_CAPTURE) : 0u;
     if ((s = config_setting_get_member(g, "regimes")) && read_regimes(r, s, m->kind, &m->regimes)) return HS_EINVAL;
