@@ -203,6 +203,13 @@ def rigid(d):
         lo = float(f["maps/theta/thresholds/lower"][0])
     check(len(lines) == 1 and f"{lo:.6g}" in lines[0] and "converged" in lines[0],
           "info's threshold line for h' 5 mm gives the bracket: " + (lines[0].strip() if lines else "none"))
+    damaged = os.path.join(d, "damaged.h5")
+    shutil.copy(out, damaged)
+    with h5py.File(damaged, "r+") as f:
+        del f["maps/theta/thresholds/lower"]
+    r = run("info", damaged)
+    check(r.returncode == 1 and "/maps/theta cannot be read" in r.stderr and "\nu_000 " in r.stdout,
+          "info on a damaged /maps: the runs still listed, then a message and exit 1: " + r.stderr.strip())
     return out
 
 
