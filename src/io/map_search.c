@@ -44,10 +44,28 @@ static double zero_of_line(double u1, double f1, double u2, double f2)
     return u1 - f1 * (u2 - u1) / (f2 - f1);
 }
 
+/* The zero of the quadratic in f through (u[k], f[k]), k < 3, as a function u(f) (inverse
+ * quadratic interpolation): exact for an indicator that vanishes like a square root; NaN when
+ * two f coincide. */
+static double inverse_quadratic(const double *u, const double *f)
+{
+    if (f[0] == f[1] || f[0] == f[2] || f[1] == f[2]) return (double)NAN;
+    double z = 0.0;
+    for (int i = 0; i < 3; i++) {
+        double w = u[i];
+        for (int j = 0; j < 3; j++)
+            if (j != i) w *= (0.0 - f[j]) / (f[i] - f[j]);
+        z += w;
+    }
+    return z;
+}
+
 /* The secant's estimate of the change: regula falsi between the ends when their indicators
- * have opposite signs; else the line through one end and the nearest point beyond it (the
- * indicator known on one side only, as the wetting margin is), from the end whose indicator is
- * nearer zero, if it points into the bracket; NaN when neither applies. */
+ * have opposite signs; else an extrapolation to the indicator's zero from one end and the
+ * nearest points beyond it (the indicator known on one side only, as the wetting margin is):
+ * through three points as u(f) where there are three (a margin that vanishes like a power
+ * between 1/2 and 1 bends the line through two), through two otherwise, from the end whose
+ * indicator is nearer zero, if it points into the bracket; NaN when neither applies. */
 static double secant_estimate(const line_state *s)
 {
     const double ulo = s->u[s->lo], uhi = s->u[s->hi], flo = s->ind[s->lo], fhi = s->ind[s->hi];
@@ -57,15 +75,25 @@ static double secant_estimate(const line_state *s)
         const int end = e ? s->hi : s->lo;
         const double ue = s->u[end], fe = s->ind[end];
         if (!isfinite(fe) || fe == 0.0) continue;
-        /* the nearest evaluation beyond this end, with an indicator of the same sign */
-        int near = -1;
+        /* the two nearest evaluations beyond this end, with indicators of the same sign */
+        int near[2] = {-1, -1};
         for (int k = 0; k < s->n; k++) {
             const int beyond = e ? s->u[k] > ue : s->u[k] < ue;
             if (k == end || !beyond || !isfinite(s->ind[k]) || s->ind[k] * fe <= 0.0) continue;
-            if (near < 0 || fabs(s->u[k] - ue) < fabs(s->u[near] - ue)) near = k;
+            const double d = fabs(s->u[k] - ue);
+            if (near[0] < 0 || d < fabs(s->u[near[0]] - ue)) near[1] = near[0], near[0] = k;
+            else if (near[1] < 0 || d < fabs(s->u[near[1]] - ue)) near[1] = k;
         }
-        if (near < 0) continue;
-        const double z = zero_of_line(ue, fe, s->u[near], s->ind[near]);
+        if (near[0] < 0) continue;
+        double z = zero_of_line(ue, fe, s->u[near[0]], s->ind[near[0]]);
+        if (near[1] >= 0) {
+            const double u3[3] = {ue, s->u[near[0]], s->u[near[1]]};
+            const double f3[3] = {fe, s->ind[near[0]], s->ind[near[1]]};
+            const double q = inverse_quadratic(u3, f3);
+            /* kept only where it lies between the end and the line's zero or beyond it on the
+             * bracket's side: a bend the other way is the quadratic's, not the indicator's */
+            if (isfinite(q) && (e ? q < ue : q > ue)) z = q;
+        }
         const int inside = e ? z < ue : z > ue;
         if (isfinite(z) && inside && fabs(fe) < best_f) best = z, best_f = fabs(fe);
     }
