@@ -338,6 +338,9 @@ static void map_cap_and_resume(ht *t)
                     capped.n_cells > 0,
              "a cap one below the full map's runs stops it after level 3 of 4, with its boundary (%zu runs, %d levels)",
              capped.n_points, capped.levels_done);
+    ht_check(t, capped.n_points + capped.next_evals == full.n_points,
+             "the capped map says what the level it did not start needs: %zu + %zu = the full map's %zu runs",
+             capped.n_points, capped.next_evals, full.n_points);
     hs_map_result_free(&capped);
     gc.max_evals = 10;
     s = hs_adaptive_map(&gc, eval_shape, &fc, &capped, msg, sizeof msg);

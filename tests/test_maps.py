@@ -213,6 +213,25 @@ def rigid(d):
     return out
 
 
+def capped(d, serial):
+    """A cap that leaves out the last level: the map stops there and says what it would cost."""
+    if serial is None:
+        return
+    with h5py.File(serial, "r") as f:
+        g = f["maps/tb"]
+        lvl = g["points/level"][()]
+        k1, total = int(np.sum(lvl <= 1)), int(g["runs"][()])
+    text = RIGID_SLOW.replace("0.0005 ms", "0.01 ms").replace("levels = 2; }", f"levels = 2; max_runs = {k1}; }}")
+    out = os.path.join(d, "capped.h5")
+    r = run("run", write(d, "capped.cfg", text), "-o", out, "--quiet")
+    with h5py.File(out, "r") as f:
+        g = f["maps/tb"]
+        ok = (s(g.attrs["status"]) == "capped" and int(g["runs"][()]) == k1 and int(g["levels_done"][()]) == 1 and
+              int(g["next_level_runs"][()]) == total - k1)
+    check(r.returncode == 0 and ok and "which needs" in r.stdout,
+          f"max_runs {k1}: the map stops after level 1, capped, and counts the {total - k1} runs level 2 needs")
+
+
 def options(d):
     cfg = write(d, "rigid.cfg", RIGID)
     out = os.path.join(d, "only.h5")
@@ -319,6 +338,7 @@ def main():
             steel(d)
         else:
             serial = rigid(d)
+            capped(d, serial)
             options(d)
             crash(d)
             mpi(d, serial)

@@ -122,6 +122,7 @@ typedef struct hs_map_result {
     int levels_done;      /* refinement levels completed */
     int finest;           /* the deepest level of any axis */
     int capped;           /* 1: stopped by max_evals before the finest level */
+    size_t next_evals;    /* capped: the evaluations the level not started would have needed */
     double uniform;       /* points of the uniform grid of the finest resolution */
 } hs_map_result;
 

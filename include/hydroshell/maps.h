@@ -114,6 +114,7 @@ typedef struct hs_map_info {
     long runs, max_runs;
     double uniform_runs;          /* a uniform grid (sweep) of the same resolution (tolerance) */
     int levels_done, finest_level;
+    long next_level_runs;         /* map stopped by its cap: the runs its next level needs */
     size_t n_points, n_cells;
     long regime_count[HS_REGIME_COUNT]; /* points by regime */
     size_t n_thresholds;

@@ -82,6 +82,9 @@ int hs_cli_maps(const char *path)
                mi->kind == HS_MAP_THRESHOLD ? "sweep at the tolerance" : "grid of the finest resolution", mi->uniform_runs);
         if (mi->kind == HS_MAP_ADAPTIVE) printf(", %d of %d levels, %zu boundary cells", mi->levels_done, mi->finest_level,
                                                 mi->n_cells);
+        if (mi->kind == HS_MAP_ADAPTIVE && mi->next_level_runs > 0)
+            printf("; the cap stopped it before level %d, which needs %ld more runs", mi->levels_done + 1,
+                   mi->next_level_runs);
         printf("\n  points:");
         for (int g = 0; g < HS_REGIME_COUNT; g++)
             if (mi->regime_count[g]) printf(" %ld %s", mi->regime_count[g], hs_regime_name((hs_regime)g));

@@ -283,6 +283,7 @@ static int write_group(hid_t file, const hsi_map_report *rep)
         s = hsi_h5_ds_double(g, "tolerance", m->tolerance, m->axes[0].unit) || write_thresholds(g, rep);
     if (!s && m->kind == HS_MAP_ADAPTIVE)
         s = hsi_h5_ds_long(g, "levels_done", rep->result->levels_done, "1") ||
+            hsi_h5_ds_long(g, "next_level_runs", rep->next_level_runs, "1") ||
             hsi_h5_ds_long(g, "finest_level", rep->result->finest, "1") || write_cells(g, rep);
     if (g >= 0) H5Gclose(g);
     H5Gclose(maps);
@@ -433,6 +434,8 @@ static int read_map(hid_t maps, const char *name, hs_map_info *mi)
         mi->levels_done = (int)v;
         if (!s) s = read_vec(g, "finest_level", 1, &v);
         mi->finest_level = (int)v;
+        if (!s) s = read_vec(g, "next_level_runs", 1, &v);
+        mi->next_level_runs = (long)v;
         hid_t c = s ? -1 : H5Gopen2(g, "cells", H5P_DEFAULT);
         hid_t d = c >= 0 && mi->n_axes > 0 ? H5Dopen2(c, mi->axes[0], H5P_DEFAULT) : -1;
         hid_t sp = d >= 0 ? H5Dget_space(d) : -1;

@@ -521,6 +521,7 @@ int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map
         }
         if (g->max_evals > 0 && (long)(res->n_points + fresh.n) > g->max_evals) {
             res->capped = 1;
+            res->next_evals = fresh.n;
             keyset_free(&next);
             break;
         }

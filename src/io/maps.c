@@ -282,7 +282,7 @@ static int run_adaptive(driver *dv)
     int s = hs_adaptive_map(&g, eval_map, dv, &res, dv->msg, dv->msglen);
     if (!s) {
         const hsi_map_report rep = {.m = dv->m, .rec = dv->rec, .n_rec = dv->n_rec, .result = &res,
-                                    .status = res.capped ? "capped" : "complete"};
+                                    .status = res.capped ? "capped" : "complete", .next_level_runs = (long)res.next_evals};
         s = write_report(dv, &rep);
     }
     hs_map_result_free(&res);

@@ -47,6 +47,7 @@ typedef struct hsi_map_report {
     const hsi_map_line *lines;    /* threshold: hs_map_lines(m) of them */
     const hs_map_result *result;  /* map */
     const char *status;           /* "complete", "capped" */
+    long next_level_runs;         /* map, capped: what the level not started needs */
 } hsi_map_report;
 
 /* Writes /maps/<name>/ of report into the results file `output` (replacing an earlier one),
