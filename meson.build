@@ -33,6 +33,17 @@ klu_dep = declare_dependency(
 if not cc.has_header('klu.h', include_directories : include_directories('/usr/include/suitesparse'))
   error('klu.h not found: install libsuitesparse-dev')
 endif
+# LAPACK (dsygvd, dpotrf) and BLAS for the exponential integrator's modal basis: Debian's
+# OpenBLAS, single-threaded (libopenblas-serial-dev), since batches already run one process
+# per core; any other LAPACK that pkg-config finds also works, only slower.
+lapack_dep = dependency('openblas', required : false)
+if not lapack_dep.found()
+  lapack_dep = declare_dependency(dependencies : [dependency('lapack', required : true),
+                                                  dependency('blas', required : true)])
+endif
+if not cc.has_function('dsygvd_', dependencies : lapack_dep) or not cc.has_function('dgemv_', dependencies : lapack_dep)
+  error('LAPACK with dsygvd_ and BLAS with dgemv_ not found: install libopenblas-serial-dev')
+endif
 # libsundials-dev pulls in the MPI build of HDF5, which a bare 'hdf5' would resolve to.
 hdf5_dep = dependency('hdf5-serial', required : true)
 # Debian names the serial high-level library (dimension scales) libhdf5_serial_hl.

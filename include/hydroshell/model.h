@@ -115,6 +115,12 @@ void hs_model_gap_minimum(const hs_model *m, double *x, double *H);
 /* Shell accelerations a_0''..a_N'' from the last hs_model_rhs (NULL for the rigid circle, whose
  * acceleration is zero, or when no right-hand side has been evaluated). */
 const double *hs_model_acceleration(const hs_model *m);
+/* The water-loaded mass of the radial modes at the current point, M = W^-1 + gamma G
+ * (row-major (N+1) x (N+1), symmetric positive definite; W^-1 = diag(1/2, 1, ..., 1)): the
+ * matrix of eq (25) in its symmetric form, M a'' = W^-1 (gamma K - D1 a + D2 b) for the free
+ * ring. Needs a point with the added mass (hs_model_rhs or hs_model_hydro; elastic ring only),
+ * else HS_EINVAL. */
+int hs_model_mass(const hs_model *m, double *M);
 /* Pressure p(x), eq (10), with the time derivative u_t taken from the last hs_model_rhs; 0
  * outside the contact region. HS_EINVAL if the current point has no accelerations. */
 int hs_model_pressure(const hs_model *m, double x, double *p);

@@ -66,8 +66,17 @@ HS_NAMES_DECLARE(hs_motion, hs_motion, HS_MOTION_LIST, HS_MOTION_COUNT)
 
 #define HS_INTEGRATOR_LIST(X)                                                                      \
     X(HS_INTEGRATOR_CVODE, "cvode")                                                                \
-    X(HS_INTEGRATOR_RK4, "rk4")
+    X(HS_INTEGRATOR_RK4, "rk4")                                                                    \
+    X(HS_INTEGRATOR_EXPONENTIAL, "exponential")
 HS_NAMES_DECLARE(hs_integrator, hs_integrator, HS_INTEGRATOR_LIST, HS_INTEGRATOR_COUNT)
+
+/* The exponential integrator's fourth-order scheme (docs/integration.md, "The exponential
+ * integrator"). */
+#define HS_EXPO_SCHEME_LIST(X)                                                                     \
+    X(HS_EXPO_KROGSTAD, "krogstad")                                                                \
+    X(HS_EXPO_COX_MATTHEWS, "cox_matthews")                                                        \
+    X(HS_EXPO_HOCHBRUCK_OSTERMANN, "hochbruck_ostermann")
+HS_NAMES_DECLARE(hs_expo_scheme, hs_expo_scheme, HS_EXPO_SCHEME_LIST, HS_EXPO_SCHEME_COUNT)
 
 /* AUTO: resolved by hs_run_options_resolve (run.h) for the structure at hand. */
 #define HS_METHOD_LIST(X)                                                                          \

@@ -1,6 +1,6 @@
-/* A whole impact: from the rigid-body start state to the event that ends it, with CVODE or the
- * fixed-step RK4 reference behind one interface, events located by root finding, and the
- * regime the impact fell into. Times are nondimensional (units of h'/V).
+/* A whole impact: from the rigid-body start state to the event that ends it, with CVODE, the
+ * fixed-step RK4 reference or the exponential integrator behind one interface, events located
+ * by root finding, and the regime the impact fell into. Times are nondimensional (units of h'/V).
  *
  * Angles: one convention, theta = x/R, the model's own identification of the shell point over
  * the horizontal position x (eq 17, the projections of eqs 19-22, the strains). The event
@@ -44,9 +44,14 @@ typedef struct hs_run_options {
     double max_step;          /* 0: unlimited */
     int stability_limit_detection; /* BDF only; on by default */
     long max_steps;           /* per run */
-    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max (set to 0
-                                 for the other integrators, which do not use it) */
-    double event_tolerance;   /* RK4 event location, in time (nondimensional) */
+    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max. The
+                                 exponential integrator: a fixed step if > 0, else adaptive
+                                 under rtol/atol. Set to 0 for CVODE, which does not use it */
+    double event_tolerance;   /* RK4 and exponential event location, in time (nondimensional) */
+    hs_expo_scheme expo_scheme; /* exponential integrator only */
+    double basis_drift;       /* exponential: refresh the modal basis when the Rayleigh-quotient
+                                 drift of a frequency passes this; 0: HS_BASIS_DRIFT */
+    int basis_every;          /* exponential: if > 0, refresh every so many steps instead */
     double t0;                /* start time, at most 1e-2; 0 selects HS_T0_DEFAULT */
     double t_end;             /* end time */
     double max_contact_angle; /* theta_max [rad] in (0, 1): the run ends at c = R theta_max */
@@ -73,6 +78,8 @@ typedef struct hs_run_options {
 /* The automatic RK4 step: h omega_max = 1, 35 % of the limit, where RK4's error in the fastest
  * mode is already small (docs/integration.md, "RK4 convergence"). */
 #define HS_RK4_AUTO 1.0
+/* The exponential integrator's basis refresh threshold (docs/integration.md). */
+#define HS_BASIS_DRIFT 2e-2
 
 hs_run_options hs_run_options_default(void);
 
@@ -87,6 +94,7 @@ int hs_run_options_check(const hs_run_options *o, const hs_nondim *nd, const hs_
 typedef struct hs_stats {
     long steps, rhs_evals, rhs_evals_jacobian, jacobian_evals, linear_setups;
     long nonlinear_iters, nonlinear_fails, error_test_fails, root_evals, stability_order_reductions;
+    long basis_refreshes; /* exponential: eigendecompositions of the water-loaded ring */
     double wall_seconds;
 } hs_stats;
 

@@ -13,10 +13,13 @@ hydroshell_sources = files(
   'run.c',
   'integrate_cvode.c',
   'integrate_rk4.c',
+  'oscillator.c',
+  'modal.c',
+  'integrate_exponential.c',
 )
 
 libhydroshell = static_library('hydroshell', hydroshell_sources,
   include_directories : inc,
-  dependencies : [m_dep, sundials_dep, klu_dep])
+  dependencies : [m_dep, sundials_dep, klu_dep, lapack_dep])
 hydroshell_dep = declare_dependency(link_with : libhydroshell, include_directories : inc,
-  dependencies : [m_dep, sundials_dep, klu_dep])
+  dependencies : [m_dep, sundials_dep, klu_dep, lapack_dep])

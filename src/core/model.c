@@ -588,6 +588,19 @@ double hs_model_velocity(const hs_model *m, double x)
     return x < 0.0 ? -u : u;
 }
 
+/* W^-1 + gamma G, the matrix of eq (25) in its symmetric form (see hs_model_rhs), from the
+ * added mass of the current point; the motion's constraint is not in it. */
+int hs_model_mass(const hs_model *m, double *M)
+{
+    if (m->opt.structure != HS_STRUCTURE_ELASTIC || (m->point != POINT_ACCELERATION && m->point != POINT_PROJECTED))
+        return HS_EINVAL;
+    const size_t nm = m->nm;
+    const double gamma = m->nd.gamma;
+    for (size_t i = 0; i < nm; i++)
+        for (size_t j = 0; j < nm; j++) M[i * nm + j] = gamma * m->G[i * nm + j] + (i == j ? (i ? 1.0 : 0.5) : 0.0);
+    return HS_SUCCESS;
+}
+
 const double *hs_model_acceleration(const hs_model *m)
 {
     if (m->opt.structure == HS_STRUCTURE_RIGID || m->point != POINT_ACCELERATION) return NULL;

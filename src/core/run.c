@@ -12,6 +12,7 @@
 static const hsi_stepper *const steppers[HS_INTEGRATOR_COUNT] = {
     [HS_INTEGRATOR_CVODE] = &hsi_stepper_cvode,
     [HS_INTEGRATOR_RK4] = &hsi_stepper_rk4,
+    [HS_INTEGRATOR_EXPONENTIAL] = &hsi_stepper_exponential,
 };
 
 hs_run_options hs_run_options_default(void)

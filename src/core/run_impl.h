@@ -38,6 +38,7 @@ typedef struct hsi_stepper {
 
 extern const hsi_stepper hsi_stepper_cvode;
 extern const hsi_stepper hsi_stepper_rk4;
+extern const hsi_stepper hsi_stepper_exponential;
 
 /* Evaluates the model at (t, y) and calls the observer; returns nonzero if the observer asked
  * to stop (or the state could not be evaluated). */

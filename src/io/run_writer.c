@@ -265,6 +265,7 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
             hsi_h5_ds_long(st, "nonlinear_fails", x->nonlinear_fails, "1") ||
             hsi_h5_ds_long(st, "error_test_fails", x->error_test_fails, "1") || hsi_h5_ds_long(st, "root_evals", x->root_evals, "1") ||
             hsi_h5_ds_long(st, "stability_order_reductions", x->stability_order_reductions, "1") ||
+            hsi_h5_ds_long(st, "basis_refreshes", x->basis_refreshes, "1") ||
             hsi_h5_ds_double(st, "wall_time", x->wall_seconds, "s");
     if (st >= 0) H5Gclose(st);
     H5Gclose(g);
