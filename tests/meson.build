@@ -21,7 +21,14 @@ foreach name, src : unit_tests
 endforeach
 
 integrate = executable('test_integrate', 'test_integrate.c', dependencies : [hydroshell_dep])
+exponential = executable('test_exponential', 'test_exponential.c', dependencies : [hydroshell_dep])
+test('exponential', exponential, suite : 'integration', timeout : 900)
 test('integrate', integrate, suite : 'integration', timeout : 900)
+
+# The exponential integrator's phi functions and modal basis (private headers from src/core/).
+modal_test = executable('test_modal', 'test_modal.c', dependencies : [hydroshell_dep],
+  include_directories : include_directories('../src/core'))
+test('modal', modal_test, suite : 'unit')
 
 # Config files, results files, batches (the I/O layer; its private headers for the key table).
 config_test = executable('test_config', 'test_config.c', dependencies : [hydroshell_io_dep],

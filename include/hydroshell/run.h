@@ -49,9 +49,10 @@ typedef struct hs_run_options {
                                  under rtol/atol. Set to 0 for CVODE, which does not use it */
     double event_tolerance;   /* RK4 and exponential event location, in time (nondimensional) */
     hs_expo_scheme expo_scheme; /* exponential integrator only */
-    double basis_drift;       /* exponential: refresh the modal basis when the Rayleigh-quotient
-                                 drift of a frequency passes this; 0: HS_BASIS_DRIFT */
-    int basis_every;          /* exponential: if > 0, refresh every so many steps instead */
+    /* The exponential integrator's modal basis is refreshed when that pays for itself (its cost
+     * against the shorter steps of a stale basis, docs/integration.md); instead, if > 0: */
+    double basis_drift;       /* when the Rayleigh-quotient drift of a frequency passes this */
+    int basis_every;          /* every so many steps */
     double t0;                /* start time, at most 1e-2; 0 selects HS_T0_DEFAULT */
     double t_end;             /* end time */
     double max_contact_angle; /* theta_max [rad] in (0, 1): the run ends at c = R theta_max */
@@ -65,6 +66,9 @@ typedef struct hs_run_options {
     const double *snapshot_times;
     size_t n_snapshot_times;
     hs_observer snapshot_observer;
+    /* The state at t0 (hs_model_layout(m).size values, not owned); NULL: the rigid-body
+     * asymptotic start state (hs_model_rigid_start), which is what every config run uses. */
+    const double *y0;
 } hs_run_options;
 
 /* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in
@@ -78,8 +82,6 @@ typedef struct hs_run_options {
 /* The automatic RK4 step: h omega_max = 1, 35 % of the limit, where RK4's error in the fastest
  * mode is already small (docs/integration.md, "RK4 convergence"). */
 #define HS_RK4_AUTO 1.0
-/* The exponential integrator's basis refresh threshold (docs/integration.md). */
-#define HS_BASIS_DRIFT 2e-2
 
 hs_run_options hs_run_options_default(void);
 

@@ -15,8 +15,8 @@
  * modes: the same code then runs with nq = 0, i.e. classical RK4 on s with the step control
  * below.
  *
- * Steps: adaptive under rtol/atol (the estimate below) or fixed (rk4_step > 0, with RK4's start
- * ramp). Events and samples come from the step's continuous extension (dense_state). */
+ * Steps: adaptive under rtol/atol (error_norm) or fixed (rk4_step > 0, reached through a ramp
+ * from t0). Events and samples come from the step's continuous extension (dense_state). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,6 +29,14 @@
 
 enum { TAU_HALF = 0, TAU_FULL = 1, TAU_DENSE = 2, NTAU = 3 };
 enum { NU = 0, NA, NB, NC, ND, NEND, NNV }; /* the N vectors of one step */
+enum { RECENT = 4 };                       /* steps in the refresh rule's current cost */
+
+/* The work since the last basis refresh (maintain_basis). */
+typedef struct basis_cost {
+    long steps, work;
+    double time;
+    double recent_work[RECENT], recent_h[RECENT];
+} basis_cost;
 
 typedef struct expo {
     hsi_run_ctx *ctx;
@@ -50,7 +58,8 @@ typedef struct expo {
     double *M;                   /* mass at the end of the last step */
     double t, h;                 /* the step last taken (dense output) */
     long rhs, roots, refreshes, rejected;
-    double drift_max;
+    basis_cost cost;
+    double refresh_rhs; /* a refresh's cost in right-hand sides (maintain_basis) */
 } expo;
 
 /* ---- The linear part ----------------------------------------------------------------------- */
@@ -343,7 +352,7 @@ static int expo_alloc(expo *e, hsi_run_ctx *ctx)
     e->m = ctx->m;
     e->o = ctx->opt;
     e->scheme = ctx->opt->expo_scheme;
-    e->drift_max = ctx->opt->basis_drift;
+
     e->n = ctx->n;
     const hs_layout l = hs_model_layout(ctx->m);
     e->ic = l.c;
@@ -352,6 +361,9 @@ static int expo_alloc(expo *e, hsi_run_ctx *ctx)
         if (hsi_modal_alloc(nd, &e->basis)) return HS_ENOMEM;
         e->nq = hsi_modal_size(e->basis);
         e->nm = (size_t)nd->modes + 1;
+        /* measured (benchmarks/RESULTS.md): dsygvd costs about 20, 50 and 60 right-hand sides
+         * at 15, 50 and 100 modes (OpenBLAS, Q = 64) */
+        e->refresh_rhs = fmin(60.0, fmax(20.0, (double)nd->modes));
         /* to_phys writes (q, q') as one block */
         if (l.a != 0 || l.da != e->nq || l.c != 2 * e->nq) return HS_EINVAL;
     }
@@ -436,17 +448,38 @@ static int crossings(expo *e, const double *g0, const double *g1, double *sigma,
     return HS_SUCCESS;
 }
 
-/* After an accepted step: the basis again where its Rayleigh drift has grown past the limit
- * (or every basis_every steps). */
-static int maintain_basis(expo *e, double h, long *since_refresh)
+/* After an accepted step of length h that cost `work` right-hand sides (rejected tries
+ * included): a new basis when it pays. A stale basis leaves the change of the added mass in N,
+ * where it shows as error and so as shorter steps. The rule: refresh when the cost per unit time
+ * of the last steps exceeds the average since the last refresh with the refresh itself counted,
+ * (R + W) / T (W rhs over the time T since then, R the refresh in rhs; the rule that minimises
+ * the long-run cost of a process whose running cost grows between renewals). Or, if set, on a
+ * Rayleigh drift past basis_drift, or every basis_every steps. */
+static int maintain_basis(expo *e, double h, long work)
 {
     if (e->nq == 0) return HS_SUCCESS;
     const hs_run_options *o = e->o;
-    (*since_refresh)++;
-    const int due = o->basis_every > 0 ? *since_refresh >= o->basis_every
-                                       : hsi_modal_drift(e->basis, e->M, h) > e->drift_max;
+    basis_cost *b = &e->cost;
+    b->steps++;
+    b->work += work;
+    b->time += h;
+    b->recent_work[b->steps % RECENT] = (double)work;
+    b->recent_h[b->steps % RECENT] = h;
+    int due;
+    if (o->basis_every > 0) {
+        due = b->steps >= o->basis_every;
+    } else if (o->basis_drift > 0.0) {
+        due = hsi_modal_drift(e->basis, e->M, h) > o->basis_drift;
+    } else {
+        double w = 0.0, t = 0.0;
+        for (int i = 0; i < RECENT; i++) {
+            w += b->recent_work[i];
+            t += b->recent_h[i];
+        }
+        due = b->steps >= RECENT && w / t * b->time > e->refresh_rhs + (double)b->work;
+    }
     if (!due) return HS_SUCCESS;
-    *since_refresh = 0;
+    memset(b, 0, sizeof *b);
     return refresh(e);
 }
 
@@ -476,10 +509,11 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
     }
     const size_t n = e.n;
     const int fixed = o->rk4_step > 0.0;
-    /* a fixed step starts with RK4's ramp (integrate_rk4.c) */
-    const double kappa = fmin(0.05, 50.0 * o->rk4_step);
+    /* a fixed step h is reached through steps kappa t from t0, kappa = min(0.1, 10 h), so that
+     * the ramp's error too falls like h^4 */
+    const double kappa = fmin(0.1, 10.0 * o->rk4_step);
     double g0[HS_NROOTS], g1[HS_NROOTS], t = t0, err_prev = 1.0;
-    long steps = 0, since_refresh = 0;
+    long steps = 0, rhs_at_step = 0;
     int after_reject = 0, ended = 0;
     if ((s = start(&e, t0, y, g0)))
         snprintf(res->message, sizeof res->message, "exponential: start state not evaluable (%s)", hs_strerror(s));
@@ -491,7 +525,7 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
                      o->max_steps, t);
             break;
         }
-        if (fixed) h = fmin(o->rk4_step, kappa * t);
+        if (fixed && !after_reject) h = fmin(o->rk4_step, kappa * t);
         if (o->max_step > 0.0) h = fmin(h, o->max_step);
         const int last = h >= o->t_end - t;
         if (last) h = o->t_end - t;
@@ -501,14 +535,9 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
         }
         const int st = stages(&e, t, h);
         const double err = st || fixed ? 0.0 : error_norm(&e, h);
-        if (st && fixed) {
-            snprintf(res->message, sizeof res->message,
-                     "exponential: state left the model inside the step from t = %.9g (%s); reduce the step", t,
-                     hs_strerror(st));
-            break;
-        }
         if (st || !(err <= 1.0)) {
-            /* a stage outside the model (H <= 0, c past R, ...) or too large an error */
+            /* a stage outside the model (H <= 0 near the bottom, c past R, ...) or too large an
+             * error; a fixed step is shortened only for the step in question */
             e.rejected++;
             after_reject = 1;
             h *= st ? 0.25 : fmax(0.2, 0.9 * pow(err, -0.25));
@@ -555,10 +584,11 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
             ended = 1;
             break;
         }
-        if ((s = maintain_basis(&e, h, &since_refresh))) {
+        if ((s = maintain_basis(&e, h, e.rhs - rhs_at_step))) {
             snprintf(res->message, sizeof res->message, "exponential: modal basis failed at t = %.9g", t);
             break;
         }
+        rhs_at_step = e.rhs;
         if (!fixed) h = next_step(h, err, &err_prev, after_reject);
         after_reject = 0;
     }
@@ -572,21 +602,14 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
     return HS_SUCCESS;
 }
 
-/* The drift limit and the scheme are the exponential integrator's own: 0 selects the default. */
-static void resolve_exponential(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo)
-{
-    (void)nd, (void)mo;
-    if (o->basis_drift == 0.0) o->basis_drift = HS_BASIS_DRIFT;
-}
-
 static int check_exponential(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo,
                              const char **field, char *msg, size_t len)
 {
     (void)nd, (void)mo;
     if ((unsigned)o->expo_scheme >= HS_EXPO_SCHEME_COUNT)
         return hs_check_fail("expo_scheme", field, msg, len, "unknown exponential scheme %d", (int)o->expo_scheme);
-    if (!(o->basis_drift > 0.0))
-        return hs_check_fail("basis_drift", field, msg, len, "basis_drift = %g is out of range: it must be > 0",
+    if (!(o->basis_drift >= 0.0))
+        return hs_check_fail("basis_drift", field, msg, len, "basis_drift = %g is out of range: it must be >= 0",
                              o->basis_drift);
     if (o->basis_every < 0)
         return hs_check_fail("basis_every", field, msg, len, "basis_every = %d is out of range: it must be >= 0",
@@ -594,5 +617,4 @@ static int check_exponential(const hs_run_options *o, const hs_nondim *nd, const
     return HS_SUCCESS;
 }
 
-const hsi_stepper hsi_stepper_exponential = {
-    .resolve = resolve_exponential, .check = check_exponential, .run = run_exponential};
+const hsi_stepper hsi_stepper_exponential = {.check = check_exponential, .run = run_exponential};

@@ -276,7 +276,10 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     hsi_run_ctx ctx = context_for(m, o, sample_interval, obs, obs_ctx, res);
     ctx.work = malloc(ctx.n * sizeof *ctx.work);
     if (ctx.work == NULL) return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
-    hs_model_rigid_start(m, o->t0, y);
+    if (o->y0)
+        memcpy(y, o->y0, ctx.n * sizeof *y);
+    else
+        hs_model_rigid_start(m, o->t0, y);
     double g0[HS_NROOTS];
     if (hs_event_functions(m, o, o->t0, y, g0) == HS_SUCCESS) hsi_run_note_gap(&ctx, g0);
     const double w0 = wall_now();
