@@ -10,11 +10,11 @@
  * times for every run), wall time, right-hand-side evaluations (those spent on Jacobians
  * included) and the solver statistics. Errors are relative to the reference run's values.
  *
- * Timing: a run with samples costs extra (CVODE returns at each sample; RK4 takes one extra
- * RK4 step per sample), so every run whose sampled version takes under 4 s is repeated
- * without samples (3 times, the median wall time is reported, and its rhs count); slower
- * runs report the sampled run's wall time, in which the samples cost under 2 %, and its rhs
- * count less the 3 per sample that RK4's sample steps add.
+ * Timing: a run with samples costs extra (CVODE returns at each sample; every sample evaluates
+ * the model once for the observer), so every run whose sampled version takes under 4 s is
+ * repeated without samples (3 times, the median wall time is reported, and its rhs count);
+ * slower runs report the sampled run's wall time, in which the samples cost under 2 %. RK4 and
+ * the exponential integrator take samples from their dense output: no rhs.
  *
  * Output: Markdown tables on stdout, one CSV row per run (--csv) for tools/plot_workprecision.
  * `--tiny`: the steel case over a short end time, two configurations (CI smoke test). */
@@ -154,7 +154,6 @@ static int run_once(const wcase *wc, const config *c, int sampled, outcome *out)
     }
     out->wall = r.stats.wall_seconds;
     out->rhs = r.stats.rhs_evals;
-    if (sampled && c->k == K_RK4) out->rhs -= 3 * (oc.samples - 2); /* t0 and the end: no step */
     out->steps = r.stats.steps;
     out->jac = r.stats.jacobian_evals;
     out->jac_rhs = r.stats.rhs_evals_jacobian;

@@ -14,3 +14,7 @@ bench_batch = executable('bench_batch', 'bench_batch.c', dependencies : [hydrosh
 test('bench_batch_tiny', bench_batch,
   args : [meson.project_source_root() / 'benchmarks' / 'sweep200.cfg', meson.current_build_dir() / 'bench_batch_tiny.h5',
           '--limit', '2'], suite : 'bench')
+bench_linalg = executable('bench_linalg', 'bench_linalg.c', dependencies : [hydroshell_dep],
+  include_directories : include_directories('../src/core'))
+benchmark('linalg', bench_linalg, timeout : 600)
+test('bench_linalg_tiny', bench_linalg, args : ['--tiny'], suite : 'bench')

@@ -3,6 +3,8 @@
  * in CVODE) is located inside the step by bisection on the step length, each trial point being
  * one RK4 step of that length from the step's start (so located states are as accurate as the
  * steps themselves), to opt->event_tolerance in time.
+ * Samples inside a step come from the cubic Hermite interpolant of its two ends and their
+ * derivatives (both computed anyway), so they cost no right-hand side.
  * The start is singular (c ~ sqrt(t)), so no fixed step can leave t0 = 1e-6: the steps are
  * kappa t until that reaches the user's step h, then fixed, with kappa = min(0.05, 50 h) so
  * that the start's error also falls like h^4 and the method stays fourth order overall. */
@@ -37,6 +39,18 @@ static int rk4_step(rk4_work *w, double t, const double *y, const double *k1, do
     for (size_t i = 0; i < n; i++)
         y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * (w->k2[i] + w->k3[i]) + w->k4[i]);
     return HS_SUCCESS;
+}
+
+/* The cubic Hermite interpolant of the step from (y0, f0) to (y1, f1) at the fraction theta:
+ * dense output from what the step computed anyway (no right-hand side). Its error is O(h^4)
+ * and does not accumulate, so sampled values stay fourth order (test `integrate`). */
+static void hermite(size_t n, double theta, double h, const double *y0, const double *y1, const double *f0,
+                    const double *f1, double *y)
+{
+    const double t2 = theta * theta, t3 = t2 * theta;
+    const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = (t3 - 2.0 * t2 + theta) * h;
+    const double h01 = -2.0 * t3 + 3.0 * t2, h11 = (t3 - t2) * h;
+    for (size_t i = 0; i < n; i++) y[i] = h00 * y0[i] + h10 * f0[i] + h01 * y1[i] + h11 * f1[i];
 }
 
 static int roots_at(rk4_work *w, const hs_run_options *o, double t, const double *y, double *g)
@@ -127,10 +141,10 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
             snprintf(res->message, sizeof res->message, "RK4: event location failed near t = %.9g", t);
             break;
         }
-        /* samples inside the step (before the event), each by one RK4 step from the start */
+        /* samples inside the step (before the event), from the step's dense output */
         const double t_stop = fmin(t_event, t + h);
         while (ctx->next_out <= t_stop) {
-            if ((s = rk4_step(&w, t, y, w.k1, ctx->next_out - t, ys))) break;
+            hermite(n, (ctx->next_out - t) / h, h, y, y1, w.k1, k1_next, ys);
             if (hsi_run_output(ctx, ctx->next_out, ys)) {
                 s = HS_EINVAL;
                 break;

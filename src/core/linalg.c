@@ -3,6 +3,12 @@
 #include <math.h>
 
 #include "hydroshell/error.h"
+#include "lapack.h"
+
+/* The size from which LAPACK's factorisation (OpenBLAS) is the faster: measured by
+ * benchmarks/bench_linalg, the hand-written loop up to N = 50 modes (n = 51, 0.9x its time),
+ * LAPACK from N = 60 (0.6x to 0.8x). */
+#define HS_CHOLESKY_LAPACK_MIN ((size_t)56)
 
 /* sum_{k<n} a[k] b[k] with four partial sums, so that the additions do not form one serial
  * dependency chain (the compiler may not reassociate floating-point sums itself). */
@@ -20,9 +26,8 @@ static inline double dot(const double *restrict a, const double *restrict b, siz
     return (s0 + s2) + (s1 + s3);
 }
 
-/* Row-oriented (Cholesky-Crout) so that each inner product runs over two contiguous rows;
- * at N <= 100 an unblocked loop beats a library call. */
-int hs_cholesky(size_t n, double *a)
+/* Row-oriented (Cholesky-Crout) so that each inner product runs over two contiguous rows. */
+int hsi_cholesky_crout(size_t n, double *a)
 {
     for (size_t j = 0; j < n; j++) {
         double *rj = a + j * n;
@@ -41,7 +46,7 @@ int hs_cholesky(size_t n, double *a)
 
 /* Forward substitution by rows (inner products), back substitution by columns of L^T, i.e.
  * rows of L (contiguous updates, no reduction). */
-void hs_cholesky_solve(size_t n, const double *l, double *b)
+void hsi_cholesky_crout_solve(size_t n, const double *l, double *b)
 {
     for (size_t i = 0; i < n; i++) {
         const double *ri = l + i * n;
@@ -53,4 +58,36 @@ void hs_cholesky_solve(size_t n, const double *l, double *b)
         b[i] = xi;
         for (size_t k = 0; k < i; k++) b[k] -= ri[k] * xi;
     }
+}
+
+int hsi_cholesky_lapack(size_t n, double *a)
+{
+    const hsi_lapack_int in = (hsi_lapack_int)n;
+    hsi_lapack_int info = 0;
+    dpotrf_("U", &in, a, &in, &info, 1);
+    if (info != 0) return HS_ESINGULAR;
+    /* dpotrf stops at a non-positive pivot but lets NaN through */
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(a[i * n + i])) return HS_ESINGULAR;
+    return HS_SUCCESS;
+}
+
+void hsi_cholesky_lapack_solve(size_t n, const double *l, double *b)
+{
+    const hsi_lapack_int in = (hsi_lapack_int)n, one = 1;
+    hsi_lapack_int info = 0;
+    dpotrs_("U", &in, &one, l, &in, b, &in, &info, 1);
+}
+
+int hs_cholesky(size_t n, double *a)
+{
+    return n >= HS_CHOLESKY_LAPACK_MIN ? hsi_cholesky_lapack(n, a) : hsi_cholesky_crout(n, a);
+}
+
+void hs_cholesky_solve(size_t n, const double *l, double *b)
+{
+    if (n >= HS_CHOLESKY_LAPACK_MIN)
+        hsi_cholesky_lapack_solve(n, l, b);
+    else
+        hsi_cholesky_crout_solve(n, l, b);
 }

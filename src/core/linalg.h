@@ -6,10 +6,18 @@
 
 /* In-place Cholesky factorisation A = L L^T of the n x n row-major matrix a (leading dimension
  * n); only the lower triangle is read and L overwrites it. Returns HS_ESINGULAR if a pivot is
- * not positive (or not finite). */
+ * not positive (or not finite). The faster of the two implementations below for n: LAPACK
+ * from HS_CHOLESKY_LAPACK_MIN on (benchmarks/bench_linalg, RESULTS.md). */
 int hs_cholesky(size_t n, double *a);
 
 /* Solves L L^T x = b in place (b becomes x) with the factor from hs_cholesky. */
 void hs_cholesky_solve(size_t n, const double *l, double *b);
+
+/* The two implementations, the same factor in the same place: hand-written (Crout, rows) and
+ * LAPACK's dpotrf/dpotrs (the row-major lower triangle is LAPACK's column-major upper one). */
+int hsi_cholesky_crout(size_t n, double *a);
+void hsi_cholesky_crout_solve(size_t n, const double *l, double *b);
+int hsi_cholesky_lapack(size_t n, double *a);
+void hsi_cholesky_lapack_solve(size_t n, const double *l, double *b);
 
 #endif
