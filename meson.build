@@ -8,6 +8,11 @@ cc = meson.get_compiler('c')
 add_project_arguments(cc.get_supported_arguments([
   '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wconversion', '-Wno-sign-conversion',
   '-Wdouble-promotion', '-Wundef', '-fno-math-errno']), language : 'c')
+# The default build targets plain x86-64 (SSE2) and runs anywhere; -Dnative=true lets the
+# compiler use the build machine's vector units (benchmarks/RESULTS.md compares the two).
+if get_option('native')
+  add_project_arguments('-march=native', language : 'c')
+endif
 # aligned_alloc and M_PI-free code need nothing beyond C17; POSIX for clock_gettime.
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 

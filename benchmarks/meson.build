@@ -7,7 +7,8 @@ benchmark('run', bench_run, timeout : 600)
 test('bench_run_tiny', bench_run, args : ['--tiny'], suite : 'bench')
 bench_peak = executable('bench_peak', 'bench_peak.c')
 test('bench_peak_tiny', bench_peak, args : ['--tiny'], suite : 'bench')
-bench_workprec = executable('bench_workprec', 'bench_workprec.c', dependencies : [hydroshell_dep])
+bench_workprec = executable('bench_workprec', 'bench_workprec.c', dependencies : [hydroshell_dep],
+  include_directories : include_directories('../src/core'))
 benchmark('workprec', bench_workprec, timeout : 3600)
 test('bench_workprec_tiny', bench_workprec, args : ['--tiny'], suite : 'bench')
 bench_batch = executable('bench_batch', 'bench_batch.c', dependencies : [hydroshell_io_dep])
@@ -18,3 +19,7 @@ bench_linalg = executable('bench_linalg', 'bench_linalg.c', dependencies : [hydr
   include_directories : include_directories('../src/core'))
 benchmark('linalg', bench_linalg, timeout : 600)
 test('bench_linalg_tiny', bench_linalg, args : ['--tiny'], suite : 'bench')
+bench_paper = executable('bench_paper', 'bench_paper.c', dependencies : [hydroshell_io_dep])
+test('bench_paper_tiny', bench_paper,
+  args : ['--tiny', meson.project_source_root() / 'config' / 'paper' / 'steel_depths.cfg',
+          meson.project_source_root() / 'config' / 'paper' / 'rigid.cfg'], suite : 'bench')

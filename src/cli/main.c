@@ -91,6 +91,10 @@ static void describe_solver(const hs_case *c, char *integ, size_t ilen, char *to
         if (!isnan(c->time_step)) snprintf(tol, tlen, "step %.4g s", c->time_step);
         else if (c->run.rk4_step > 0) snprintf(tol, tlen, "step %.4g h'/V", c->run.rk4_step);
         else snprintf(tol, tlen, "step automatic (%.4g h'/V)", ro.rk4_step);
+    } else if (ro.integrator == HS_INTEGRATOR_EXPONENTIAL) {
+        snprintf(integ, ilen, "exp/%s", hs_expo_scheme_name(ro.expo_scheme));
+        if (ro.rk4_step > 0) snprintf(tol, tlen, "step %.4g h'/V", ro.rk4_step);
+        else snprintf(tol, tlen, "rtol %.3g", ro.rtol);
     } else {
         snprintf(integ, ilen, "%s/%s", hs_method_name(ro.method), hs_linear_solver_name(ro.linear_solver));
         snprintf(tol, tlen, "rtol %.3g", ro.rtol);

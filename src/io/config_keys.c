@@ -9,7 +9,7 @@
 /* Enum members are stored as ints (hsi_key_set_int); every enum of names.h is one. */
 _Static_assert(sizeof(hs_structure) == sizeof(int) && sizeof(hs_motion) == sizeof(int) &&
                    sizeof(hs_integrator) == sizeof(int) && sizeof(hs_method) == sizeof(int) &&
-                   sizeof(hs_linear_solver) == sizeof(int),
+                   sizeof(hs_linear_solver) == sizeof(int) && sizeof(hs_expo_scheme) == sizeof(int),
                "enum members must be int-sized");
 
 /* Keys that set more than one member. A time step (or end time) in seconds replaces one given
@@ -66,6 +66,7 @@ static const hsi_key keys[] = {
     ENUM("solver.integrator", hs_integrator_names, "integrator", run.integrator),
     ENUM("solver.method", hs_method_names, "method", run.method),
     ENUM("solver.linear_solver", hs_linear_solver_names, "linear_solver", run.linear_solver),
+    ENUM("solver.exponential_scheme", hs_expo_scheme_names, "expo_scheme", run.expo_scheme),
     REAL("solver.rtol", "1", "rtol", run.rtol),
     REAL_SET("solver.atol", "1", "atol_displacement atol_velocity atol_contact", set_atol),
     REAL("solver.atol_displacement", "1", "atol_displacement", run.atol_displacement),

@@ -245,6 +245,7 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
     int s = hsi_h5_attr_str(g, "integrator", hs_integrator_name(ro->integrator)) ||
             hsi_h5_attr_str(g, "method", hs_method_name(ro->method)) ||
             hsi_h5_attr_str(g, "linear_solver", hs_linear_solver_name(ro->linear_solver)) ||
+            hsi_h5_attr_str(g, "exponential_scheme", hs_expo_scheme_name(ro->expo_scheme)) ||
             hsi_h5_ds_double(g, "rtol", ro->rtol, "1") || hsi_h5_ds_double(g, "atol_displacement", ro->atol_displacement, "1") ||
             hsi_h5_ds_double(g, "atol_velocity", ro->atol_velocity, "1") || hsi_h5_ds_double(g, "atol_contact", ro->atol_contact, "1") ||
             hsi_h5_ds_double(g, "time_step", ro->rk4_step * T, "s") || hsi_h5_ds_double(g, "end_time", ro->t_end * T, "s") ||
