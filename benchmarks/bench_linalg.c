@@ -61,7 +61,7 @@ static void f_transform(work *w) { hsi_modal_to_phys(w->basis, 1, w->z, w->x); }
 
 static double median_time(work *w, fn f, int tiny)
 {
-    double t[7];
+    double t[7] = {0};
     const int batches = tiny ? 1 : 7;
     const double min_batch = tiny ? 1e-3 : 0.02;
     for (int b = 0; b < batches; b++) {

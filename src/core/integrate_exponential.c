@@ -559,10 +559,7 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
         }
         const double t1 = last ? o->t_end : t + h;
         const double t_event = isfinite(sigma) ? (sigma == 1.0 ? t1 : t + sigma * h) : (double)INFINITY;
-        if (outputs(&e, fmin(t_event, t1), t1)) {
-            s = HS_EINVAL;
-            break;
-        }
+        if (outputs(&e, fmin(t_event, t1), t1)) break; /* the observer stopped the run */
         if (isfinite(t_event)) {
             if (sigma == 1.0)
                 memcpy(e.ytmp, e.y1, n * sizeof *e.ytmp);
