@@ -21,8 +21,9 @@ foreach name, src : unit_tests
 endforeach
 
 integrate = executable('test_integrate', 'test_integrate.c', dependencies : [hydroshell_dep])
-exponential = executable('test_exponential', 'test_exponential.c', dependencies : [hydroshell_dep])
-test('exponential', exponential, suite : 'integration', timeout : 900)
+exponential = executable('test_exponential', 'test_exponential.c', dependencies : [hydroshell_io_dep])
+test('exponential', exponential, args : [meson.project_source_root() / 'config' / 'paper'],
+  suite : 'integration', timeout : 900)
 test('integrate', integrate, suite : 'integration', timeout : 900)
 
 # The exponential integrator's phi functions and modal basis (private headers from src/core/).

@@ -7,6 +7,7 @@
 
 #include "harness.h"
 #include "hydroshell/hydroshell.h"
+#include "hydroshell/study.h"
 
 #define MAXS 8192
 
@@ -300,7 +301,51 @@ static void test_rigid_and_imposed(ht *t)
              fabs(se.peak - sr.peak) / fabs(sr.peak), r.r.stats.steps, r.r.stats.rhs_evals);
 }
 
-int main(void)
+/* Every run of a paper study: the exponential integrator ends in the same regime and with the
+ * same end event as CVODE, each at the study's own settings. (All ten studies, against a tight
+ * reference too, with times and strains: benchmarks/bench_paper.) */
+static void test_study(ht *t, const char *dir, const char *file)
+{
+    char path[1024], msg[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    hs_study *st = NULL;
+    if (hs_study_load(path, &st, msg, sizeof msg)) {
+        ht_check(t, 0, "%s: %s", file, msg);
+        return;
+    }
+    int same = 0;
+    char differ[512] = "";
+    double wall[2] = {0, 0};
+    for (size_t i = 0; i < st->n; i++) {
+        const hs_case *c = &st->cases[i];
+        hs_run_result r[2];
+        for (int k = 0; k < 2; k++) {
+            hs_nondim nd;
+            hs_run_options ro;
+            double dt, snaps[HS_SNAPSHOTS_MAX];
+            hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, msg, sizeof msg);
+            ro.snapshot_times = NULL;
+            ro.n_snapshot_times = 0;
+            ro.integrator = k ? HS_INTEGRATOR_EXPONENTIAL : HS_INTEGRATOR_CVODE;
+            hs_model *m = NULL;
+            double y[512];
+            memset(&r[k], 0, sizeof r[k]);
+            if (hs_model_alloc(&nd, &c->model, &m, NULL, 0) == 0) hs_run(m, &ro, 0.0, NULL, NULL, y, &r[k]);
+            hs_model_free(m);
+            wall[k] += r[k].stats.wall_seconds;
+        }
+        if (r[0].regime == r[1].regime && r[0].end.kind == r[1].end.kind && r[0].regime != HS_REGIME_FAILED)
+            same++;
+        else
+            snprintf(differ + strlen(differ), sizeof differ - strlen(differ), " %s (%s vs %s)", c->name,
+                     hs_regime_name(r[1].regime), hs_regime_name(r[0].regime));
+    }
+    ht_check(t, same == (int)st->n, "%s: %d of %zu runs in CVODE's regime with its end event%s (%.1f s, CVODE %.1f s)",
+             file, same, st->n, differ, wall[1], wall[0]);
+    hs_study_free(st);
+}
+
+int main(int argc, char **argv)
 {
     ht t = {0, 0};
     test_exactness(&t);
@@ -311,5 +356,11 @@ int main(void)
     test_against_cvode(&t, "steel 5.1 mm, 15 modes", &steel, 1e-3);
     const hs_params g50 = gfp(2e-3, 0.01, 1.5, 50);
     test_against_cvode(&t, "gfp 2 mm, h' 10 mm, V 1.5 m/s, 50 modes", &g50, 2e-3);
+    if (argc > 1) {
+        /* the 15-mode studies and the paper's no-entry case: 55 of the 83 runs, about 40 s of CVODE */
+        const char *studies[] = {"steel_threshold.cfg", "steel_thickness.cfg", "steel_depths.cfg", "aluminium.cfg",
+                                 "rigid.cfg", "gfp_fig10.cfg"};
+        for (size_t i = 0; i < sizeof studies / sizeof studies[0]; i++) test_study(&t, argv[1], studies[i]);
+    }
     return ht_finish(&t, "exponential");
 }

@@ -94,10 +94,19 @@ static double max_diff(const double *a, const double *b, int n)
 
 static series s_ref, s_cmp, s_rk[4];
 
+/* CVODE at its defaults (the default integrator is the exponential one): the tests below that
+ * set a CVODE method, linear solver or tolerance, or measure CVODE, name it. */
+static hs_run_options cvode_default(void)
+{
+    hs_run_options o = hs_run_options_default();
+    o.integrator = HS_INTEGRATOR_CVODE;
+    return o;
+}
+
 /* The fine-step RK4 reference of the integrator comparisons. */
 static hs_run_options rk4_reference(void)
 {
-    hs_run_options rk = hs_run_options_default();
+    hs_run_options rk = cvode_default();
     rk.integrator = HS_INTEGRATOR_RK4;
     rk.rk4_step = 1e-5;
     return rk;
@@ -112,7 +121,7 @@ static void rk4_stability(ht *t)
     hs_nondim nd;
     hs_params_nondim(&steel, &nd, NULL, 0);
     const double w = hs_shell_max_frequency(&nd);
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     o.integrator = HS_INTEGRATOR_RK4;
     o.rk4_step = 1.01 * HS_RK4_STABILITY_LIMIT / w;
     hs_model *m;
@@ -153,7 +162,7 @@ static void cvode_against_rk4(ht *t)
               {"Adams", HS_METHOD_ADAMS, HS_LINSOL_DENSE},
               {"Adams fixed point", HS_METHOD_ADAMS, HS_LINSOL_FIXED_POINT}};
     for (int i = 0; i < 4; i++) {
-        hs_run_options o = hs_run_options_default();
+        hs_run_options o = cvode_default();
         o.method = cv[i].me;
         o.linear_solver = cv[i].ls;
         o.rtol = 1e-10;
@@ -229,7 +238,7 @@ static void start_and_jet_volume(ht *t)
 {
     const hs_params steel = hs_params_steel_default();
     const hs_model_options el = hs_model_options_default();
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     o.rtol = 1e-11;
     o.atol_displacement = 1e-14;
     o.atol_velocity = 1e-12;
@@ -270,7 +279,7 @@ static void rigid_circle(ht *t)
     const hs_params steel = hs_params_steel_default();
     hs_model_options ro = hs_model_options_default();
     ro.structure = HS_STRUCTURE_RIGID;
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     /* BDF: Adams (the default) stalls near 3e-10 against its own rtol 1e-12 run here, where
      * c ~ sqrt(t) makes the start stiff in a way the membrane modes do not */
     o.method = HS_METHOD_BDF;
@@ -389,7 +398,7 @@ static void rigid_either_reading(ht *t)
 static void gfp_50_modes(ht *t)
 {
     const hs_model_options el = hs_model_options_default();
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     o.linear_solver = HS_LINSOL_KLU;
     o.rtol = 1e-6;
     o.atol_displacement = 1e-9;
@@ -410,12 +419,12 @@ static void regime_steel(ht *t)
 {
     const hs_params steel = hs_params_steel_default();
     const hs_model_options el = hs_model_options_default();
-    hs_run_result r = run(&steel, el, hs_run_options_default(), 0.0, NULL, NULL);
+    hs_run_result r = run(&steel, el, cvode_default(), 0.0, NULL, NULL);
     ht_check(t, r.regime == HS_REGIME_BOTTOM_CENTRE, "steel 5.1 mm: %s (paper: reaches the bottom)",
              hs_regime_name(r.regime));
     /* bottom-contact gap: the event time moves by about the gap change over the local
      * descent speed, nothing more */
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     o.contact_gap = 1e-4;
     hs_run_result r2 = run(&steel, el, o, 0.0, NULL, NULL);
     ht_check(t, r2.regime == r.regime && fabs(r2.end.t - r.end.t) < 2e-3 * r.end.t,
@@ -429,7 +438,7 @@ static void regimes_of_the_paper(ht *t)
 {
     const hs_params steel = hs_params_steel_default();
     const hs_model_options el = hs_model_options_default();
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     o.linear_solver = HS_LINSOL_KLU;
     const double ms = 1e3 * 0.025 / 3.5;
     /* Fig. 6: the steel shells from 1.25 to 5.1 mm reach the bottom (1.25 mm: at 22.5 ms,

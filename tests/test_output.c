@@ -24,7 +24,7 @@ static const char *config_text =
     "runs = (\n"
     "  { name = \"elastic\"; },\n"
     "  { name = \"rigid\"; model = { structure = \"rigid\"; }; solver = { linear_solver = \"dense\"; }; },\n"
-    "  { name = \"fails\"; solver = { max_steps = 3; }; },\n"
+    "  { name = \"fails\"; solver = { integrator = \"cvode\"; max_steps = 3; }; },\n"
     "  { name = \"after\"; model = { modes = 4; }; impact = { motion = \"constant_velocity\"; };\n"
     "    solver = { end_time = \"0.3 ms\"; }; }\n"
     ");\n";

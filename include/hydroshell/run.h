@@ -36,6 +36,8 @@ typedef struct hs_run_options {
     hs_integrator integrator;
     hs_method method;               /* CVODE; AUTO: Adams (elastic), BDF (rigid) */
     hs_linear_solver linear_solver; /* CVODE; AUTO: fixed point for Adams, else KLU (elastic) or dense */
+    /* Tolerances; 0 (the default): the integrator's own, CVODE's 1e-8 and 1e-12 (a, b), 1e-10
+     * (a', b', c), the exponential integrator's HS_EXPO_RTOL and rtol / 1000 for every block. */
     double rtol;
     double atol_displacement; /* a, b */
     double atol_velocity;     /* a', b' */
@@ -82,6 +84,9 @@ typedef struct hs_run_options {
 /* The automatic RK4 step: h omega_max = 1, 35 % of the limit, where RK4's error in the fastest
  * mode is already small (docs/integration.md, "RK4 convergence"). */
 #define HS_RK4_AUTO 1.0
+/* The exponential integrator's automatic rtol: with atol = rtol / 1000 the smallest that meets
+ * the accuracy target T2 on every run of config/paper (benchmarks/bench_paper). */
+#define HS_EXPO_RTOL 1e-9
 
 hs_run_options hs_run_options_default(void);
 

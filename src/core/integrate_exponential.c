@@ -257,8 +257,12 @@ static int stages(expo *e, double t, double h)
 }
 
 /* The error estimate: the end stage's N replaced by N at the step's end, h b_end (N_c - N_end),
- * in the physical variables, as a WRMS norm under rtol/atol. The replaced value is second-order
- * accurate, so the estimate is O(h^4), one order above the method's local error. */
+ * in the physical variables (with RK4's stages, the classic embedded pair of order 3 that
+ * reuses the first stage of the next step). The replaced value is second-order accurate, so the
+ * estimate is O(h^4), one order above the method's local error. Measured as the WRMS norm under
+ * rtol/atol over every component (CVODE's), and the contact half-width c alone: the mean over
+ * 4N + 3 components lets one component's error reach sqrt(4N + 3) times the tolerance, and c
+ * sets every event (measured: docs/integration.md). */
 static double error_norm(expo *e, double h)
 {
     const size_t nq = e->nq, nv = nq + 1, nz = e->nz;
@@ -272,14 +276,15 @@ static double error_norm(expo *e, double h)
     const double c1 = e->y1[e->ic];
     ep[e->ic] = ze[nz - 1] / (2.0 * c1);
     const hs_run_options *o = e->o;
-    double sum = 0.0;
+    double sum = 0.0, rc = 0.0;
     for (size_t i = 0; i < e->n; i++) {
         const double atol = i == e->ic ? o->atol_contact : i < nq ? o->atol_displacement : o->atol_velocity;
         const double w = o->rtol * fmax(fabs(e->y[i]), fabs(e->y1[i])) + atol;
         const double r = ep[i] / w;
         sum += r * r;
+        if (i == e->ic) rc = fabs(r);
     }
-    return sqrt(sum / (double)e->n);
+    return fmax(sqrt(sum / (double)e->n), rc);
 }
 
 /* The continuous extension at t + sigma h (0 < sigma <= 1) of the step just taken: the
@@ -599,6 +604,18 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
     return HS_SUCCESS;
 }
 
+/* The automatic tolerances (run.h): measured on every run of config/paper (docs/integration.md,
+ * "Which integrator"): CVODE's absolute tolerances on the velocities and c (1e-10) leave the
+ * end times at 1e-5, rtol / 1000 on every block brings them within 1e-6. */
+static void resolve_exponential(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo)
+{
+    (void)nd, (void)mo;
+    if (o->rtol == 0.0) o->rtol = HS_EXPO_RTOL;
+    if (o->atol_displacement == 0.0) o->atol_displacement = 1e-3 * o->rtol;
+    if (o->atol_velocity == 0.0) o->atol_velocity = 1e-3 * o->rtol;
+    if (o->atol_contact == 0.0) o->atol_contact = 1e-3 * o->rtol;
+}
+
 static int check_exponential(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo,
                              const char **field, char *msg, size_t len)
 {
@@ -614,4 +631,5 @@ static int check_exponential(const hs_run_options *o, const hs_nondim *nd, const
     return HS_SUCCESS;
 }
 
-const hsi_stepper hsi_stepper_exponential = {.check = check_exponential, .run = run_exponential};
+const hsi_stepper hsi_stepper_exponential = {
+    .resolve = resolve_exponential, .check = check_exponential, .run = run_exponential};

@@ -18,13 +18,16 @@ static const hsi_stepper *const steppers[HS_INTEGRATOR_COUNT] = {
 hs_run_options hs_run_options_default(void)
 {
     return (hs_run_options){
-        .integrator = HS_INTEGRATOR_CVODE,
+        /* the fastest integrator that meets the accuracy target T2 on every study of
+         * config/paper (docs/integration.md, "Which integrator") */
+        .integrator = HS_INTEGRATOR_EXPONENTIAL,
         .method = HS_METHOD_AUTO,
         .linear_solver = HS_LINSOL_AUTO,
-        .rtol = 1e-8,
-        .atol_displacement = 1e-12,
-        .atol_velocity = 1e-10,
-        .atol_contact = 1e-10,
+        /* tolerances: automatic, each integrator's own (resolved below) */
+        .rtol = 0.0,
+        .atol_displacement = 0.0,
+        .atol_velocity = 0.0,
+        .atol_contact = 0.0,
         .stability_limit_detection = 1,
         .max_steps = 1000000,
         .rk4_step = 0.0,
@@ -55,6 +58,12 @@ void hs_run_options_resolve(hs_run_options *o, const hs_nondim *nd, const hs_mod
                                                         : HS_LINSOL_DENSE;
     if ((unsigned)o->integrator < HS_INTEGRATOR_COUNT && steppers[o->integrator]->resolve)
         steppers[o->integrator]->resolve(o, nd, mo);
+    /* the tolerances the integrator left automatic: CVODE's, measured (docs/integration.md,
+     * "Defaults"); RK4 does not use them */
+    if (o->rtol == 0.0) o->rtol = 1e-8;
+    if (o->atol_displacement == 0.0) o->atol_displacement = 1e-12;
+    if (o->atol_velocity == 0.0) o->atol_velocity = 1e-10;
+    if (o->atol_contact == 0.0) o->atol_contact = 1e-10;
 }
 
 /* The checks every integrator shares; the stepper's own follow. */
