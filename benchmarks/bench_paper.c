@@ -82,7 +82,7 @@ static int run_one(const hs_case *c, const setting *s, double t_end, result *out
     if (hs_model_alloc(&nd, &c->model, &m, msg, sizeof msg)) return fprintf(stderr, "%s: %s\n", c->name, msg), 1;
     double *y = calloc(hs_model_layout(m).size, sizeof *y);
     if (!y) return 1;
-    peak_obs p = {c->probe_angles, c->n_probes, -INFINITY};
+    peak_obs p = {c->probe_angles, c->n_probes, -(double)INFINITY};
     hs_run(m, &ro, dt, observe, &p, y, &out->r);
     out->ok = out->r.end.kind != HS_EVENT_FAILURE;
     out->peak = p.peak;

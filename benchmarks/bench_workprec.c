@@ -296,11 +296,11 @@ static double basis_in_rhs(const hs_params *p)
     hs_params_nondim(p, &nd, NULL, 0);
     hs_model *m = NULL;
     hsi_modal *b = NULL;
-    if (hs_model_alloc(&nd, NULL, &m, NULL, 0) || hsi_modal_alloc(&nd, &b)) return NAN;
+    if (hs_model_alloc(&nd, NULL, &m, NULL, 0) || hsi_modal_alloc(&nd, &b)) return (double)NAN;
     const hs_layout l = hs_model_layout(m);
     const size_t nm = (size_t)nd.modes + 1;
     double *y = calloc(l.size, sizeof *y), *yd = calloc(l.size, sizeof *yd), *M = calloc(nm * nm, sizeof *M);
-    double ratio = NAN;
+    double ratio = (double)NAN;
     if (y && yd && M) {
         hs_model_rigid_start(m, 0.5, y);
         for (int n = 2; n <= nd.modes; n++) y[l.a + (size_t)n] = 1e-3 / (n * n);

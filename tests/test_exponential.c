@@ -56,7 +56,7 @@ static outcome run(const hs_params *p, double gamma_scale, hs_model_options mo, 
     if (hs_model_alloc(&nd, &mo, &m, NULL, 0)) return out;
     if (s) {
         s->n = 0;
-        s->peak = -INFINITY;
+        s->peak = -(double)INFINITY;
     }
     hs_run(m, &o, dt, s ? record : NULL, s, out.y_end, &out.r);
     hs_model_free(m);
@@ -177,14 +177,16 @@ static void test_exactness(ht *t)
  * rebuilt at every step so that the splitting does not change with H (with the drift rule the
  * refreshes fall at different times for different H, which scatters the error constant); the
  * Richardson differences e(H) = |X_H - X_{H/2}| fall 16x per halving. */
-static void test_order(ht *t)
+static void test_order(ht *t, hs_expo_scheme scheme)
 {
     const hs_params steel = hs_params_steel_default();
     static series s[5];
     const double H[5] = {2.5e-3, 1.25e-3, 6.25e-4, 3.125e-4, 1.5625e-4};
     double te[5];
+    const char *name = hs_expo_scheme_name(scheme);
     for (int k = 0; k < 5; k++) {
         hs_run_options o = expo();
+        o.expo_scheme = scheme;
         o.rk4_step = H[k];
         o.basis_every = 1;
         outcome r = run(&steel, 1.0, hs_model_options_default(), o, 0.01, &s[k]);
@@ -192,7 +194,7 @@ static void test_order(ht *t)
     }
     int same = 1;
     for (int k = 1; k < 5; k++) same = same && s[k].n == s[0].n;
-    ht_check(t, same, "order: the same %d samples in every run", s[0].n);
+    ht_check(t, same, "%s order: the same %d samples in every run", name, s[0].n);
     for (int k = 0; k < 3; k++) {
         double ec[2] = {0, 0}, ecen[2] = {0, 0};
         for (int j = 0; j < 2; j++)
@@ -202,18 +204,18 @@ static void test_order(ht *t)
             }
         const double rt = fabs(te[k] - te[k + 1]) / fabs(te[k + 1] - te[k + 2]);
         const double rc = ec[0] / ec[1], rcen = ecen[0] / ecen[1];
-        printf("order H = %g: e(t_e) = %.2e, e(c) = %.2e, e(centre) = %.2e\n", H[k], fabs(te[k] - te[k + 1]), ec[0],
-               ecen[0]);
+        printf("%s order H = %g: e(t_e) = %.2e, e(c) = %.2e, e(centre) = %.2e\n", name, H[k], fabs(te[k] - te[k + 1]),
+               ec[0], ecen[0]);
         /* from 2.5e-3 the end time is not yet asymptotic (ratio 11.8); c converges faster than
          * h^4 here (ratios 20 to 38), so it is held to "at least fourth order" */
         if (k == 0)
             ht_check(t, rc > 12 && rcen > 12 && rcen < 20,
-                     "order: Richardson ratios %.1f (c, >= 12), %.1f (centre position, 16 +- 25 %%) from H = %g; "
-                     "end time %.1f", rc, rcen, H[k], rt);
+                     "%s order: Richardson ratios %.1f (c, >= 12), %.1f (centre position, 16 +- 25 %%) from H = %g; "
+                     "end time %.1f", name, rc, rcen, H[k], rt);
         else
             ht_check(t, rt > 12 && rt < 20 && rc > 12 && rcen > 12 && rcen < 20,
-                     "order: Richardson ratios %.1f (end time), %.1f (centre position) (16 +- 25 %%), %.1f (c, >= 12) "
-                     "from H = %g", rt, rcen, rc, H[k]);
+                     "%s order: Richardson ratios %.1f (end time), %.1f (centre position) (16 +- 25 %%), %.1f (c, >= 12) "
+                     "from H = %g", name, rt, rcen, rc, H[k]);
     }
 }
 
@@ -349,7 +351,7 @@ int main(int argc, char **argv)
 {
     ht t = {0, 0};
     test_exactness(&t);
-    test_order(&t);
+    for (int k = 0; k < HS_EXPO_SCHEME_COUNT; k++) test_order(&t, (hs_expo_scheme)k);
     test_samples_and_events(&t);
     test_rigid_and_imposed(&t);
     const hs_params steel = hs_params_steel_default();

@@ -155,7 +155,7 @@ static int refresh(expo *e)
     const int s = hsi_modal_build(e->basis, e->M);
     if (s) return s;
     e->refreshes++;
-    e->tau[TAU_HALF] = e->tau[TAU_FULL] = NAN; /* the tables belong to the old frequencies */
+    e->tau[TAU_HALF] = e->tau[TAU_FULL] = (double)NAN; /* the tables belong to the old frequencies */
     project(e, e->y, e->ydot, e->z, e->N[NU]);
     return HS_SUCCESS;
 }
@@ -398,7 +398,7 @@ static int expo_alloc(expo *e, hsi_run_ctx *ctx)
             CARVE(e->be[t][k], nq);
         }
 #undef CARVE
-    for (int t = 0; t < NTAU; t++) e->tau[t] = NAN;
+    for (int t = 0; t < NTAU; t++) e->tau[t] = (double)NAN;
     return HS_SUCCESS;
 }
 
