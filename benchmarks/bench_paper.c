@@ -3,7 +3,7 @@
  * (the maximum over the config's probes and sample times), and the cost. This is where the
  * default integrator is chosen from (docs/integration.md, "Which integrator").
  *
- *   bench_paper [--tiny] [--no-cvode] [--no-rk4] [--expo RTOL[:ATOL_SCALE]]... CONFIG...
+ *   bench_paper [--tiny] [--no-cvode] [--no-rk4] [--imposed] [--expo RTOL[:ATOL_SCALE]]... CONFIG...
  *
  * Per run: the reference (CVODE Adams, rtol 1e-11, atol 1e-14; BDF for the rigid circle), then
  * the config's own settings with the integrator set to cvode, to rk4 (the automatic step) and
@@ -12,8 +12,9 @@
  * within 1.5e-4 of the reference (relative), with the reference's end event. Prints Markdown:
  * one row per run (errors and rhs per integrator), then the totals per integrator: runs with the
  * reference's regime and end event, with CVODE's (at the config's settings), within T2, the
- * worst errors, rhs, basis refreshes and wall time. `--tiny`: the first run of each study, over
- * 0.05 h'/V. */
+ * worst errors, rhs, basis refreshes and wall time. `--imposed`: every run with the impact
+ * speed imposed (motion constant_velocity), as scripts/paper.sh runs the studies a second time.
+ * `--tiny`: the first run of each study, over 0.05 h'/V. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,8 +57,11 @@ typedef struct result {
     double peak;
 } result;
 
-static int run_one(const hs_case *c, const setting *s, double t_end, result *out)
+static int run_one(const hs_case *c0, const setting *s, double t_end, int imposed, result *out)
 {
+    hs_case cc = *c0;
+    if (imposed) cc.model.motion = HS_MOTION_CONSTANT_VELOCITY;
+    const hs_case *c = &cc;
     memset(out, 0, sizeof *out);
     hs_nondim nd;
     hs_run_options ro;
@@ -106,7 +110,7 @@ static int same_end(const result *a, const result *b)
 
 int main(int argc, char **argv)
 {
-    int tiny = 0, nfiles = 0, ns = 0, cvode = 1, rk4 = 1, nexpo = 0;
+    int tiny = 0, nfiles = 0, ns = 0, cvode = 1, rk4 = 1, nexpo = 0, imposed = 0;
     const char *files[64];
     setting set[MAXI];
     double expo_rtol[MAXI], expo_asc[MAXI];
@@ -117,6 +121,8 @@ int main(int argc, char **argv)
             cvode = 0;
         } else if (strcmp(argv[i], "--no-rk4") == 0) {
             rk4 = 0;
+        } else if (strcmp(argv[i], "--imposed") == 0) {
+            imposed = 1;
         } else if (strcmp(argv[i], "--expo") == 0 && i + 1 < argc && nexpo < MAXI - 3) {
             char *end;
             expo_rtol[nexpo] = strtod(argv[++i], &end);
@@ -127,7 +133,7 @@ int main(int argc, char **argv)
         }
     }
     if (nfiles == 0) {
-        fprintf(stderr, "usage: bench_paper [--tiny] [--no-cvode] [--no-rk4] [--expo RTOL[:ATOL_SCALE]]... CONFIG...\n");
+        fprintf(stderr, "usage: bench_paper [--tiny] [--no-cvode] [--no-rk4] [--imposed] [--expo RTOL[:ATOL_SCALE]]... CONFIG...\n");
         return 2;
     }
     /* the reference and CVODE at the config's settings are always run: the others compare with both */
@@ -160,7 +166,7 @@ int main(int argc, char **argv)
             const hs_case *c = &st->cases[i];
             result r[MAXI];
             for (int k = 0; k < ns; k++)
-                if (run_one(c, &set[k], tiny ? 0.05 : 0.0, &r[k])) return 1;
+                if (run_one(c, &set[k], tiny ? 0.05 : 0.0, imposed, &r[k])) return 1;
             printf("| %s | %s | %s (%s) at %.6g |", base, c->name, hs_regime_name(r[0].r.regime),
                    hs_event_name(r[0].r.end.kind), r[0].r.end.t);
             for (int k = 1; k < ns; k++) {
