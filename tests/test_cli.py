@@ -30,10 +30,11 @@ def run(*args, cwd=None, **kw):
     return subprocess.run([EXE, *args], capture_output=True, text=True, cwd=cwd, timeout=600, **kw)
 
 
+# CVODE with KLU named: the signal tests below time their signals to its runs (about 0.3 s each)
 STUDY = """
 defaults = {
   model = { modes = 10; };
-  solver = { linear_solver = "klu"; };
+  solver = { integrator = "cvode"; linear_solver = "klu"; };
   output = { sample_interval = "0.02 ms"; };
 };
 sweeps = ( { name = "h0"; vary = "shell.thickness";

@@ -13,7 +13,7 @@
 
 typedef struct series {
     int n;
-    double t[MAXS], c[MAXS], centre[MAXS];
+    double t[MAXS], c[MAXS], centre[MAXS], com[MAXS]; /* com: the centre of mass, (a_1 + b_1)/2 */
     double peak; /* max over samples and the probes 0, 10, 20, 30 deg of the inner strain */
 } series;
 
@@ -27,6 +27,7 @@ static int record(void *ctx, double t, const double *y, hs_model *m)
     s->c[s->n] = y[l.c];
     if (hs_model_options_get(m)->structure == HS_STRUCTURE_ELASTIC) {
         s->centre[s->n] = hs_centre_position(nd, &l, y);
+        s->com[s->n] = 0.5 * (y[l.a + 1] + y[l.b]);
         for (int k = 0; k < 4; k++) {
             const double e = hs_strain_at(nd, &l, y, k * 10.0 * HS_PI / 180.0).inner;
             if (e > s->peak) s->peak = e;
@@ -296,6 +297,12 @@ static void test_rigid_and_imposed(ht *t)
     static series sr, se;
     ref = run(&steel, 1.0, im, cvode_tight(), 1e-3, &sr);
     r = run(&steel, 1.0, im, expo(), 1e-3, &se);
+    double dev = 0.0;
+    for (int i = 0; i < se.n; i++) dev = fmax(dev, fabs(se.com[i] + se.t[i]));
+    /* the free ring's oscillator does not keep (a_1 + b_1)'' = 0 as the right-hand side does, so
+     * the centre of mass is held to the integration's accuracy (rtol 1e-9, atol 1e-12, some 2000
+     * steps), not to round-off as with CVODE (test `integrate`) */
+    ht_check(t, dev < 1e-8, "imposed descent: the centre of mass at -t to %.1e h' at the samples", dev);
     ht_check(t, r.r.end.kind == ref.r.end.kind && fabs(r.r.end.t - ref.r.end.t) < 1e-5 * ref.r.end.t &&
                     fabs(se.peak - sr.peak) < 1e-3 * fabs(sr.peak),
              "imposed descent, steel: %s at %.10g vs CVODE rtol 1e-11 %.10g (rel %.1e), peak strain rel %.1e; "

@@ -321,7 +321,10 @@ static void rigid_circle(ht *t)
 }
 
 /* The imposed speed (the body-force reading, docs/model.md). The centre of mass, at height
- * (a_1 + b_1)/2, is at -t to round-off at every sample of the steel run, and the holding force
+ * (a_1 + b_1)/2, is at -t to round-off at every sample of the steel run with CVODE (a linear
+ * multistep method keeps the linear invariant (a_1 + b_1)'' = 0 of the right-hand side exactly;
+ * the exponential integrator, whose linear part is the free ring's, keeps it to its accuracy:
+ * test `exponential`), and the holding force
  * is downward throughout. A shell 1e4 times denser (gamma 1e4 times smaller: the pressure can
  * no longer deform it) is held by the force on the rigid circle of the same size (its own code
  * path, f = circle - t), up to the O((c/R)^2) by which eq (17)'s modal descent
@@ -332,7 +335,7 @@ static void imposed_speed(ht *t)
     const hs_model_options el = hs_model_options_default();
     hs_model_options imp = el;
     imp.motion = HS_MOTION_CONSTANT_VELOCITY;
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     hs_run_result r = run(&steel, imp, o, 0.01, &s_cmp, NULL);
     double dev = 0.0, minhold = HUGE_VAL;
     for (int i = 0; i < s_cmp.n; i++) {
@@ -349,7 +352,7 @@ static void imposed_speed(ht *t)
     run(&heavy, imp, o, 0.05, &s_rk[0], NULL);
     hs_model_options ro = el;
     ro.structure = HS_STRUCTURE_RIGID;
-    hs_run_options orr = hs_run_options_default();
+    hs_run_options orr = cvode_default();
     orr.method = HS_METHOD_BDF;
     orr.linear_solver = HS_LINSOL_DENSE;
     orr.t_end = 0.2;
@@ -377,7 +380,7 @@ static void rigid_either_reading(ht *t)
     hs_model_options ro = hs_model_options_default(), rc = ro;
     ro.structure = rc.structure = HS_STRUCTURE_RIGID;
     rc.motion = HS_MOTION_CONSTANT_VELOCITY;
-    hs_run_options o = hs_run_options_default();
+    hs_run_options o = cvode_default();
     o.method = HS_METHOD_BDF;
     o.linear_solver = HS_LINSOL_DENSE;
     hs_run_result a = run(&steel, ro, o, 0.0, NULL, NULL), b = run(&steel, rc, o, 0.0, NULL, NULL);
