@@ -256,9 +256,17 @@ static void report(const wcase *wc, const config *c, const outcome *o, const out
 {
     char d[96];
     describe(c, d, sizeof d);
+    /* the CSV's series: a basis policy is a series of its own */
+    char series[64];
+    if (c->every)
+        snprintf(series, sizeof series, "%s-basis-every-%d", kind_name[c->k], c->every);
+    else if (c->drift > 0)
+        snprintf(series, sizeof series, "%s-basis-drift-%g", kind_name[c->k], c->drift);
+    else
+        snprintf(series, sizeof series, "%s", kind_name[c->k]);
     if (!o->ok) {
         printf("| %s | failed | | | | | | | | | | |\n", d);
-        if (wc->csv) fprintf(wc->csv, "%s,%s,%g,%g,failed,,,,,,,,,,,\n", wc->name, kind_name[c->k], c->x, c->ascale);
+        if (wc->csv) fprintf(wc->csv, "%s,%s,%g,%g,failed,,,,,,,,,,,\n", wc->name, series, c->x, c->ascale);
         return;
     }
     const double et = rel(o->t_end, ref->t_end), ec = rel(o->c_end, ref->c_end),
@@ -268,7 +276,7 @@ static void report(const wcase *wc, const config *c, const outcome *o, const out
            wc->omega_max * o->t_end / (double)o->steps, o->jac, o->setups, o->nliters, o->nlfails, o->etfails);
     if (wc->csv)
         fprintf(wc->csv, "%s,%s,%g,%g,%s,%.10e,%.10e,%.10e,%.3e,%.3e,%.3e,%.6e,%ld,%ld,%ld,%.0f\n", wc->name,
-                kind_name[c->k], c->x, c->ascale, hs_event_name(o->end), o->t_end, o->c_end, o->peak, et,
+                series, c->x, c->ascale, hs_event_name(o->end), o->t_end, o->c_end, o->peak, et,
                 ec, ep, o->wall, o->rhs, o->steps, o->refreshes, rhs_equivalents(wc, o));
     fflush(stdout);
     if (wc->csv) fflush(wc->csv);
@@ -391,16 +399,34 @@ static void summary(const wcase *wc, const config *cs, const outcome *os, int n,
                    rel(os[i].t_end, ref->t_end), rel(os[i].peak, ref->peak), os[i].rhs, os[i].refreshes,
                    rhs_equivalents(wc, &os[i]), os[i].steps, os[i].wall, os[i].timed_clean ? "" : "+");
         }
-    printf("\nRatios, RK4's cheapest setting over the exponential integrator's (same process):\n\n"
-           "| target | rhs-equivalents | wall time |\n|---|---|---|\n");
+    printf("\nRatios, RK4's cheapest setting over the exponential integrator's. Wall times re-measured here "
+           "for the two settings alternately, 5 unsampled runs each, medians (a load that changes over the scan "
+           "shifts its wall times; alternating runs share the load):\n\n"
+           "| target | RK4 setting | exponential setting | rhs-equivalents | wall s, RK4 | wall s, exponential | wall time |\n"
+           "|---|---|---|---|---|---|---|\n");
     for (int t = 0; t < 2; t++) {
         const int r = best[t][0], e = best[t][2];
         if (r < 0 || e < 0) {
-            printf("| T%d | - | - |\n", t + 1);
+            printf("| T%d | - | - | - | - | - | - |\n", t + 1);
             continue;
         }
-        printf("| T%d | %.1fx | %.1fx |\n", t + 1, rhs_equivalents(wc, &os[r]) / rhs_equivalents(wc, &os[e]),
-               os[r].wall / os[e].wall);
+        double wr[5], we[5];
+        for (int k = 0; k < 5; k++) {
+            outcome q;
+            memset(&q, 0, sizeof q);
+            run_once(wc, &cs[r], 0, &q);
+            wr[k] = q.wall;
+            memset(&q, 0, sizeof q);
+            run_once(wc, &cs[e], 0, &q);
+            we[k] = q.wall;
+        }
+        qsort(wr, 5, sizeof wr[0], cmpd);
+        qsort(we, 5, sizeof we[0], cmpd);
+        char dr[96], de[96];
+        describe(&cs[r], dr, sizeof dr);
+        describe(&cs[e], de, sizeof de);
+        printf("| T%d | %s | %s | %.1fx | %.3f | %.3f | %.1fx |\n", t + 1, dr, de,
+               rhs_equivalents(wc, &os[r]) / rhs_equivalents(wc, &os[e]), wr[2], we[2], wr[2] / we[2]);
     }
     printf("\n");
 }
