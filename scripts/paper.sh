@@ -22,7 +22,7 @@ declare -A figures=(
   [steel_thickness]="h0_000 h0_004" [steel_threshold]="h0_002 h0_003" [aluminium]=""
   [gfp_fig10]="gfp_fig10" [gfp_soft]="modes50 caption" [gfp_slow]="depth10 depth25"
   [gfp_velocity]="V_002 V_004" [convergence]="" [steel_capture]="N25_004 N35_011"
-  [gfp_depth15]="" [gfp_thick3]="")
+  [gfp_depth15]="" [gfp_thick3]="" [deep_water_steel]="wagner layer_004" [deep_water_gfp]="wagner")
 # run_study CONFIG RESULTS_DIR FIGURES_DIR
 run_study() {
   local cfg=$1 res=$2 figs=$3 name rc=0

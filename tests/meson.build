@@ -20,6 +20,13 @@ foreach name, src : unit_tests
   test(name, exe, suite : 'unit', timeout : 300)
 endforeach
 
+wagner_test = executable('test_wagner', 'test_wagner.c', dependencies : [hydroshell_dep],
+  include_directories : core_private_inc)
+test('wagner', wagner_test, suite : 'unit', timeout : 300)
+
+wagner_runs = executable('test_wagner_runs', 'test_wagner_runs.c', dependencies : [hydroshell_dep])
+test('wagner_runs', wagner_runs, suite : 'integration', timeout : 900)
+
 integrate = executable('test_integrate', 'test_integrate.c', dependencies : [hydroshell_dep])
 test('integrate', integrate, suite : 'integration', timeout : 900)
 

@@ -193,6 +193,24 @@ int main(void)
     ht_close(&t, ydr, 1.5 / (2.0 * (Hc - sqrt(Hc))), 1e-13, 0, "rigid c' = c / (2 (H_c - sqrt H_c))");
     ht_check(&t, hs_model_acceleration(mr) == NULL, "rigid circle has no modal acceleration");
 
+    /* the freely falling circle, under either flow: Newton's law with the water's force,
+     * m z'' = force, m = 2 pi R / gamma (units of rho h'^2), and at the rigid circle's speed
+     * (z = -t, z' = -1) the same c' as the rigid circle */
+    for (int fl = 0; fl < HS_FLOW_COUNT; fl++) {
+        hs_model_options of = hs_model_options_default();
+        of.structure = HS_STRUCTURE_RIGID_FREE;
+        of.flow = (hs_flow_model)fl;
+        hs_model *mf = NULL;
+        if (hs_model_alloc(&nd, &of, &mf, NULL, 0)) return 2;
+        const double yf[3] = {-tr, -1.0, 1.5};
+        double ydf[3], force = 0.0;
+        const int ok = hs_model_rhs(mf, tr, yf, ydf) == 0 && hs_model_force(mf, &force) == 0;
+        ht_check(&t, ok && ydf[0] == -1.0, "%s free fall: rhs succeeds, z' = -1", hs_flow_model_name(of.flow));
+        ht_close(&t, 2.0 * HS_PI * nd.R / nd.gamma * ydf[1], force, 1e-12, 0, "free fall: mass z'' = the water's force");
+        if (fl == HS_FLOW_THIN_LAYER) ht_close(&t, ydf[2], ydr, 1e-14, 0, "free fall at unit speed: the rigid circle's c'");
+        hs_model_free(mf);
+    }
+
     /* states outside the model: recoverable, no NaN */
     memcpy(yc, y, l.size * sizeof *y);
     yc[l.c] = 0.0;

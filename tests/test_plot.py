@@ -43,6 +43,13 @@ runs = ( { name = "rigid"; model = { structure = "rigid"; };
          { name = "bad"; solver = { max_steps = 2; }; } );
 """
 
+DEEP = """
+defaults = { model = { modes = 5; }; solver = { end_time = "1 ms"; };
+             output = { sample_interval = "0.05 ms"; probe_angles = ["0 deg", "20 deg"]; }; };
+runs = ( { name = "wagner"; model = { flow = "wagner"; }; } );
+sweeps = ( { name = "layer"; vary = "water.depth"; values = ["20 mm", "40 mm", "80 mm"]; } );
+"""
+
 MAP = """
 defaults = { model = { modes = 5; }; solver = { end_time = "1 ms"; };
              output = { sample_interval = "0.05 ms"; }; };
@@ -191,6 +198,19 @@ def main():
                            [f"h0_002_{k}.png" for k in PER_RUN], "pending run, default folder")
             check("h0_002" in r.stderr and "pending" in r.stderr,
                   "the skipped pending run is reported on stderr")
+
+        # Thin layers of three depths beside Wagner's deep water: deep_water.png, and the study
+        # figures of the thin-layer runs (the Wagner run has no depth to place it at).
+        deep, r = simulate(tmp, "deep", DEEP)
+        if check(r.returncode == 0, "the deep-water study runs" + why(r, r.returncode == 0)):
+            out = os.path.join(tmp, "deep_figs")
+            expect_figures(plot(deep, "-o", out, "--per-run", env=env), out,
+                           ["deep_water.png", "regime_map.png", "peak_strain.png"], [], "deep water beside layers")
+            mod = load_plot_module()
+            with h5py.File(deep, "r") as f:
+                runs = mod.load_runs(f, deep, None)
+            check(sorted(r.flow for r in runs) == ["thin_layer"] * 3 + ["wagner"],
+                  "the runs' flow is read from parameters@flow")
 
         # A rigid run (no strains) beside a run that fails at its start (one sample).
         rigid, r = simulate(tmp, "rigid", RIGID)

@@ -8,6 +8,13 @@
  * Rigid state (size 1): y = (c). The rigid circle descends at unit speed,
  *     f(x, t) = R - sqrt(R^2 - x^2) - t,
  * Korobkin's rigid problem; it has no modal dynamics.
+ * Freely falling rigid circle (size 3): y = (z, z', c), f = R - sqrt(R^2 - x^2) + z, with the
+ * shell's mass per unit length 2 pi R / gamma (units of rho h'^2), slowed by the water's force.
+ *
+ * The flow (hs_model_options.flow): Korobkin's thin layer of eqs (9)-(22) (the paper), or
+ * Wagner's flat disc in deep water (docs/wagner.md), which gives the same modal system with its
+ * own added mass and forcing and its own c' (Wagner's condition); events that need the layer
+ * (bottom contact, the jet root's breakdown) do not exist there.
  *
  * After a successful hs_model_rhs() (or hs_model_hydro()) the model holds that point; the
  * hs_model_flow / shape / velocity / pressure functions describe it. They are computed by the
@@ -43,6 +50,7 @@ typedef struct hs_model_options {
     hs_structure structure;
     hs_motion motion;     /* elastic structure only; the rigid circle always moves at unit speed */
     int quadrature_nodes; /* Q, Gauss-Legendre nodes on [0, c]; 0 selects HS_QUADRATURE_DEFAULT */
+    hs_flow_model flow;   /* thin layer (the default) or Wagner's deep water */
 } hs_model_options;
 
 hs_model_options hs_model_options_default(void);
@@ -50,7 +58,8 @@ hs_model_options hs_model_options_default(void);
  * (error.h) and a message naming it. */
 int hs_model_options_check(const hs_model_options *o, const char **field, char *msg, size_t msglen);
 
-/* Offsets of the state blocks. For the rigid structure only `c` and `size` are meaningful. */
+/* Offsets of the state blocks. For the rigid structure only `c` and `size` are meaningful; for
+ * the freely falling one `a` is z, `da` is z', then c. */
 typedef struct hs_layout {
     size_t a;    /* a_0..a_N      (N + 1) */
     size_t b;    /* b_1..b_N      (N), b_n at b + n - 1 */
@@ -60,7 +69,10 @@ typedef struct hs_layout {
     size_t size; /* total */
 } hs_layout;
 
-/* The flow at the current point (all nondimensional). */
+/* The flow at the current point (all nondimensional). For Wagner's flow U_c is the weighted
+ * flux -(2c/pi) int_0^c f_t / sqrt(c^2 - x^2) dx, which has the sign of c' (and is c for the
+ * rigid descent at unit speed, like the thin layer's), p_c the jet root's pressure c'^2/2, and
+ * u_c and h_j are NaN. */
 typedef struct hs_flow {
     double t, c;
     double H_c;   /* gap 1 + f at x = c */

@@ -55,9 +55,16 @@ const char *hs_names_join(const hs_names *set, char *buf, size_t len);
 /* ---- the lists ---- */
 
 #define HS_STRUCTURE_LIST(X)                                                                       \
-    X(HS_STRUCTURE_ELASTIC, "elastic") /* the ring of eqs (23)-(24) */                             \
-    X(HS_STRUCTURE_RIGID, "rigid")     /* rigid circle at constant unit speed, state (c) only */
+    X(HS_STRUCTURE_ELASTIC, "elastic")       /* the ring of eqs (23)-(24) */                       \
+    X(HS_STRUCTURE_RIGID, "rigid")           /* rigid circle at constant unit speed, state (c) */  \
+    X(HS_STRUCTURE_RIGID_FREE, "rigid_free") /* rigid circle of the shell's mass, falling freely */
 HS_NAMES_DECLARE(hs_structure, hs_structure, HS_STRUCTURE_LIST, HS_STRUCTURE_COUNT)
+
+/* The water under the shell: Korobkin's thin layer (the paper), or Wagner's deep water. */
+#define HS_FLOW_LIST(X)                                                                            \
+    X(HS_FLOW_THIN_LAYER, "thin_layer")                                                            \
+    X(HS_FLOW_WAGNER, "wagner")
+HS_NAMES_DECLARE(hs_flow_model, hs_flow_model, HS_FLOW_LIST, HS_FLOW_COUNT)
 
 #define HS_MOTION_LIST(X)                                                                          \
     X(HS_MOTION_FREE, "free")                                                                      \

@@ -42,7 +42,9 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     cv_run *d = ud;
-    int s = hs_event_functions(d->ctx->m, d->ctx->opt, t, N_VGetArrayPointer(y), g);
+    double lowest;
+    int s = hs_model_kinematics(d->ctx->m, t, N_VGetArrayPointer(y));
+    if (!s) s = hsi_event_values(d->ctx->m, d->ctx->opt, g, &lowest);
     if (s) {
         snprintf(d->message, sizeof d->message, "event functions %s at t = %.9g",
                  s == HS_EINVAL ? "not finite" : "outside the model", t);
@@ -50,7 +52,7 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
     }
     /* CVODE evaluates g at every step's end, so the gap is noted at the steps (and at most one
      * step past a terminal root, a difference of one step's descent) */
-    hsi_run_note_gap(d->ctx, g);
+    hsi_run_note_gap(d->ctx, lowest);
     return 0;
 }
 

@@ -79,14 +79,14 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
     w.k4 = block + 3 * n;
     w.tmp = block + 4 * n;
     double *y1 = block + 5 * n, *ys = block + 6 * n, *ye = block + 7 * n, *k1_next = block + 8 * n;
-    double g0[HS_NROOTS], g1[HS_NROOTS];
+    double g0[HS_NROOTS], g1[HS_NROOTS], low0, low1;
     double t = t0;
     long steps = 0;
     const double kappa = fmin(0.05, 50.0 * o->rk4_step);
     int s = hs_model_rhs(ctx->m, t, y, w.k1);
     w.rhs++;
     w.roots++;
-    if (!s) s = hsi_event_values(ctx->m, o, g0);
+    if (!s) s = hsi_event_values(ctx->m, o, g0, &low0);
     int ended = 0;
     while (!s) {
         if (steps >= o->max_steps) {
@@ -101,7 +101,7 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
         if (!s) {
             w.rhs++;
             w.roots++;
-            s = hsi_event_values(ctx->m, o, g1);
+            s = hsi_event_values(ctx->m, o, g1, &low1);
         }
         if (s) {
             snprintf(res->message, sizeof res->message,
@@ -146,7 +146,8 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
         t += h;
         memcpy(y, y1, n * sizeof *y);
         memcpy(g0, g1, sizeof g0);
-        hsi_run_note_gap(ctx, g0);
+        low0 = low1;
+        hsi_run_note_gap(ctx, low0);
         memcpy(w.k1, k1_next, n * sizeof *w.k1);
         if (t >= o->t_end) {
             hsi_run_end(ctx, NULL, HS_EVENT_END_TIME, t, y, y);

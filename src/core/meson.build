@@ -10,6 +10,7 @@ hydroshell_sources = files(
   'jacobian.c',
   'events.c',
   'names.c',
+  'wagner.c',
   'run.c',
   'integrate_cvode.c',
   'integrate_rk4.c',
@@ -20,3 +21,5 @@ libhydroshell = static_library('hydroshell', hydroshell_sources,
   dependencies : [m_dep, sundials_dep, klu_dep])
 hydroshell_dep = declare_dependency(link_with : libhydroshell, include_directories : inc,
   dependencies : [m_dep, sundials_dep, klu_dep])
+# The core's private headers, for the tests that exercise them directly.
+core_private_inc = include_directories('.')

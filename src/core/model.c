@@ -10,6 +10,7 @@
 #include "hydroshell/quadrature.h"
 #include "hydroshell/shell.h"
 #include "linalg.h"
+#include "wagner.h"
 
 /* What the current point holds. */
 enum { POINT_NONE = 0, POINT_FLOW = 1, POINT_PROJECTED = 2, POINT_ACCELERATION = 3 };
@@ -40,6 +41,14 @@ struct hs_model {
     double *rinv;   /* 1/n, n = 1..N (rinv[0] = 0) */
     double *zunit;  /* a'' answering a unit downward body force alone (imposed speed) */
 
+    /* Wagner's flow: the plate's tables, dG/dc, the potentials of one point */
+    hsi_wagner *wagner;
+    double *dG, *wphi, *wdphi;
+
+    /* the rigid structures: height z of the lowest point above first contact, its speed and
+     * acceleration; the freely falling circle's mass per unit length (units of rho h'^2) */
+    double rz, rzd, rzdd, mass;
+
     hs_flow flow;
     double body_force; /* F of the last hs_model_rhs: downward body force per unit shell mass */
     int point;
@@ -57,6 +66,8 @@ int hs_model_options_check(const hs_model_options *o, const char **field, char *
         return hs_check_fail("structure", field, msg, msglen, "unknown structure %d", (int)o->structure);
     if ((unsigned)o->motion >= HS_MOTION_COUNT)
         return hs_check_fail("motion", field, msg, msglen, "unknown motion %d", (int)o->motion);
+    if ((unsigned)o->flow >= HS_FLOW_COUNT)
+        return hs_check_fail("flow", field, msg, msglen, "unknown flow %d", (int)o->flow);
     if (o->quadrature_nodes != 0 && (o->quadrature_nodes < HS_QUADRATURE_MIN || o->quadrature_nodes > HS_QUADRATURE_MAX))
         return hs_check_fail("quadrature_nodes", field, msg, msglen,
                              "quadrature_nodes = %d is out of range: it must lie in [%d, %d] (or 0: %d)",
@@ -91,6 +102,7 @@ static int check_nondim(const hs_nondim *nd, char *msg, size_t msglen)
 static hs_layout layout_for(hs_structure structure, size_t N)
 {
     if (structure == HS_STRUCTURE_RIGID) return (hs_layout){.c = 0, .size = 1};
+    if (structure == HS_STRUCTURE_RIGID_FREE) return (hs_layout){.a = 0, .da = 1, .c = 2, .size = 3};
     const size_t nm = N + 1;
     return (hs_layout){.a = 0, .b = nm, .da = nm + N, .db = 2 * nm + N, .c = 2 * nm + 2 * N, .size = 2 * nm + 2 * N + 1};
 }
@@ -151,6 +163,18 @@ static int fill_constants(hs_model *m, char *msg, size_t msglen)
     return HS_SUCCESS;
 }
 
+/* What Wagner's flow needs beyond the block: the plate's tables, dG/dc and two rows. */
+static int alloc_wagner(hs_model *m, char *msg, size_t msglen)
+{
+    m->wagner = hsi_wagner_alloc(m->N, m->nd.R);
+    m->dG = calloc(m->nm * m->nm, sizeof *m->dG);
+    m->wphi = calloc(m->nm, sizeof *m->wphi);
+    m->wdphi = calloc(m->nm, sizeof *m->wdphi);
+    if (!m->wagner || !m->dG || !m->wphi || !m->wdphi)
+        return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating Wagner's flow");
+    return HS_SUCCESS;
+}
+
 int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
                    size_t msglen)
 {
@@ -180,10 +204,12 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     memset(m->block, 0, total * sizeof(double));
     carve(m, m->block);
     s = fill_constants(m, msg, msglen);
+    if (!s && o.flow == HS_FLOW_WAGNER) s = alloc_wagner(m, msg, msglen);
     if (s) {
         hs_model_free(m);
         return s;
     }
+    m->mass = 2.0 * HS_PI * nd->R / nd->gamma; /* 2 pi R' rho0 h0 / (rho h'^2) */
     *out = m;
     return HS_SUCCESS;
 }
@@ -191,6 +217,10 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
 void hs_model_free(hs_model *m)
 {
     if (m == NULL) return;
+    hsi_wagner_free(m->wagner);
+    free(m->dG);
+    free(m->wphi);
+    free(m->wdphi);
     free(m->block);
     free(m);
 }
@@ -204,7 +234,12 @@ int hs_model_rigid_start(const hs_model *m, double t0, double *y)
     if (!(t0 > 0.0) || !isfinite(t0) || y == NULL) return HS_EINVAL;
     const hs_layout *l = &m->lay;
     memset(y, 0, l->size * sizeof *y);
-    y[l->c] = sqrt(6.0 * m->nd.R * t0);
+    /* c = sqrt(6 R t) under the thin layer, Wagner's 2 sqrt(R t) in deep water (docs/wagner.md) */
+    y[l->c] = m->opt.flow == HS_FLOW_WAGNER ? 2.0 * sqrt(m->nd.R * t0) : sqrt(6.0 * m->nd.R * t0);
+    if (m->opt.structure == HS_STRUCTURE_RIGID_FREE) {
+        y[l->a] = -t0;
+        y[l->da] = -1.0;
+    }
     if (m->opt.structure == HS_STRUCTURE_ELASTIC) {
         y[l->a + 1] = -t0;
         y[l->b] = -t0; /* b_1 */
@@ -233,11 +268,11 @@ static point_kin kinematics_at(const hs_model *m, double x, int with_acc)
 {
     const double R = m->nd.R;
     point_kin k;
-    if (m->opt.structure == HS_STRUCTURE_RIGID) {
-        k.H = 1.0 + circle_sag(R, x) - m->flow.t;
-        k.ft = -1.0;
-        k.U = x;
-        k.Uacc = 0.0;
+    if (m->opt.structure != HS_STRUCTURE_ELASTIC) {
+        k.H = 1.0 + circle_sag(R, x) + m->rz;
+        k.ft = m->rzd;
+        k.U = -m->rzd * x;
+        k.Uacc = with_acc ? -m->rzdd * x : 0.0;
         return k;
     }
     const double th = x / R, c1 = cos(th), s1 = sin(th);
@@ -310,47 +345,50 @@ static void elastic_node_kinematics(hs_model *m)
     }
 }
 
-static void rigid_node_kinematics(hs_model *m, double t)
+static void rigid_node_kinematics(hs_model *m)
 {
     const double R = m->nd.R;
     for (size_t q = 0; q < (size_t)m->Q; q++) {
-        m->H[q] = 1.0 + circle_sag(R, m->xi[q]) - t;
-        m->ft[q] = -1.0;
-        m->U[q] = m->xi[q];
+        m->H[q] = 1.0 + circle_sag(R, m->xi[q]) + m->rz;
+        m->ft[q] = m->rzd;
+        m->U[q] = -m->rzd * m->xi[q];
     }
 }
 
-/* Loads the state, builds the nodes and evaluates the kinematics and the jet root
- * (eqs 14-15): everything the event functions need. */
-static int evaluate_flow(hs_model *m, double t, const double *y)
+/* Loads the state: the modal coefficients of the ring, or the rigid circle's height z and
+ * speed (the latter also as mode 0, a_0 = 2z, for Wagner's plate, which takes modal velocities). */
+static void load_state(hs_model *m, double t, const double *y)
 {
-    m->point = POINT_NONE;
-    const double R = m->nd.R;
-    const double c = y[m->lay.c];
-    if (!(c > 0.0) || !(c < R) || !isfinite(t)) return HS_EDOMAIN;
-    const int elastic = m->opt.structure == HS_STRUCTURE_ELASTIC;
-    const size_t nm = m->nm, Q = (size_t)m->Q;
-
-    if (elastic) {
+    const size_t nm = m->nm;
+    switch (m->opt.structure) {
+    case HS_STRUCTURE_ELASTIC:
         memcpy(m->a, y + m->lay.a, nm * sizeof *m->a);
         memcpy(m->da, y + m->lay.da, nm * sizeof *m->da);
         m->bcur[0] = 0.0;
         memcpy(m->bcur + 1, y + m->lay.b, (nm - 1) * sizeof *m->bcur);
+        return;
+    case HS_STRUCTURE_RIGID_FREE:
+        m->rz = y[m->lay.a];
+        m->rzd = y[m->lay.da];
+        break;
+    default: /* Korobkin's rigid circle at unit speed */
+        m->rz = -t;
+        m->rzd = -1.0;
+        m->rzdd = 0.0;
+        break;
     }
-    m->flow.t = t;
-    m->flow.c = c;
+    m->a[0] = 2.0 * m->rz;
+    m->da[0] = 2.0 * m->rzd;
+}
 
-    build_nodes(m, c);
-    if (elastic)
-        elastic_node_kinematics(m);
-    else
-        rigid_node_kinematics(m, t);
-
-    const point_kin kc = kinematics_at(m, c, 0);
-    for (size_t q = 0; q < Q; q++) {
+/* The thin layer at x = c: the jet root, eqs (14)-(15). */
+static int thin_layer_edge(hs_model *m)
+{
+    for (size_t q = 0; q < (size_t)m->Q; q++) {
         if (!(m->H[q] > 0.0)) return HS_EDOMAIN; /* also rejects NaN */
         m->invH[q] = 1.0 / m->H[q];
     }
+    const point_kin kc = kinematics_at(m, m->flow.c, 0);
     hs_jetroot jr;
     if (hs_jetroot_solve(kc.H, kc.U, &jr)) return HS_EDOMAIN;
     m->flow.H_c = kc.H;
@@ -359,6 +397,45 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
     m->flow.c_dot = jr.c_dot;
     m->flow.p_c = jr.p_c;
     m->flow.h_j = jr.h_j;
+    return HS_SUCCESS;
+}
+
+/* Wagner's condition (docs/wagner.md, W9-W11): c' = -Gw_t / Gw_c; the weighted flux that has
+ * c''s sign stands in for U_c, and the jet root's pressure c'^2/2 for p_c. */
+static int wagner_edge(hs_model *m)
+{
+    const double c = m->flow.c;
+    hsi_wagner_set_contact(m->wagner, c);
+    double Gt, Gc;
+    hsi_wagner_condition(m->wagner, m->a, m->da, &Gt, &Gc);
+    if (!(Gc > 0.0) || !isfinite(Gt)) return HS_EDOMAIN; /* the body no longer wets outward */
+    const double cdot = -Gt / Gc;
+    m->flow.H_c = kinematics_at(m, c, 0).H;
+    m->flow.U_c = -2.0 * c / HS_PI * Gt;
+    m->flow.u_c = (double)NAN;
+    m->flow.c_dot = cdot;
+    m->flow.p_c = 0.5 * cdot * cdot;
+    m->flow.h_j = (double)NAN;
+    return HS_SUCCESS;
+}
+
+/* Loads the state, builds the nodes and evaluates the kinematics and the flow at the contact
+ * point (the jet root, or Wagner's condition): everything the event functions need. */
+static int evaluate_flow(hs_model *m, double t, const double *y)
+{
+    m->point = POINT_NONE;
+    const double c = y[m->lay.c];
+    if (!(c > 0.0) || !(c < m->nd.R) || !isfinite(t)) return HS_EDOMAIN;
+    load_state(m, t, y);
+    m->flow.t = t;
+    m->flow.c = c;
+    build_nodes(m, c);
+    if (m->opt.structure == HS_STRUCTURE_ELASTIC)
+        elastic_node_kinematics(m);
+    else
+        rigid_node_kinematics(m);
+    const int s = m->opt.flow == HS_FLOW_WAGNER ? wagner_edge(m) : thin_layer_edge(m);
+    if (s) return s;
     m->point = POINT_FLOW;
     return HS_SUCCESS;
 }
@@ -464,9 +541,9 @@ static void gap_slope(const hs_model *m, double x, double *d1, double *d2)
 void hs_model_gap_minimum(const hs_model *m, double *xmin, double *Hmin)
 {
     const double c = m->flow.c;
-    if (m->opt.structure == HS_STRUCTURE_RIGID) {
+    if (m->opt.structure != HS_STRUCTURE_ELASTIC) {
         *xmin = 0.0;
-        *Hmin = 1.0 - m->flow.t;
+        *Hmin = 1.0 + m->rz;
         return;
     }
     /* x = 0 is always stationary (symmetry); H(0) is evaluated exactly. */
@@ -497,12 +574,37 @@ void hs_model_gap_minimum(const hs_model *m, double *xmin, double *Hmin)
     *Hmin = best_H;
 }
 
+/* Wagner's K and G at the point evaluate_flow set (docs/wagner.md, W7-W8): the modal pressure
+ * p = -d/dt (S a') = K - S a'' with S = W G and K = -c' W (dG/dc) a'. */
+static void wagner_hydro(hs_model *m)
+{
+    const size_t nm = m->nm;
+    hsi_wagner_added_mass(m->wagner, m->G, m->dG);
+    const double cdot = m->flow.c_dot;
+    for (size_t i = 0; i < nm; i++) {
+        double s = 0.0;
+        for (size_t j = 0; j < nm; j++) s += m->dG[i * nm + j] * m->da[j];
+        m->K[i] = -cdot * (i == 0 ? 2.0 : 1.0) * s;
+    }
+    m->point = POINT_PROJECTED;
+}
+
+/* K and the added mass G of the current point, for either flow. */
+static void build_hydro(hs_model *m)
+{
+    if (m->opt.flow == HS_FLOW_WAGNER) {
+        wagner_hydro(m);
+        return;
+    }
+    build_projection(m);
+    build_added_mass(m);
+}
+
 int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S)
 {
     int s = evaluate_flow(m, t, y);
     if (s) return s;
-    build_projection(m);
-    build_added_mass(m);
+    build_hydro(m);
     const size_t nm = m->nm;
     if (K) memcpy(K, m->K, nm * sizeof *K);
     if (S)
@@ -524,18 +626,36 @@ int hs_model_hydro(hs_model *m, double t, const double *y, double *K, double *S)
  * -(a_1 + b_1)/2, does not accelerate: a_1'' + b_1'' = 0 gives F = (a''_free,1 + s_1)/(1 - z_1),
  * and 1 - z_1 >= 1 because z_1 = -[(W^-1 + gamma G)^-1]_11 < 0. b_1'' is then stored as
  * -a_1'' so that the centre of mass keeps its speed to round-off. */
+/* The freely falling rigid circle: mass z'' = force = pi R p_0, with p_0 = K_0 - 4 G_00 z''
+ * (the uniform descent is mode 0 with a_0 = 2z, and S_00 = 2 G_00). */
+static int rigid_free_rhs(hs_model *m, double *ydot)
+{
+    const double piR = HS_PI * m->nd.R;
+    m->rzdd = piR * m->K[0] / (m->mass + 4.0 * piR * m->G[0]);
+    memset(m->acc, 0, m->nm * sizeof *m->acc);
+    m->acc[0] = 2.0 * m->rzdd;
+    ydot[m->lay.a] = m->rzd;
+    ydot[m->lay.da] = m->rzdd;
+    ydot[m->lay.c] = m->flow.c_dot;
+    m->point = POINT_ACCELERATION;
+    return HS_SUCCESS;
+}
+
 int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
 {
     int s = evaluate_flow(m, t, y);
     if (s) return s;
-    build_projection(m);
     const hs_layout *l = &m->lay;
     m->body_force = 0.0;
     if (m->opt.structure == HS_STRUCTURE_RIGID) {
+        /* no added mass: the rigid circle's speed is given */
+        if (m->opt.flow == HS_FLOW_WAGNER) wagner_hydro(m);
+        else build_projection(m);
         ydot[l->c] = m->flow.c_dot;
         return HS_SUCCESS;
     }
-    build_added_mass(m);
+    build_hydro(m);
+    if (m->opt.structure == HS_STRUCTURE_RIGID_FREE) return rigid_free_rhs(m, ydot);
     const size_t nm = m->nm;
     const double gamma = m->nd.gamma;
     double *L = m->L, *x = m->acc;
@@ -580,17 +700,27 @@ double hs_model_shape(const hs_model *m, double x)
     return kinematics_at(m, fabs(x), 0).H - 1.0;
 }
 
-/* u is odd in x: U(-x) = -U(x), H(-x) = H(x). */
+/* u is odd in x: U(-x) = -U(x), H(-x) = H(x). Under Wagner's flow the horizontal velocity
+ * phi_x on the plate, sum_j a_j' d(phi_j)/dx, singular at the contact point (NaN there). */
 double hs_model_velocity(const hs_model *m, double x)
 {
-    const point_kin k = kinematics_at(m, fabs(x), 0);
-    const double u = k.U / k.H;
+    const double ax = fabs(x);
+    double u;
+    if (m->opt.flow == HS_FLOW_WAGNER) {
+        if (!(ax < m->flow.c)) return (double)NAN;
+        hsi_wagner_slope(m->wagner, ax, m->wphi);
+        u = 0.0;
+        for (size_t j = 0; j < m->nm; j++) u += m->da[j] * m->wphi[j];
+    } else {
+        const point_kin k = kinematics_at(m, ax, 0);
+        u = k.U / k.H;
+    }
     return x < 0.0 ? -u : u;
 }
 
 const double *hs_model_acceleration(const hs_model *m)
 {
-    if (m->opt.structure == HS_STRUCTURE_RIGID || m->point != POINT_ACCELERATION) return NULL;
+    if (m->opt.structure != HS_STRUCTURE_ELASTIC || m->point != POINT_ACCELERATION) return NULL;
     return m->acc;
 }
 
@@ -598,6 +728,20 @@ static int has_acceleration(const hs_model *m)
 {
     return m->opt.structure == HS_STRUCTURE_RIGID ? m->point >= POINT_PROJECTED
                                                   : m->point == POINT_ACCELERATION;
+}
+
+/* Wagner's pressure at 0 <= x < c (docs/wagner.md, W13): p = -phi_t at fixed x,
+ * -sum_j a_j'' phi_j - c' sum_j a_j' d(phi_j)/dc, with the modal velocities and accelerations
+ * (the rigid circles' as mode 0). */
+static double wagner_pressure(const hs_model *m, double x)
+{
+    hsi_wagner_potential(m->wagner, x, m->wphi, m->wdphi);
+    double acc = 0.0, vel = 0.0;
+    for (size_t j = 0; j < m->nm; j++) {
+        acc += m->acc[j] * m->wphi[j];
+        vel += m->da[j] * m->wdphi[j];
+    }
+    return -acc - m->flow.c_dot * vel;
 }
 
 /* Eq (10): p(x) = p_c + (u_c^2 - u(x)^2)/2 + int_x^c u_t, with
@@ -609,6 +753,11 @@ int hs_model_pressure(const hs_model *m, double x, double *p)
     const double c = m->flow.c, ax = fabs(x);
     if (ax > c) {
         *p = 0.0;
+        return HS_SUCCESS;
+    }
+    if (m->opt.flow == HS_FLOW_WAGNER) {
+        /* the outer solution's singularity at the contact point is the jet root's c'^2/2 */
+        *p = ax < c ? wagner_pressure(m, ax) : m->flow.p_c;
         return HS_SUCCESS;
     }
     const point_kin kx = kinematics_at(m, ax, 0);
@@ -629,7 +778,7 @@ int hs_model_modal_pressure(const hs_model *m, double *p)
 {
     if (!has_acceleration(m)) return HS_EINVAL;
     const size_t nm = m->nm;
-    const int rigid = m->opt.structure == HS_STRUCTURE_RIGID;
+    const int rigid = m->opt.structure == HS_STRUCTURE_RIGID; /* no acceleration */
     for (size_t i = 0; i < nm; i++) {
         double s = 0.0;
         if (!rigid)
@@ -643,7 +792,7 @@ int hs_model_force(const hs_model *m, double *force)
 {
     if (!has_acceleration(m)) return HS_EINVAL;
     double s = 0.0;
-    if (m->opt.structure == HS_STRUCTURE_ELASTIC)
+    if (m->opt.structure != HS_STRUCTURE_RIGID)
         for (size_t j = 0; j < m->nm; j++) s += m->G[j] * m->acc[j];
     *force = HS_PI * m->nd.R * (m->K[0] - 2.0 * s);
     return HS_SUCCESS;

@@ -24,6 +24,7 @@ const char *hs_names_join(const hs_names *set, char *buf, size_t len)
 }
 
 HS_NAMES_DEFINE(hs_structure, hs_structure, HS_STRUCTURE_LIST, HS_STRUCTURE_COUNT, "structure")
+HS_NAMES_DEFINE(hs_flow_model, hs_flow_model, HS_FLOW_LIST, HS_FLOW_COUNT, "flow")
 HS_NAMES_DEFINE(hs_motion, hs_motion, HS_MOTION_LIST, HS_MOTION_COUNT, "motion")
 HS_NAMES_DEFINE(hs_integrator, hs_integrator, HS_INTEGRATOR_LIST, HS_INTEGRATOR_COUNT, "integrator")
 HS_NAMES_DEFINE(hs_method, hs_method, HS_METHOD_LIST, HS_METHOD_COUNT, "method")

@@ -159,10 +159,9 @@ int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y)
     return 0;
 }
 
-void hsi_run_note_gap(hsi_run_ctx *ctx, const double *g)
+void hsi_run_note_gap(hsi_run_ctx *ctx, double lowest)
 {
-    const double H = g[HS_ROOT_BOTTOM] + ctx->opt->contact_gap;
-    if (H < ctx->min_gap) ctx->min_gap = H;
+    if (lowest < ctx->min_gap) ctx->min_gap = lowest;
 }
 
 void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double t, const double *yt, double *y)
@@ -200,11 +199,14 @@ void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double 
  * the shell "does not enter the water" and when it "penetrates the liquid, but the size of the
  * contact region decreases before the shell reaches the bottom"; what tells them apart is how
  * deep the shell got, 1 - min_gap (docs/integration.md, "Regimes against the paper"). */
-static hs_regime classify(const hs_run_options *o, const hs_event *e, double min_gap)
+static hs_regime classify(const hs_run_options *o, const hs_model_options *mo, const hs_event *e, double min_gap)
 {
     switch (e->kind) {
     case HS_EVENT_BOTTOM: return e->theta > o->capture_angle ? HS_REGIME_FLUID_CAPTURE : HS_REGIME_BOTTOM_CENTRE;
-    case HS_EVENT_REVERSAL: return 1.0 - min_gap < o->entry_depth ? HS_REGIME_NO_ENTRY : HS_REGIME_REFLECTION;
+    case HS_EVENT_REVERSAL:
+        /* in deep water there is no layer to enter: a shrinking contact is the body's exit */
+        if (mo->flow == HS_FLOW_WAGNER) return HS_REGIME_REFLECTION;
+        return 1.0 - min_gap < o->entry_depth ? HS_REGIME_NO_ENTRY : HS_REGIME_REFLECTION;
     case HS_EVENT_JET_BREAKDOWN: return HS_REGIME_NO_ENTRY;
     case HS_EVENT_VALIDITY: return HS_REGIME_VALIDITY_LIMIT;
     case HS_EVENT_END_TIME: return HS_REGIME_TIME_LIMIT;
@@ -250,7 +252,7 @@ static void finish(hsi_run_ctx *ctx, double *y)
         hs_error(res->message, sizeof res->message, 0, "stopped by observer");
     }
     res->min_gap = ctx->min_gap;
-    res->regime = classify(ctx->opt, &res->end, ctx->min_gap);
+    res->regime = classify(ctx->opt, hs_model_options_get(ctx->m), &res->end, ctx->min_gap);
     if (res->end.kind == HS_EVENT_FAILURE) return;
     /* the final sample: the state at the terminal event (unless a grid sample was there) */
     if (res->end.t != ctx->last_sample) hsi_run_sample(ctx, res->end.t, y);
@@ -277,7 +279,9 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     if (ctx.work == NULL) return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
     hs_model_rigid_start(m, o->t0, y);
     double g0[HS_NROOTS];
-    if (hs_event_functions(m, o, o->t0, y, g0) == HS_SUCCESS) hsi_run_note_gap(&ctx, g0);
+    double lowest;
+    if (hs_model_kinematics(m, o->t0, y) == HS_SUCCESS && hsi_event_values(m, o, g0, &lowest) == HS_SUCCESS)
+        hsi_run_note_gap(&ctx, lowest);
     const double w0 = wall_now();
     if (hsi_run_sample(&ctx, o->t0, y)) {
         res->end = (hs_event){.kind = HS_EVENT_FAILURE, .t = o->t0};

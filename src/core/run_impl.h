@@ -49,12 +49,13 @@ int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y);
 
 /* The event functions at the model's current point (set by hs_model_rhs or
  * hs_model_kinematics), so an integrator that has just evaluated F there need not evaluate the
- * kinematics again. HS_EINVAL if any is NaN. */
-int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g);
+ * kinematics again, and *lowest the smallest 1 + f over [0, c] (the gap H under the thin
+ * layer). HS_EINVAL if any is NaN. */
+int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g, double *lowest);
 
-/* Notes the gap min_x H from event values g (at an accepted step) for the penetration record
- * that tells no_entry from reflection. */
-void hsi_run_note_gap(hsi_run_ctx *ctx, const double *g);
+/* Notes the lowest point's gap min_x H of an accepted step (hsi_event_values) for the
+ * penetration record that tells no_entry from reflection. */
+void hsi_run_note_gap(hsi_run_ctx *ctx, double lowest);
 
 /* Ends the run at (t, yt): copies yt into y (unless they are the same array) and records the
  * terminal event in ctx->res->end: the one among the roots flagged in found[] (priority:

@@ -9,7 +9,7 @@
 /* Enum members are stored as ints (hsi_key_set_int); every enum of names.h is one. */
 _Static_assert(sizeof(hs_structure) == sizeof(int) && sizeof(hs_motion) == sizeof(int) &&
                    sizeof(hs_integrator) == sizeof(int) && sizeof(hs_method) == sizeof(int) &&
-                   sizeof(hs_linear_solver) == sizeof(int),
+                   sizeof(hs_linear_solver) == sizeof(int) && sizeof(hs_flow_model) == sizeof(int),
                "enum members must be int-sized");
 
 /* Keys that set more than one member. A time step (or end time) in seconds replaces one given
@@ -57,6 +57,7 @@ static const hsi_key keys[] = {
     REAL("impact.velocity", "m/s", "velocity", params.velocity),
     ENUM("impact.motion", hs_motion_names, "motion", model.motion),
     ENUM("model.structure", hs_structure_names, "structure", model.structure),
+    ENUM("model.flow", hs_flow_model_names, "flow", model.flow),
     INT("model.modes", "modes", params.modes),
     INT("model.quadrature_nodes", "quadrature_nodes", model.quadrature_nodes),
     REAL("model.max_contact_angle", "rad", "max_contact_angle", run.max_contact_angle),

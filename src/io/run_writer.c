@@ -103,7 +103,8 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
             hsi_h5_ds_double(g, "length_scale", nd->length_scale, "m") ||
             hsi_h5_ds_double(g, "pressure_scale", nd->pressure_scale, "Pa") ||
             hsi_h5_attr_str(g, "structure", hs_structure_name(c->model.structure)) ||
-            hsi_h5_attr_str(g, "motion", hs_motion_name(c->model.motion));
+            hsi_h5_attr_str(g, "motion", hs_motion_name(c->model.motion)) ||
+            hsi_h5_attr_str(g, "flow", hs_flow_model_name(c->model.flow));
     H5Gclose(g);
     return s ? -1 : 0;
 }
