@@ -17,7 +17,7 @@ typedef struct rule {
 
 static rule make_rule(void)
 {
-    rule r;
+    rule r = {{0.0}, {0.0}};
     hs_gauss_legendre(NQ, r.x, r.w);
     for (int q = 0; q < NQ; q++) r.x[q] = 0.5 * (1.0 + r.x[q]), r.w[q] *= 0.5;
     return r;
