@@ -53,9 +53,11 @@ static hs_run_result run(const hs_params *p, hs_structure structure, hs_run_opti
     return r;
 }
 
+/* CVODE (named: the default integrator may change) at tight tolerances. */
 static hs_run_options tight(double t_end)
 {
     hs_run_options o = hs_run_options_default();
+    o.integrator = HS_INTEGRATOR_CVODE;
     o.rtol = 1e-11;
     o.atol_displacement = 1e-14;
     o.atol_velocity = 1e-12;
@@ -200,6 +202,7 @@ static void modes(ht *t)
         hs_nondim nd;
         hs_params_nondim(&p, &nd, NULL, 0);
         hs_run_options o = hs_run_options_default();
+        o.integrator = HS_INTEGRATOR_CVODE;
         o.t_end = 6e-3 / nd.time_scale;
         run(&p, HS_STRUCTURE_ELASTIC, o, 2e-6 / nd.time_scale, &sa);
         peak[k] = 0.0;
