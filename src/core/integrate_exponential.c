@@ -418,7 +418,7 @@ static int outputs(expo *e, double t_stop, double t1)
 }
 
 /* The start: F, the event functions and the first basis at (t0, y). */
-static int start(expo *e, double t0, const double *y, double *g0)
+static int start(expo *e, double t0, const double *y, double *g0, double *lowest)
 {
     memcpy(e->y, y, e->n * sizeof *y);
     e->rhs++;
@@ -426,7 +426,7 @@ static int start(expo *e, double t0, const double *y, double *g0)
     if (!s && e->nq) s = hs_model_mass(e->m, e->M);
     if (!s) {
         e->roots++;
-        s = hsi_event_values(e->m, e->o, g0);
+        s = hsi_event_values(e->m, e->o, g0, lowest);
     }
     if (!s) s = refresh(e);
     if (!s && e->nq == 0) project(e, e->y, e->ydot, e->z, e->N[NU]);
@@ -517,10 +517,10 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
     /* a fixed step h is reached through steps kappa t from t0, kappa = min(0.1, 10 h), so that
      * the ramp's error too falls like h^4 */
     const double kappa = fmin(0.1, 10.0 * o->rk4_step);
-    double g0[HS_NROOTS], g1[HS_NROOTS], t = t0, err_prev = 1.0;
+    double g0[HS_NROOTS], g1[HS_NROOTS], t = t0, err_prev = 1.0, low0 = HUGE_VAL, low1 = HUGE_VAL;
     long steps = 0, rhs_at_step = 0;
     int after_reject = 0, ended = 0;
-    if ((s = start(&e, t0, y, g0)))
+    if ((s = start(&e, t0, y, g0, &low0)))
         snprintf(res->message, sizeof res->message, "exponential: start state not evaluable (%s)", hs_strerror(s));
     /* the first adaptive step: a tenth of t0, the scale of the singular start */
     double h = 0.1 * t0;
@@ -549,7 +549,7 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
             continue;
         }
         e.roots++;
-        if ((s = hsi_event_values(e.m, o, g1))) {
+        if ((s = hsi_event_values(e.m, o, g1, &low1))) {
             snprintf(res->message, sizeof res->message, "exponential: event functions not finite at t = %.9g", t + h);
             break;
         }
@@ -580,7 +580,8 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
         memcpy(e.z, e.z1, e.nz * sizeof *e.z);
         memcpy(e.N[NU], e.N[NEND], (e.nq + 1) * sizeof *e.N[NU]);
         memcpy(g0, g1, sizeof g0);
-        hsi_run_note_gap(ctx, g0);
+        low0 = low1;
+        hsi_run_note_gap(ctx, low0);
         if (t >= o->t_end) {
             hsi_run_end(ctx, NULL, HS_EVENT_END_TIME, t, e.y, y);
             ended = 1;
@@ -619,7 +620,13 @@ static void resolve_exponential(hs_run_options *o, const hs_nondim *nd, const hs
 static int check_exponential(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo,
                              const char **field, char *msg, size_t len)
 {
-    (void)nd, (void)mo;
+    (void)nd;
+    /* its slow part is c alone or c with the modal oscillators; the falling circle's z, z' are
+     * neither */
+    if (mo->structure == HS_STRUCTURE_RIGID_FREE)
+        return hs_check_fail("integrator", field, msg, len,
+                             "the exponential integrator does not run structure \"rigid_free\": use integrator "
+                             "\"cvode\" or \"rk4\"");
     if ((unsigned)o->expo_scheme >= HS_EXPO_SCHEME_COUNT)
         return hs_check_fail("expo_scheme", field, msg, len, "unknown exponential scheme %d", (int)o->expo_scheme);
     if (!(o->basis_drift >= 0.0))
