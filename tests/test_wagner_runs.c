@@ -159,6 +159,27 @@ static void elastic(ht *t)
     ht_check(t, sa.n == sb.n && sa.n == 61, "elastic: 61 samples from each integrator (%d, %d)", sa.n, sb.n);
     ht_check(t, ec < 1e-7, "elastic: CVODE against RK4, c(t) (rel %.2g)", ec);
     ht_check(t, es < 1e-6 * bs, "elastic: CVODE against RK4, inner strain at theta = 0 (rel %.2g)", es / bs);
+
+    /* the exponential integrator on the same ring: its oscillators are built from the same
+     * water-loaded mass, so it must agree to its own tolerance */
+    hs_run_options ex = hs_run_options_default();
+    ex.integrator = HS_INTEGRATOR_EXPONENTIAL;
+    ex.rtol = 1e-10;
+    ex.t_end = 0.6;
+    hs_run_result re = run(&steel, HS_STRUCTURE_ELASTIC, ex, 0.01, &sa);
+    ec = es = 0.0;
+    for (int i = 0; i < n && i < sa.n; i++) {
+        ec = fmax(ec, fabs(sa.c[i] - sb.c[i]) / sb.c[i]);
+        es = fmax(es, fabs(sa.strain[i] - sb.strain[i]));
+    }
+    ht_check(t, re.end.kind == HS_EVENT_END_TIME && sa.n == sb.n && ec < 1e-7 && es < 1e-5 * bs,
+             "elastic: exponential against CVODE, c(t) rel %.2g, inner strain rel %.2g (%d samples)", ec, es / bs,
+             sa.n);
+
+    /* the falling circle has no oscillators for it: refused by name, not run wrongly */
+    hs_run_result rf = run(&steel, HS_STRUCTURE_RIGID_FREE, ex, 0.01, &sa);
+    ht_check(t, rf.regime == HS_REGIME_FAILED && strstr(rf.message, "rigid_free") != NULL,
+             "free fall: the exponential integrator refuses it (%s)", rf.message);
 }
 
 /* Wagner's flow has no depth: h' is only the unit of length, so runs at h' = 25 and 100 mm that
