@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "config_keys.h"
@@ -272,6 +273,96 @@ static void errors(ht *t)
              "a missing config file: %s", msg);
 }
 
+/* What a hostile or careless user writes, each once accepted and misread or failing only at
+ * run time: refused by `check`, at the line that wrote it, naming the key. */
+static void hostile(ht *t)
+{
+    /* unit strings: one decimal number, then one unit */
+    expect_error(t, "an offset in a unit", "defaults = {\n  shell = { thickness = \"5 mm @ 20\"; };\n};\n", 2,
+                 "shell.thickness", "@");
+    expect_error(t, "a product of numbers", "defaults = {\n  shell = { thickness = \"5 100 mm\"; };\n};\n", 2,
+                 "shell.thickness", "second number");
+    expect_error(t, "a hexadecimal number", "defaults = {\n  shell = { thickness = \"0x19 mm\"; };\n};\n", 2,
+                 "shell.thickness", "decimal");
+    expect_error(t, "a steradian for an angle", "defaults = {\n  output = { probe_angles = [\"1 sr\"]; };\n};\n", 2,
+                 "output.probe_angles", "not an angle");
+    expect_error(t, "a percent for an angle", "defaults = {\n  model = { capture_angle = \"5 %\"; };\n};\n", 2,
+                 "model.capture_angle", "not an angle");
+    expect_error(t, "a unit for a pure number", "defaults = {\n  solver = { rtol = \"0.001 rad\"; };\n};\n", 2,
+                 "solver.rtol", "takes no unit");
+    expect_error(t, "a number too large", "defaults = {\n  water = { depth = \"1e400 mm\"; };\n};\n", 2,
+                 "water.depth", NULL);
+    expect_error(t, "spacing not a string",
+                 "sweeps = (\n  { name = \"s\"; vary = \"shell.thickness\"; from = \"3 mm\"; to = \"4 mm\";\n"
+                 "    steps = 3; spacing = 5; }\n);\n", 3, "`spacing`", "not an integer");
+    /* ranges that fail only at run time */
+    expect_error(t, "a layer deeper than the radius", "defaults = {\n  water = { depth = \"5.1 parsecs\"; };\n};\n", 2,
+                 "water.depth", "smaller than the radius");
+    expect_error(t, "an end time before the start", "defaults = {\n  solver = { end_time = \"1 ns\"; };\n};\n", 2,
+                 "solver.end_time", "not after the start");
+    expect_error(t, "an end time not finite in h'/V", "defaults = {\n  solver = { end_time = 1e308; };\n};\n", 2,
+                 "solver.end_time", "too large");
+    expect_error(t, "a snapshot at the start", "defaults = {\n  output = { snapshot_times = [\"0 ms\", \"1 ms\"]; };\n};\n",
+                 2, "output.snapshot_times", "not after the start");
+    expect_error(t, "a snapshot after the end",
+                 "defaults = {\n  solver = { end_time = \"1 ms\"; };\n  output = { snapshot_times = [\"2 ms\"]; };\n};\n", 3,
+                 "output.snapshot_times", "after the end time");
+    expect_error(t, "a validity limit inside the start", "defaults = {\n  model = { max_contact_angle = 1e-4; };\n};\n",
+                 2, "model.max_contact_angle", "beyond the limit");
+    expect_error(t, "output.file empty", "defaults = {\n  output = { file = \"\"; };\n};\n", 2, "output.file",
+                 "names no file");
+    expect_error(t, "output.file a folder", "defaults = {\n  output = { file = \"results/\"; };\n};\n", 2,
+                 "output.file", "names no file");
+    /* the caps */
+    expect_error(t, "too many planned samples", "defaults = {\n  impact = { velocity = \"0.001 m/s\"; };\n};\n", 1,
+                 "samples planned", "output.max_samples");
+    char msg[1024] = "";
+    hs_study *s = load("defaults = {\n  impact = { velocity = \"0.001 m/s\"; };\n  output = { max_samples = 300000000; };\n};\n",
+                       msg, sizeof msg);
+    ht_check(t, s != NULL, "output.max_samples raises the cap (%s)", s ? "" : msg);
+    hs_study_free(s);
+    expect_error(t, "a sweep of 1e6 runs",
+                 "sweeps = (\n  { name = \"s\"; vary = \"shell.thickness\"; from = \"3 mm\"; to = \"4 mm\";\n"
+                 "    steps = 1000000; }\n);\n", 3, "`steps`", "100000");
+    expect_error(t, "runs over all sweeps capped",
+                 "sweeps = (\n  { name = \"s\"; vary = \"shell.thickness\"; from = \"3 mm\"; to = \"4 mm\"; steps = 60000; },\n"
+                 "  { name = \"u\"; vary = \"impact.velocity\"; from = \"1 m/s\"; to = \"3 m/s\"; steps = 60000; }\n);\n",
+                 3, "120000 in all", "100000");
+    /* includes: nested ones relative to the including file; a directory; a cycle */
+    char sub[300];
+    snprintf(sub, sizeof sub, "%s/sub", dir);
+    mkdir(sub, 0755);
+    write_cfg("sub/outer.inc", "@include \"inner.inc\"\n");
+    write_cfg("sub/inner.inc", "model = { modes = 7; };\n");
+    s = load("defaults = {\n  @include \"sub/outer.inc\"\n};\n", msg, sizeof msg);
+    ht_check(t, s && s->cases[0].params.modes == 7 && s->n_includes == 2 && strstr(s->include_paths[1], "sub/inner.inc") &&
+                    strstr(s->include_texts[1], "modes = 7"),
+             "a nested @include resolves against the including file's folder; both texts kept (%s)", s ? "" : msg);
+    hs_study_free(s);
+    expect_error(t, "@include of a directory", "defaults = { };\n@include \".\"\n", 2, "@include \".\"", "directory");
+    expect_error(t, "@include of a missing file", "defaults = { };\n\n@include \"nothere.cfg\"\n", 3, "nothere.cfg",
+                 "No such file");
+    write_cfg("loop.inc", "@include \"loop.inc\"\n");
+    s = load("defaults = {\n  @include \"loop.inc\"\n};\n", msg, sizeof msg);
+    ht_check(t, s == NULL && strstr(msg, "loop.inc:1:") && strstr(msg, "cycle"), "an @include of itself: %s", msg);
+    hs_study_free(s);
+    write_cfg("late.inc", "\n\nmodel = { modes = 0; };\n");
+    s = load("defaults = {\n  @include \"late.inc\"\n};\n", msg, sizeof msg);
+    ht_check(t, s == NULL && strstr(msg, "late.inc:3:") && strstr(msg, "model.modes"),
+             "a refusal of a value set in an @include names that file and line (%s)", msg);
+    hs_study_free(s);
+    /* an @include inside a string or a comment is no directive (libconfig's own rule) */
+    s = load("/* a comment\n@include \"nothere.cfg\"\n*/\ndefaults = { };\n", msg, sizeof msg);
+    ht_check(t, s != NULL, "an @include inside a block comment is ignored (%s)", s ? "" : msg);
+    hs_study_free(s);
+    /* messages */
+    expect_error(t, "a key given twice", "defaults = {\n  shell = { thickness = \"2 mm\";\n    thickness = \"3 mm\"; };\n};\n",
+                 3, "'thickness' is set twice", NULL);
+    s = load("defaults = {\n  model = { modes = 0; };\n};\n", msg, sizeof msg);
+    ht_check(t, s == NULL && strstr(msg, "[1, 1000]") && !strstr(msg, "] 1"), "no unit \"1\" in a message: %s", msg);
+    hs_study_free(s);
+}
+
 /* Every key of the table is documented in docs/config.md, with its section and name. */
 static void documented(ht *t, const char *doc)
 {
@@ -305,6 +396,7 @@ int main(int argc, char **argv)
     layering(&t);
     sweeps(&t);
     errors(&t);
+    hostile(&t);
     if (argc > 1) documented(&t, argv[1]);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

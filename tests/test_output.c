@@ -26,7 +26,7 @@ static const char *config_text =
     "  { name = \"rigid\"; model = { structure = \"rigid\"; }; solver = { linear_solver = \"dense\"; }; },\n"
     "  { name = \"fails\"; solver = { max_steps = 3; }; },\n"
     "  { name = \"after\"; model = { modes = 4; }; impact = { motion = \"constant_velocity\"; };\n"
-    "    solver = { end_time = \"0.3 ms\"; }; }\n"
+    "    solver = { end_time = \"0.3 ms\"; }; output = { snapshot_times = [\"0.2 ms\"]; }; }\n"
     ");\n";
 
 static char *path_in(const char *name)

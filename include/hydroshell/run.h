@@ -8,6 +8,7 @@
 #ifndef HYDROSHELL_RUN_H
 #define HYDROSHELL_RUN_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "hydroshell/model.h"
@@ -60,6 +61,10 @@ typedef struct hs_run_options {
     const double *snapshot_times;
     size_t n_snapshot_times;
     hs_observer snapshot_observer;
+    /* Polled at every step and right-hand side (NULL: never): once nonzero, the run stops
+     * within one evaluation of the model and ends as a failure with the message "interrupted"
+     * (a signal handler sets it; a sample interval longer than the run does not delay it). */
+    const volatile sig_atomic_t *interrupt;
 } hs_run_options;
 
 /* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in

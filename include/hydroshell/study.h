@@ -22,6 +22,10 @@ extern "C" {
 #define HS_NAME_MAX 64
 #define HS_PROBES_MAX 32
 #define HS_SNAPSHOTS_MAX 64
+/* The most runs one config may describe (runs and every sweep's product together). */
+#define HS_RUNS_MAX 100000
+/* The default of output.max_samples, the most samples a run may plan. */
+#define HS_SAMPLES_MAX_DEFAULT 10000000L
 
 typedef struct hs_case {
     char name[HS_NAME_MAX]; /* unique in the study; [A-Za-z0-9_.-] */
@@ -37,6 +41,9 @@ typedef struct hs_case {
     double contact_gap;     /* [m] (run.contact_gap, units of h') */
     double entry_depth;     /* [m] (run.entry_depth, units of h') */
     double sample_interval; /* [s] */
+    /* The most samples the run may plan: (end time - start) / sample_interval + 2, the end
+     * time being solver.end_time (the run may end earlier, at an event). */
+    long max_samples;
     int n_probes;
     double probe_angles[HS_PROBES_MAX]; /* [rad] */
     int n_snapshots;
@@ -48,6 +55,11 @@ typedef struct hs_study {
     char *path;         /* the config file as given */
     char *text;         /* its bytes, verbatim (NUL-terminated) */
     size_t text_len;
+    /* Every file @include'd, in the order read (nested ones resolved against the folder of the
+     * file that includes them): its path and its bytes. With the text above they are the
+     * config's identity, which --resume compares (hs_study_digest). */
+    size_t n_includes;
+    char **include_paths, **include_texts;
     char *output_file;  /* output.file of `defaults`, or NULL */
     size_t n;
     hs_case *cases;     /* in expansion order: `runs` as written, then each sweep's product */
@@ -58,6 +70,10 @@ typedef struct hs_study {
  * HS_ENOMEM. */
 int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen);
 void hs_study_free(hs_study *s);
+
+/* The config's identity: a digest of its text and of every included file's text, in order
+ * ("fnv1a64:" and 16 hex digits, NUL-terminated, into out[32]). */
+void hs_study_digest(const hs_study *s, char out[32]);
 
 /* The case named `name`, or NULL. */
 const hs_case *hs_study_find(const hs_study *s, const char *name);

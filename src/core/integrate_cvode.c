@@ -35,6 +35,7 @@ typedef struct cv_run {
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     cv_run *d = ud;
+    if (hsi_run_interrupted(d->ctx)) return -1; /* unrecoverable: CVode returns at once */
     int s = hs_model_rhs(d->ctx->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
     return s == HS_SUCCESS ? 0 : (s == HS_EDOMAIN || s == HS_ESINGULAR ? 1 : -1);
 }
@@ -42,6 +43,7 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
 {
     cv_run *d = ud;
+    if (hsi_run_interrupted(d->ctx)) return -1;
     int s = hs_event_functions(d->ctx->m, d->ctx->opt, t, N_VGetArrayPointer(y), g);
     if (s) {
         snprintf(d->message, sizeof d->message, "event functions %s at t = %.9g",
@@ -59,6 +61,7 @@ static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
 {
     (void)t1, (void)t2, (void)t3;
     cv_run *d = ud;
+    if (hsi_run_interrupted(d->ctx)) return -1;
     int s = hs_jacobian_eval(d->jac, d->ctx->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy),
                              SUNSparseMatrix_Data(J), &d->jac_rhs);
     return s == HS_SUCCESS ? 0 : 1;

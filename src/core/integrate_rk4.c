@@ -89,6 +89,7 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
     if (!s) s = hsi_event_values(ctx->m, o, g0);
     int ended = 0;
     while (!s) {
+        if (hsi_run_interrupted(ctx)) break;
         if (steps >= o->max_steps) {
             snprintf(res->message, sizeof res->message, "RK4: max_steps (%ld) reached at t = %.9g",
                      o->max_steps, t);

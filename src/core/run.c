@@ -116,8 +116,22 @@ int hs_run_options_check(const hs_run_options *opt, const hs_nondim *nd, const h
     hs_run_options o = *opt;
     hs_run_options_resolve(&o, nd, mo);
     int s = check_common(&o, mo, field, msg, msglen);
+    /* the rigid-body start (c = sqrt(6 R t0), docs/model.md) must lie inside the contact limit
+     * c = R theta_max: beyond it the validity event function starts negative and never falls
+     * through zero, and the run would go on past its limit without a word */
+    if (!s && !(sqrt(6.0 * nd->R * o.t0) < nd->R * o.max_contact_angle))
+        s = hs_check_fail("max_contact_angle", field, msg, msglen,
+                          "the start's contact half-width sqrt(6 R t0) = %g h' is beyond the limit R max_contact_angle "
+                          "= %g h': raise max_contact_angle or lower t0", sqrt(6.0 * nd->R * o.t0),
+                          nd->R * o.max_contact_angle);
     if (!s && steppers[o.integrator]->check) s = steppers[o.integrator]->check(&o, nd, mo, field, msg, msglen);
     return s;
+}
+
+int hsi_run_interrupted(hsi_run_ctx *ctx)
+{
+    if (ctx->opt->interrupt && *ctx->opt->interrupt) ctx->interrupted = 1;
+    return ctx->interrupted;
 }
 
 int hsi_run_sample(hsi_run_ctx *ctx, double t, const double *y)
@@ -245,9 +259,9 @@ static hsi_run_ctx context_for(hs_model *m, const hs_run_options *o, double samp
 static void finish(hsi_run_ctx *ctx, double *y)
 {
     hs_run_result *res = ctx->res;
-    if (ctx->observer_stopped) {
+    if (ctx->observer_stopped || ctx->interrupted) {
         res->end.kind = HS_EVENT_FAILURE;
-        hs_error(res->message, sizeof res->message, 0, "stopped by observer");
+        hs_error(res->message, sizeof res->message, 0, ctx->interrupted ? "interrupted" : "stopped by observer");
     }
     res->min_gap = ctx->min_gap;
     res->regime = classify(ctx->opt, &res->end, ctx->min_gap);

@@ -20,6 +20,7 @@ typedef struct hsi_run_ctx {
     double *work;       /* n doubles of scratch for the sampler */
     hs_run_result *res;
     int observer_stopped;
+    int interrupted;    /* opt->interrupt was seen set (hsi_run_interrupted) */
     double min_gap;     /* smallest min over [0, c] of H noted so far (hsi_run_note_gap) */
 } hsi_run_ctx;
 
@@ -38,6 +39,10 @@ typedef struct hsi_stepper {
 
 extern const hsi_stepper hsi_stepper_cvode;
 extern const hsi_stepper hsi_stepper_rk4;
+
+/* 1 (and the run marked interrupted) once opt->interrupt is set: every integrator polls it at
+ * each step and before each right-hand side, and stops as on a failure when it is 1. */
+int hsi_run_interrupted(hsi_run_ctx *ctx);
 
 /* Evaluates the model at (t, y) and calls the observer; returns nonzero if the observer asked
  * to stop (or the state could not be evaluated). */

@@ -10,7 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "config_include.h"
 #include "config_keys.h"
+#include "digest.h"
 #include "suggest.h"
 #include "hydroshell/error.h"
 #include "hydroshell/study.h"
@@ -18,7 +20,6 @@
 
 #define MAX_KEYS 64
 #define MAX_AXES 8
-#define MAX_RUNS 1000000
 
 static const char *const sections[] = {"shell", "water", "impact", "model", "solver", "output"};
 #define NSECTIONS (sizeof sections / sizeof sections[0])
@@ -27,6 +28,7 @@ typedef struct reader {
     const char *path;
     config_t cfg;
     hs_units *units;
+    hsi_expanded exp; /* the text libconfig parses, and where each of its lines came from */
     char *msg;
     size_t msglen;
 } reader;
@@ -42,10 +44,13 @@ typedef struct builder {
     const config_setting_t *origin; /* the run or sweep that defines it */
 } builder;
 
-static const char *file_of(const reader *r, const config_setting_t *s)
+/* The file and line a setting was written at (line 0: none): libconfig's line in the expanded
+ * text, mapped back. */
+static void where(const reader *r, const config_setting_t *s, const char **file, unsigned *line)
 {
-    const char *f = s ? config_setting_source_file(s) : NULL;
-    return f ? f : r->path;
+    const unsigned l = s ? config_setting_source_line(s) : 0;
+    *file = r->path, *line = 0;
+    if (l > 0) hsi_expanded_where(&r->exp, l, file, line);
 }
 
 static int fail(reader *r, const config_setting_t *s, const char *fmt, ...)
@@ -55,10 +60,11 @@ static int fail(reader *r, const config_setting_t *s, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    const unsigned line = s ? config_setting_source_line(s) : 0;
-    if (line > 0)
-        return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%u: %s", file_of(r, s), line, text);
-    return hs_error(r->msg, r->msglen, HS_EINVAL, "%s: %s", file_of(r, s), text);
+    const char *file;
+    unsigned line;
+    where(r, s, &file, &line);
+    if (line > 0) return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%u: %s", file, line, text);
+    return hs_error(r->msg, r->msglen, HS_EINVAL, "%s: %s", file, text);
 }
 
 static int key_index(const hsi_key *k)
@@ -120,11 +126,12 @@ static int parse_real(reader *r, const hsi_key *k, const config_setting_t *s, do
 }
 
 /* Records where key k was set: the line a refusal of its member will name. */
-static void note_set(reader *r, builder *b, const hsi_key *k, const config_setting_t *where)
+static void note_set(reader *r, builder *b, const hsi_key *k, const config_setting_t *at)
 {
     const int i = key_index(k);
-    b->line[i] = (int)config_setting_source_line(where);
-    b->file[i] = file_of(r, where);
+    unsigned line;
+    where(r, at, &b->file[i], &line);
+    b->line[i] = (int)line;
     b->seq[i] = ++b->applied;
 }
 
@@ -334,6 +341,7 @@ hs_case hs_case_default(void)
         .contact_gap = (double)NAN,
         .entry_depth = (double)NAN,
         .sample_interval = 1e-5,
+        .max_samples = HS_SAMPLES_MAX_DEFAULT,
         .n_probes = 4,
         .snapshot_points = 101,
     };
@@ -349,16 +357,55 @@ static int valid_name(const char *s)
     return 1;
 }
 
+/* The cases read so far, with a hash index of their names (open addressing, at most half
+ * full), so that the duplicate check costs the same for the millionth run as for the first. */
 typedef struct table {
     hs_case *v;
     size_t n, cap;
+    size_t *slot; /* index + 1 into v; 0: empty */
+    size_t nslot; /* a power of 2 */
 } table;
+
+static size_t name_hash(const char *s)
+{
+    hsi_digest d = hsi_digest_begin();
+    hsi_digest_bytes(&d, s, strlen(s));
+    return (size_t)d.h;
+}
+
+/* The slot of name: where it is, or the empty one where it would go. */
+static size_t find_slot(const table *t, const char *name)
+{
+    size_t i = name_hash(name) & (t->nslot - 1);
+    while (t->slot[i] && strcmp(t->v[t->slot[i] - 1].name, name) != 0) i = (i + 1) & (t->nslot - 1);
+    return i;
+}
+
+static int grow_index(table *t)
+{
+    const size_t nslot = t->nslot ? 2 * t->nslot : 64;
+    size_t *slot = calloc(nslot, sizeof *slot);
+    if (slot == NULL) return HS_ENOMEM;
+    free(t->slot);
+    t->slot = slot, t->nslot = nslot;
+    for (size_t k = 0; k < t->n; k++) t->slot[find_slot(t, t->v[k].name)] = k + 1;
+    return HS_SUCCESS;
+}
+
+static void table_free(table *t)
+{
+    free(t->v);
+    free(t->slot);
+    memset(t, 0, sizeof *t);
+}
 
 static int add_case(reader *r, table *t, builder *b, const config_setting_t *where)
 {
-    for (size_t i = 0; i < t->n; i++)
-        if (strcmp(t->v[i].name, b->c.name) == 0)
-            return fail(r, where, "duplicate run name '%s'", b->c.name);
+    if (2 * (t->n + 1) > t->nslot && grow_index(t)) return hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
+    const size_t slot = find_slot(t, b->c.name);
+    if (t->slot[slot]) return fail(r, where, "duplicate run name '%s'", b->c.name);
+    if (t->n >= HS_RUNS_MAX)
+        return fail(r, where, "more than %d runs: a config may describe at most %d", HS_RUNS_MAX, HS_RUNS_MAX);
     if (t->n == t->cap) {
         const size_t cap = t->cap ? 2 * t->cap : 16;
         hs_case *v = realloc(t->v, cap * sizeof *v);
@@ -366,7 +413,7 @@ static int add_case(reader *r, table *t, builder *b, const config_setting_t *whe
         t->v = v, t->cap = cap;
     }
     if (finish(r, b, &t->v[t->n])) return HS_EINVAL;
-    t->n++;
+    t->slot[slot] = ++t->n;
     return HS_SUCCESS;
 }
 
@@ -435,9 +482,16 @@ static int read_axis(reader *r, axis *a, const config_setting_t *g, const char *
     hsi_key real = *a->key;
     real.type = HSI_KEY_REAL;
     if (parse_real(r, &real, from, &a->from) || parse_real(r, &real, to, &a->to)) return HS_EINVAL;
-    if (config_setting_type(steps) != CONFIG_TYPE_INT) return fail(r, steps, "`steps` must be an integer");
-    a->n = config_setting_get_int(steps);
-    if (a->n < 1 || a->n > MAX_RUNS) return fail(r, steps, "`steps` must lie in [1, %d]", MAX_RUNS);
+    if (config_setting_type(steps) != CONFIG_TYPE_INT && config_setting_type(steps) != CONFIG_TYPE_INT64)
+        return fail(r, steps, "`steps` must be an integer, not %s", type_name(steps));
+    const long long steps_v = config_setting_get_int64(steps);
+    if (steps_v < 1 || steps_v > HS_RUNS_MAX)
+        return fail(r, steps, "`steps` = %lld must lie in [1, %d] (the most runs a config may describe)", steps_v,
+                    HS_RUNS_MAX);
+    a->n = (int)steps_v;
+    const config_setting_t *sp = config_setting_get_member(g, "spacing");
+    if (sp && config_setting_type(sp) != CONFIG_TYPE_STRING)
+        return fail(r, sp, "`spacing` is \"linear\" or \"log\", not %s", type_name(sp));
     const char *spacing;
     if (config_setting_lookup_string(g, "spacing", &spacing)) {
         if (strcmp(spacing, "log") == 0) a->log = 1;
@@ -517,7 +571,10 @@ static int read_sweep(reader *r, table *t, const builder *base, const config_set
     }
     double total = 1.0;
     for (int i = 0; i < na; i++) total *= ax[i].n;
-    if (total > MAX_RUNS) return fail(r, g, "sweep '%s' expands to %.0f runs (at most %d)", name, total, MAX_RUNS);
+    /* refused before anything is expanded: a product of axes can be astronomical */
+    if (total + (double)t->n > HS_RUNS_MAX)
+        return fail(r, g, "sweep '%s' expands to %.0f runs, %.0f in all with the %zu before it: a config may "
+                    "describe at most %d runs", name, total, total + (double)t->n, t->n, HS_RUNS_MAX);
     builder sb = *base;
     sb.origin = g;
     if (apply_layer(r, &sb, g, extra, "a sweep")) return HS_EINVAL;
@@ -543,47 +600,6 @@ static int read_sweep(reader *r, table *t, const builder *base, const config_set
     return HS_SUCCESS;
 }
 
-static char *read_text(const char *path, size_t *len, char *msg, size_t msglen)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        hs_error(msg, msglen, HS_EINVAL, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n - 1, f);
-        if (n < cap - 1) break;
-        char *nb = realloc(buf, 2 * cap);
-        if (nb == NULL) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb, cap *= 2;
-    }
-    const int err = ferror(f);
-    fclose(f);
-    if (buf == NULL) {
-        hs_error(msg, msglen, HS_ENOMEM, "%s: out of memory", path);
-        return NULL;
-    }
-    if (err) {
-        free(buf);
-        hs_error(msg, msglen, HS_EINVAL, "%s: read error", path);
-        return NULL;
-    }
-    buf[n] = '\0';
-    if (strlen(buf) != n) {
-        free(buf);
-        hs_error(msg, msglen, HS_EINVAL, "%s: not a text file (contains NUL bytes)", path);
-        return NULL;
-    }
-    *len = n;
-    return buf;
-}
-
 /* The stem of the file name, made a valid run name: the name of a file's only run. */
 static void stem_name(const char *path, char *out, size_t len)
 {
@@ -596,20 +612,76 @@ static void stem_name(const char *path, char *out, size_t len)
     if (j == 0) snprintf(out, len, "run");
 }
 
+/* libconfig's message for a syntax error, with the key named where libconfig names none. */
+static int syntax_error(reader *r)
+{
+    const char *file;
+    unsigned line;
+    hsi_expanded_where(&r->exp, (unsigned)config_error_line(&r->cfg), &file, &line);
+    const char *text = config_error_text(&r->cfg);
+    if (text && strcmp(text, "duplicate setting name") == 0) {
+        /* the last name set on that line is the one given twice in its group */
+        char l[512], name[128] = "";
+        hsi_expanded_line(&r->exp, (unsigned)config_error_line(&r->cfg), l, sizeof l);
+        for (const char *p = l; *p; p++) {
+            if (*p == '"') {
+                for (p++; *p && *p != '"'; p++)
+                    if (*p == '\\' && p[1]) p++;
+                if (!*p) break;
+                continue;
+            }
+            if (!(isalpha((unsigned char)*p) || *p == '*') || (p > l && (isalnum((unsigned char)p[-1]) || p[-1] == '_')))
+                continue;
+            size_t n = 0;
+            while (isalnum((unsigned char)p[n]) || p[n] == '_' || p[n] == '-' || p[n] == '*') n++;
+            const char *q = p + n;
+            while (*q == ' ' || *q == '\t') q++;
+            if ((*q == '=' || *q == ':') && n < sizeof name) snprintf(name, sizeof name, "%.*s", (int)n, p);
+            p += n - 1;
+        }
+        if (name[0])
+            return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%u: syntax error: '%s' is set twice in the same group",
+                            file, line, name);
+    }
+    return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%u: syntax error: %s", file, line, text ? text : "?");
+}
+
+/* output.file names a file: not empty, not a folder. */
+static int read_output_file(reader *r, hs_study *st, const config_setting_t *defaults)
+{
+    const config_setting_t *out = config_setting_get_member(defaults, "output");
+    const config_setting_t *f = out && config_setting_type(out) == CONFIG_TYPE_GROUP ? config_setting_get_member(out, "file")
+                                                                                     : NULL;
+    if (f == NULL || config_setting_type(f) != CONFIG_TYPE_STRING) return HS_SUCCESS;
+    const char *file = config_setting_get_string(f);
+    const char *base = strrchr(file, '/');
+    base = base ? base + 1 : file;
+    if (base[0] == '\0' || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
+        return fail(r, f, "output.file = \"%s\" names no file (a results file's name, e.g. \"study.h5\")", file);
+    st->output_file = strdup(file);
+    return st->output_file ? HS_SUCCESS : hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
+}
+
 static int load(reader *r, hs_study *st, table *t)
 {
     config_t *cfg = &r->cfg;
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", r->path);
-    char *slash = strrchr(dir, '/');
-    if (slash) *slash = '\0';
-    else snprintf(dir, sizeof dir, ".");
-    config_set_include_dir(cfg, dir);
-    if (!config_read_string(cfg, st->text)) {
-        const char *f = config_error_file(cfg);
-        return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%d: syntax error: %s", f ? f : r->path,
-                        config_error_line(cfg), config_error_text(cfg));
+    int s0 = hsi_expand_includes(r->path, st->text, &r->exp, r->msg, r->msglen);
+    if (s0) return s0;
+    /* the included files' texts belong to the study: its identity (hs_study_digest) */
+    if (r->exp.n_files > 1) {
+        const size_t n = r->exp.n_files - 1;
+        st->include_paths = calloc(n, sizeof *st->include_paths);
+        st->include_texts = calloc(n, sizeof *st->include_texts);
+        if (st->include_paths == NULL || st->include_texts == NULL) return hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
+        for (size_t i = 0; i < n; i++) {
+            st->include_paths[i] = strdup(r->exp.files[i + 1].path);
+            st->include_texts[i] = strdup(r->exp.files[i + 1].text);
+            st->n_includes++;
+            if (st->include_paths[i] == NULL || st->include_texts[i] == NULL)
+                return hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
+        }
     }
+    if (!config_read_string(cfg, r->exp.text)) return syntax_error(r);
     const config_setting_t *root = config_root_setting(cfg);
     static const char *const top[] = {"defaults", "runs", "sweeps"};
     for (int i = 0; i < config_setting_length(root); i++) {
@@ -637,12 +709,7 @@ static int load(reader *r, hs_study *st, table *t)
         if (config_setting_type(defaults) != CONFIG_TYPE_GROUP)
             s = fail(r, defaults, "`defaults` must be a group { ... }");
         else s = apply_layer(r, base, defaults, NULL, "defaults");
-        const config_setting_t *out = s ? NULL : config_setting_get_member(defaults, "output");
-        const char *file;
-        if (out && config_setting_type(out) == CONFIG_TYPE_GROUP && config_setting_lookup_string(out, "file", &file)) {
-            st->output_file = strdup(file);
-            if (st->output_file == NULL) s = hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
-        }
+        if (!s) s = read_output_file(r, st, defaults);
     }
     const config_setting_t *runs = config_setting_get_member(root, "runs");
     const config_setting_t *sweeps = config_setting_get_member(root, "sweeps");
@@ -670,13 +737,13 @@ int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen)
     hs_study *st = calloc(1, sizeof *st);
     if (st == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     st->path = strdup(path);
-    st->text = st->path ? read_text(path, &st->text_len, msg, msglen) : NULL;
+    st->text = st->path ? hsi_read_text(path, &st->text_len, msg, msglen) : NULL;
     if (st->text == NULL) {
         const int s = st->path ? HS_EINVAL : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
         hs_study_free(st);
         return s;
     }
-    reader r = {path, {0}, NULL, msg, msglen};
+    reader r = {.path = path, .msg = msg, .msglen = msglen};
     int s = hs_units_alloc(&r.units, msg, msglen);
     if (s) {
         hs_study_free(st);
@@ -687,8 +754,11 @@ int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen)
     s = load(&r, st, &t);
     config_destroy(&r.cfg);
     hs_units_free(r.units);
+    hsi_expanded_free(&r.exp);
+    free(t.slot);
+    t.slot = NULL;
     if (s) {
-        free(t.v);
+        table_free(&t);
         hs_study_free(st);
         return s;
     }
@@ -705,7 +775,23 @@ void hs_study_free(hs_study *s)
     free(s->text);
     free(s->output_file);
     free(s->cases);
+    for (size_t i = 0; i < s->n_includes; i++) {
+        free(s->include_paths[i]);
+        free(s->include_texts[i]);
+    }
+    free(s->include_paths);
+    free(s->include_texts);
     free(s);
+}
+
+void hs_study_digest(const hs_study *s, char out[32])
+{
+    hsi_digest d = hsi_digest_begin();
+    hsi_digest_str(&d, s->text);
+    for (size_t i = 0; i < s->n_includes; i++) hsi_digest_str(&d, s->include_texts[i]);
+    char hex[HSI_DIGEST_LEN];
+    hsi_digest_hex(&d, hex);
+    snprintf(out, 32, "%s", hex);
 }
 
 const hs_case *hs_study_find(const hs_study *s, const char *name)
@@ -713,6 +799,67 @@ const hs_case *hs_study_find(const hs_study *s, const char *name)
     for (size_t i = 0; i < s->n; i++)
         if (strcmp(s->cases[i].name, name) == 0) return &s->cases[i];
     return NULL;
+}
+
+/* The SI settings of c in the units of the paper, each refused when it is no longer a finite
+ * number there (1e308 s over a time scale below 1 s). */
+static int convert_si(const hs_case *c, double T, double L, hs_run_options *ro, const char **field, char *msg, size_t len)
+{
+    const struct {
+        double si, scale;
+        double *nd;
+        const char *name, *unit;
+    } v[] = {{c->time_step, T, &ro->rk4_step, "rk4_step", "s"},
+             {c->end_time, T, &ro->t_end, "t_end", "s"},
+             {c->max_step, T, &ro->max_step, "max_step", "s"},
+             {c->contact_gap, L, &ro->contact_gap, "contact_gap", "m"},
+             {c->entry_depth, L, &ro->entry_depth, "entry_depth", "m"}};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        if (isnan(v[i].si)) continue; /* not given */
+        *v[i].nd = v[i].si / v[i].scale;
+        if (!isfinite(*v[i].nd))
+            return hs_check_fail(v[i].name, field, msg, len, "%g %s is too large: %g in the model's units",
+                                 v[i].si, v[i].unit, *v[i].nd);
+    }
+    return HS_SUCCESS;
+}
+
+/* The time-related settings of the I/O layer against the run they belong to: the end after
+ * the start, the snapshots inside the run, the planned samples under the cap. t0 and t_end in
+ * units of T (t0 0: the default start). */
+static int check_times(const hs_case *c, const hs_nondim *nd, const hs_run_options *ro, double dt, const char **field,
+                       char *msg, size_t len)
+{
+    const double T = nd->time_scale, t0 = ro->t0 > 0.0 ? ro->t0 : HS_T0_DEFAULT;
+    if (!isnan(c->end_time) && !(ro->t_end > t0))
+        return hs_check_fail("t_end", field, msg, len,
+                             "end time %g s is not after the start of the run (t0 = %g h'/V = %g s)", c->end_time,
+                             t0, t0 * T);
+    for (int i = 0; i < c->n_snapshots; i++) {
+        const double t = c->snapshot_times[i];
+        if (!(t / T > t0))
+            return hs_check_fail("snapshot_times", field, msg, len,
+                                 "%g s is not after the start of the run (t0 = %g s)", t, t0 * T);
+        if (t / T > ro->t_end)
+            return hs_check_fail("snapshot_times", field, msg, len,
+                                 "%g s is after the end time %g s of the run", t, ro->t_end * T);
+    }
+    const double planned = floor((ro->t_end - t0) / dt) + 2.0;
+    if (planned > (double)c->max_samples) {
+        /* the series a sample appends (docs/output.md): 12 scalars at most, 3 strains per probe
+         * and 2 N + 1 modal amplitudes for the elastic shell */
+        const int elastic = c->model.structure == HS_STRUCTURE_ELASTIC;
+        const double per = 8.0 * (12 + (elastic ? 3 * c->n_probes + 2 * c->params.modes + 1 : 0));
+        const double bytes = planned * per;
+        char size[32];
+        if (bytes >= 1e9) snprintf(size, sizeof size, "%.3g GB", bytes / 1e9);
+        else snprintf(size, sizeof size, "%.3g MB", bytes / 1e6);
+        return hs_check_fail("sample_interval", field, msg, len,
+                             "%.0f samples planned (end time %g s, output.sample_interval %g s), about %s uncompressed: "
+                             "more than output.max_samples = %ld; raise output.max_samples, lengthen the interval or "
+                             "shorten solver.end_time", planned, ro->t_end * T, c->sample_interval, size, c->max_samples);
+    }
+    return HS_SUCCESS;
 }
 
 int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd,
@@ -726,14 +873,13 @@ int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *s
     const double T = nd->time_scale, L = nd->length_scale;
     *ro = c->run;
     /* the SI settings, where given (NaN: not given) */
-    if (!isnan(c->time_step)) ro->rk4_step = c->time_step / T;
-    if (!isnan(c->end_time)) ro->t_end = c->end_time / T;
-    if (!isnan(c->max_step)) ro->max_step = c->max_step / T;
-    if (!isnan(c->contact_gap)) ro->contact_gap = c->contact_gap / L;
-    if (!isnan(c->entry_depth)) ro->entry_depth = c->entry_depth / L;
+    if (convert_si(c, T, L, ro, field, msg, msglen)) return HS_EINVAL;
     *sample_interval_nd = c->sample_interval / T;
     for (int i = 0; i < c->n_snapshots; i++) snapshots_nd[i] = c->snapshot_times[i] / T;
     ro->snapshot_times = c->n_snapshots ? snapshots_nd : NULL;
     ro->n_snapshot_times = (size_t)c->n_snapshots;
-    return hs_run_options_check(ro, nd, &c->model, field, msg, msglen);
+    /* the I/O layer's view first: its messages speak in seconds */
+    s = check_times(c, nd, ro, *sample_interval_nd, field, msg, msglen);
+    if (!s) s = hs_run_options_check(ro, nd, &c->model, field, msg, msglen);
+    return s;
 }

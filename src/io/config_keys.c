@@ -81,6 +81,7 @@ static const hsi_key keys[] = {
     REAL("solver.max_step", "s", "max_step", max_step),
     STRING("output.file", 1),
     IO_REAL("output.sample_interval", "s", 0, HUGE_VAL, sample_interval),
+    IO_INT("output.max_samples", 1, 1e15, max_samples),
     IO_LIST("output.probe_angles", "rad", -HS_PI, HS_PI, set_probes, HS_PROBES_MAX),
     IO_LIST("output.snapshot_times", "s", 0, HUGE_VAL, set_snapshots, HS_SNAPSHOTS_MAX),
     IO_INT("output.snapshot_points", 2, 100000, snapshot_points),
@@ -121,6 +122,8 @@ int hsi_key_set_int(const hsi_key *k, hs_case *c, long long v)
 
 int hsi_key_has_field(const hsi_key *k, const char *field)
 {
+    /* a key of the I/O layer is judged under its own name (output.max_samples: max_samples) */
+    if (k->field == NULL) return strcmp(strchr(k->path, '.') + 1, field) == 0;
     const size_t n = strlen(field);
     for (const char *p = k->field; p && *p;) {
         const char *end = strchr(p, ' ');

@@ -44,7 +44,8 @@ const hsi_key *hsi_key_find(const char *path);
 /* Stores a parsed value: a real (SI), an integer or an enum index (checked to fit the member). */
 void hsi_key_set_real(const hsi_key *k, hs_case *c, double v);
 int hsi_key_set_int(const hsi_key *k, hs_case *c, long long v);
-/* 1 if the key is judged by the check of member `field`. */
+/* 1 if the key is judged by the check of member `field` (a key of the I/O layer: `field` is
+ * its name after the section, output.sample_interval: "sample_interval"). */
 int hsi_key_has_field(const hsi_key *k, const char *field);
 
 #endif

@@ -1,5 +1,13 @@
 /* Small HDF5 helpers of the I/O layer (private). Each returns 0 or -1 unless it says otherwise;
- * the readers validate what they read (types, counts) before they allocate. */
+ * the readers validate what they read (types, counts, sizes against the file's) before they
+ * allocate, so that a damaged file gives a message, never a crash.
+ *
+ * Integrity: every file hydroshell creates uses the HDF5 1.8 format or later, whose metadata
+ * (superblock, object headers with their attributes and compact data, B-trees, heaps of link
+ * names) carries checksums HDF5 verifies on every read; numeric datasets of more than one value
+ * are chunked with a Fletcher32 checksum; scalars are compact (inside their checksummed object
+ * header). HDF5 allows no filter on variable-length strings, whose text lives in the global
+ * heap without a checksum: the strings that matter carry a digest of their own (digest.h). */
 #ifndef HYDROSHELL_H5UTIL_H
 #define HYDROSHELL_H5UTIL_H
 
@@ -9,32 +17,49 @@
 /* Variable-length UTF-8 strings, the type of every string hydroshell writes. */
 hid_t hsi_h5_str_type(void);
 
+/* A new file at path (which must not exist), in the checksummed format; link creation order
+ * tracked (the order of runs) when `ordered`. Negative on failure (errno as the system left it). */
+hid_t hsi_h5_create(const char *path, int ordered);
+/* Opens path for reading or writing after checking it the way a user's error message needs:
+ * it exists and is a regular file, no other process is writing it (HDF5 locks files it has
+ * open for writing), it is an HDF5 file. Negative with "path: reason" in msg. */
+hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen);
+
 /* Scalar attributes, replaced if they exist. */
 int hsi_h5_attr_str(hid_t loc, const char *name, const char *value);
 int hsi_h5_attr_double(hid_t loc, const char *name, double v);
-/* A string attribute into out (truncated to len; "" when absent or unreadable: -1). */
+/* A scalar string attribute into out (truncated to len; "" when absent or unreadable: -1). */
 int hsi_h5_read_attr_str(hid_t loc, const char *name, char *out, size_t len);
 /* A scalar numeric attribute as a double (-1 when absent or not a scalar number). */
 int hsi_h5_read_attr_double(hid_t loc, const char *name, double *v);
 
-/* Datasets with a `units` attribute: of any type and rank (data NULL: created only), a
- * scalar double or long, a vector of doubles. */
+/* Datasets with a `units` attribute: of any numeric type and rank (data NULL: created only;
+ * rank 0 compact, else chunked with Fletcher32), a scalar double or long, a vector of doubles. */
 int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims,
                     const void *data, const char *units);
 int hsi_h5_ds_double(hid_t loc, const char *name, double v, const char *units);
 int hsi_h5_ds_long(hid_t loc, const char *name, long v, const char *units);
 int hsi_h5_ds_vector(hid_t loc, const char *name, size_t n, const double *v, const char *units);
+/* Creation properties of an extendable series: chunked, shuffled, deflated, Fletcher32 last. */
+hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk);
 
-/* A 1-D string dataset (units "1") of names[0..n), and reading one back: a malloc'd array
- * of *n malloc'd strings (NULL when absent or unreadable), freed by hsi_h5_free_names. */
+/* A 1-D string dataset (units "1") of names[0..n), with a `digest` attribute over them, and
+ * reading one back: a malloc'd array of *n malloc'd strings (NULL when absent, unreadable,
+ * implausibly long for the file, or not matching its digest), freed by hsi_h5_free_names. */
 int hsi_h5_write_names(hid_t loc, const char *name, const char *const *names, size_t n);
 char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n);
 void hsi_h5_free_names(char **v, size_t n);
 /* A scalar string dataset, malloc'd into *out. */
 int hsi_h5_read_text(hid_t loc, const char *name, char **out);
 
+/* Reads every attribute and every dataset (all of its data, in bounded pieces) of the object
+ * `loc` and everything below it: HDF5 verifies each checksum on the way. 0, or -1 with the
+ * path of the first object that cannot be read in what (relative to loc). */
+int hsi_h5_verify(hid_t loc, char *what, size_t wlen);
+
 /* HS_EINVAL with "path: what: <the system's reason>" when errno names one a user can act on
- * (a full disk, a missing folder, a permission), else "path: what (HDF5 error)". */
+ * (a full disk, a missing folder, a permission, another process's lock), else
+ * "path: what (HDF5 error)". */
 int hsi_h5_fail(char *msg, size_t msglen, const char *what, const char *path);
 
 #endif
