@@ -33,6 +33,10 @@ test('output', output_test, suite : 'unit', timeout : 300)
 # The command line and crash behaviour (h5py from Debian's python3-h5py, hence /usr/bin).
 system_python = find_program('/usr/bin/python3', required : true)
 test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+# No data lost: locking, replacement, damaged files, signals, random kills (bounded counts here;
+# scripts/stress.sh runs the long version).
+test('reliability', system_python, args : [files('test_reliability.py'), hydroshell_exe], suite : 'cli',
+  timeout : 1200)
 # tools/plot on small results files (matplotlib from Debian's python3-matplotlib).
 test('plot', system_python, args : [files('test_plot.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 

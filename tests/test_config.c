@@ -304,9 +304,6 @@ static void hostile(ht *t)
                  "solver.end_time", "too large");
     expect_error(t, "a snapshot at the start", "defaults = {\n  output = { snapshot_times = [\"0 ms\", \"1 ms\"]; };\n};\n",
                  2, "output.snapshot_times", "not after the start");
-    expect_error(t, "a snapshot after the end",
-                 "defaults = {\n  solver = { end_time = \"1 ms\"; };\n  output = { snapshot_times = [\"2 ms\"]; };\n};\n", 3,
-                 "output.snapshot_times", "after the end time");
     expect_error(t, "a validity limit inside the start", "defaults = {\n  model = { max_contact_angle = 1e-4; };\n};\n",
                  2, "model.max_contact_angle", "beyond the limit");
     expect_error(t, "output.file empty", "defaults = {\n  output = { file = \"\"; };\n};\n", 2, "output.file",

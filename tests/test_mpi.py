@@ -66,7 +66,8 @@ def content(path):
 def order(path):
     """Run names in the file's creation order (what `hydroshell info` lists)."""
     r = hydro("info", path)
-    return [line.split()[0] for line in r.stdout.splitlines()[1:] if line.strip()]
+    # the table's rows, between its header and the summary line ("7 runs: ...")
+    return [line.split()[0] for line in r.stdout.splitlines()[1:-1] if line.strip()]
 
 
 def same(a, b):

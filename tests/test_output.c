@@ -291,6 +291,66 @@ static void check_rigid(ht *t, hid_t runs, const hs_params *pr)
     H5Gclose(rs);
 }
 
+typedef struct integrity_ctx {
+    int datasets, checked, unchecked;
+} integrity_ctx;
+
+/* Each dataset is checked on reading: chunked with Fletcher32, or compact (its data inside the
+ * object header, which the 1.8 format checksums), or a variable-length string dataset (no
+ * filter possible; the strings carry a digest). */
+static herr_t integrity(hid_t obj, const char *name, const H5O_info_t *info, void *data)
+{
+    integrity_ctx *c = data;
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    c->datasets++;
+    hid_t d = H5Dopen2(obj, name, H5P_DEFAULT), pl = H5Dget_create_plist(d), ty = H5Dget_type(d);
+    const H5D_layout_t layout = H5Pget_layout(pl);
+    int fletcher = 0;
+    for (int i = 0; i < H5Pget_nfilters(pl); i++) {
+        unsigned flags;
+        size_t nelem = 0;
+        char fname[64];
+        if (H5Pget_filter2(pl, (unsigned)i, &flags, &nelem, NULL, sizeof fname, fname, NULL) == H5Z_FILTER_FLETCHER32)
+            fletcher = 1;
+    }
+    const int vstring = H5Tget_class(ty) == H5T_STRING && H5Tis_variable_str(ty) > 0;
+    if ((layout == H5D_CHUNKED && fletcher) || layout == H5D_COMPACT || vstring) {
+        c->checked++;
+    } else {
+        printf("  unchecked dataset: %s\n", name);
+        c->unchecked++;
+    }
+    H5Tclose(ty);
+    H5Pclose(pl);
+    H5Dclose(d);
+    return 0;
+}
+
+/* The file's integrity: the checksummed format, every dataset checked, the event kind a
+ * variable-length string as docs/output.md says, the digest of every completed run. */
+static void check_integrity(ht *t, hid_t f, hid_t runs)
+{
+    H5F_info2_t fi;
+    memset(&fi, 0, sizeof fi);
+    ht_check(t, H5Fget_info2(f, &fi) >= 0 && fi.super.version >= 2,
+             "superblock version %u (>= 2: the 1.8 format, metadata checksummed)", fi.super.version);
+    integrity_ctx c = {0, 0, 0};
+    H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, integrity, &c);
+    ht_check(t, c.datasets > 100 && c.unchecked == 0, "%d datasets, every one checked on reading (%d unchecked)",
+             c.datasets, c.unchecked);
+    hid_t d = H5Dopen2(runs, "elastic/events", H5P_DEFAULT), ty = H5Dget_type(d);
+    const int k = H5Tget_member_index(ty, "kind");
+    hid_t kt = k >= 0 ? H5Tget_member_type(ty, (unsigned)k) : -1;
+    ht_check(t, kt >= 0 && H5Tget_class(kt) == H5T_STRING && H5Tis_variable_str(kt) > 0,
+             "events.kind is a variable-length string");
+    if (kt >= 0) H5Tclose(kt);
+    H5Tclose(ty);
+    H5Dclose(d);
+    hid_t g = H5Gopen2(runs, "elastic", H5P_DEFAULT);
+    ht_check(t, H5Aexists(g, "digest") > 0, "a completed run carries the digest of its strings");
+    H5Gclose(g);
+}
+
 static void check_file(ht *t, const char *file, const hs_study *st)
 {
     hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -298,6 +358,7 @@ static void check_file(ht *t, const char *file, const hs_study *st)
     check_provenance(t, f);
     hid_t runs = H5Gopen2(f, "runs", H5P_DEFAULT);
     check_runs(t, f, runs);
+    check_integrity(t, f, runs);
     const hs_case *cs = hs_study_find(st, "elastic");
     check_elastic(t, runs, cs);
     check_holding_force(t, runs);
@@ -336,6 +397,39 @@ static void stop_at(void *ctx, const hs_progress *p)
 {
     stopper *s = ctx;
     if (p->done == NULL && strcmp(p->name, s->at) == 0) *s->flag = 1;
+}
+
+/* The same at the run's first sample (t0 > 0), past its start. */
+static void stop_after_start(void *ctx, const hs_progress *p)
+{
+    stopper *s = ctx;
+    if (p->done == NULL && strcmp(p->name, s->at) == 0 && p->time > 0.0) *s->flag = 1;
+}
+
+/* An interrupt is seen at the next step, not at the next sample: with one sample at the start
+ * and the next at the end, a flag raised at the first sample stops the run at once (before,
+ * the run went on to its end and was then marked interrupted all the same). */
+static void interrupt_between_samples(ht *t)
+{
+    const char *cfg = path_in("sparse.cfg");
+    FILE *f = fopen(cfg, "w");
+    fputs("defaults = { model = { modes = 8; }; solver = { end_time = \"2 ms\"; };\n"
+          "             output = { sample_interval = \"2 ms\"; }; };\n", f);
+    fclose(f);
+    hs_study *st = NULL;
+    char msg[1024] = "";
+    if (!ht_check(t, hs_study_load(cfg, &st, msg, sizeof msg) == 0, "sparse config loads (%s)", msg)) return;
+    volatile sig_atomic_t flag = 0;
+    stopper sp = {"sparse", &flag};
+    hs_batch_options bo = {.output = path_in("sparse.h5"), .progress = stop_after_start, .progress_ctx = &sp,
+                           .interrupt = &flag};
+    hs_batch_summary sum;
+    const int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
+    const double end = sum.n ? sum.runs[0].end_time : -1.0;
+    ht_check(t, s == 0 && sum.interrupted == 1 && end >= 0.0 && end < 0.1e-3,
+             "an interrupt between two samples 2 ms apart stops the run at the next step (at %.3g ms)", end * 1e3);
+    hs_batch_summary_free(&sum);
+    hs_study_free(st);
 }
 
 static void reliability(ht *t, const hs_study *st, const char *out)
@@ -461,6 +555,7 @@ int main(void)
     ht_check(&t, exists(out) && !exists(partial) && !exists(scratch), "renamed from .partial; no scratch file left");
     check_file(&t, out, st);
     reliability(&t, st, out);
+    interrupt_between_samples(&t);
     hs_study_free(st);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

@@ -1,5 +1,12 @@
 /* Running a study into one results file: the runs in order, each recorded as it ends, a
- * solver failure recorded in its run while the batch goes on (docs/output.md). */
+ * solver failure recorded in its run while the batch goes on (docs/output.md).
+ *
+ * The files of a batch on OUT (docs/parallel.md): the lock OUT.lock, held for the whole
+ * batch (a second process on OUT refuses before it touches anything); OUT.partial, the results
+ * so far, renamed over OUT when the batch ends; this process's scratch file
+ * OUT.scratch.<pid> (.scratch.<rank>.<pid> under MPI), which only it removes, and new files
+ * OUT.partial.new.<pid>, renamed when whole. A later batch holding the lock removes what a
+ * killed one left of these. */
 #ifndef HYDROSHELL_BATCH_H
 #define HYDROSHELL_BATCH_H
 
@@ -35,16 +42,20 @@ typedef void (*hs_progress_fn)(void *ctx, const hs_progress *p);
 
 typedef struct hs_batch_options {
     const char *output;  /* results file; written as output.partial, renamed when the batch ends */
-    int force;           /* replace an existing output (and output.partial) */
-    int resume;          /* continue output.partial (or output), skipping completed runs */
+    int force;           /* start over: an existing output.partial is replaced at once, an
+                            existing output only when the new batch has ended (renamed over it) */
+    int resume;          /* continue output.partial (or output), skipping the completed runs
+                            that verify; damaged runs are computed again. A resume that is
+                            refused (another config, an unreadable file) changes nothing */
     const char *const *only; /* run only these (NULL: all) */
     size_t n_only;
     int shard_index, shard_count; /* shard_count > 0: only the runs i, i + n, i + 2n, ... of
                                      the selection (hydroshell run --shard i/n) */
     hs_progress_fn progress;
     void *progress_ctx;
-    /* Polled between samples; when it becomes nonzero the current run is stopped and marked
-     * "interrupted", and the batch ends, leaving output.partial for --resume. */
+    /* Polled at every step of a run (hs_run_options.interrupt); when it becomes nonzero the
+     * current run is stopped and marked "interrupted" (a run that reached its end is kept as
+     * completed), and the batch ends, leaving output.partial for --resume. */
     volatile sig_atomic_t *interrupt;
 } hs_batch_options;
 
@@ -53,11 +64,15 @@ typedef struct hs_batch_summary {
     hs_batch_run_info *runs; /* the selected runs, in order (those never reached: absent) */
     size_t completed, failed, interrupted, skipped;
     int partial; /* the batch did not end: results left in output.partial */
+    int kept;    /* with partial: output, an earlier complete file, is still there */
+    char notice[1024]; /* "" or what the user should know: damaged runs a resume computes
+                          again, and where the damaged file was kept */
 } hs_batch_summary;
 
 /* HS_SUCCESS when the batch was carried out (failed and interrupted runs included: see sum);
- * HS_EINVAL with msg for anything that stops it (existing output, unknown --only name, an
- * unwritable or full disk), in which case results already flushed stay intact. */
+ * HS_EINVAL with msg for anything that stops it (existing output, another process on it,
+ * unknown --only name, an unwritable or full disk, a resume refused), in which case results
+ * already flushed stay intact and nothing else was changed. */
 int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg,
                  size_t msglen);
 void hs_batch_summary_free(hs_batch_summary *sum);

@@ -4,6 +4,9 @@
  * copied into the results file only when it ends, followed by a flush. The results file is
  * therefore modified only in two short windows per run (marking it "running", committing it),
  * and a batch killed at any other moment leaves it consistent, every completed run readable.
+ * A file is created under a temporary name and renamed when whole. Every dataset is checked on
+ * reading (Fletcher32 on chunked data, the 1.8 format's metadata checksums on the rest, digests
+ * of their own on the strings), and a reader verifies a run before it trusts it.
  */
 #ifndef HYDROSHELL_OUTPUT_H
 #define HYDROSHELL_OUTPUT_H
@@ -123,12 +126,38 @@ const char *hs_results_config(const hs_results *r);
 const char *hs_results_shard(const hs_results *r);
 /* Run i (< hs_results_count) with the peak inner strain at each probe. */
 int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *run, char *msg, size_t msglen);
+/* Reads every attribute and every byte of run i (so that HDF5 checks each checksum), checks the
+ * digest of its strings and, for a completed run, that it holds what one always holds.
+ * HS_EINVAL with "path: run NAME is damaged: what" if anything fails. */
+int hs_results_run_verify(const hs_results *r, size_t i, char *msg, size_t msglen);
 
 /* Combines shard files (hydroshell run --shard i/n) into out: the same groups, data and order
- * as one batch would have written. Refuses inputs from different configs or run tables, a
- * shard given twice and a run present in two inputs. Runs in no input are left "pending".
- * out must not exist unless force. */
+ * as one batch would have written. Refuses an output that is one of the inputs, inputs from
+ * different configs or run tables, a shard given twice, a run present in two inputs and a run
+ * that does not verify (hs_results_run_verify). Runs in no input are left "pending". out must
+ * not exist unless force; it is written under a new name and renamed over out when whole, so
+ * a failed merge leaves out and every input as they were. */
 int hs_output_merge(const char *out, const char *const *inputs, size_t n, int force, char *msg, size_t msglen);
+
+/* What hs_output_salvage did with each run of the damaged file. */
+typedef struct hs_salvage_run {
+    char name[HS_NAME_MAX];
+    int copied;     /* completed and verified: copied */
+    char why[256];  /* not copied: "not completed", or what is damaged */
+} hs_salvage_run;
+typedef struct hs_salvage_report {
+    hs_salvage_run *runs; /* in the file's order */
+    size_t n, copied, damaged;
+    char note[512];       /* "" or what the new file lacks (a config that could not be read) */
+} hs_salvage_report;
+
+/* Copies every readable completed run of the results file `in` (verified as above) into a new
+ * file `out`, with in's config and run table, and declares the others pending, so that
+ * `hydroshell run CONFIG -o out --resume` computes them. Needs only that HDF5 can open `in`;
+ * the runs are found by its listing or, when that is damaged, by its run table. out must not
+ * exist unless force; it is written under a new name and renamed when whole. */
+int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_report *rep, char *msg, size_t msglen);
+void hs_salvage_report_free(hs_salvage_report *rep);
 
 #ifdef __cplusplus
 }

@@ -23,36 +23,77 @@ static void on_signal(int sig)
     interrupted = 1;
 }
 
+/* Each command's own usage: `hydroshell CMD --help`, and the part of `hydroshell --help`. */
+static const struct command_help {
+    const char *name, *usage, *text;
+} commands[] = {
+    {"run", "run FILE [-o OUT] [--only NAME]... [--shard I/N] [--resume] [--force] [--quiet]",
+     "compute the runs of config FILE into the HDF5 file OUT (default: the config's\n"
+     "output.file, else FILE's name with .h5 in the current directory).\n"
+     "OUT is written as OUT.partial and renamed over OUT when the batch ends; while it\n"
+     "runs, OUT.lock keeps a second hydroshell off OUT (it refuses, changing nothing).\n"
+     "--only NAME  run only NAME (repeatable)\n"
+     "--shard I/N  run only the runs I, I+N, I+2N, ... (0 <= I < N) of the\n"
+     "             selection, for job arrays; combine with `merge`\n"
+     "--resume     continue OUT.partial (or OUT), skipping the completed runs that\n"
+     "             verify; damaged ones are computed again (the damaged file is\n"
+     "             kept as *.damaged). Refused, changing nothing, for another config\n"
+     "             (an edited @include too) or a file whose config cannot be read\n"
+     "--force      start over: OUT.partial is replaced at once, OUT only when the\n"
+     "             new batch has ended\n"
+     "--quiet      no progress on stderr\n"
+     "Under mpirun (mpirun -n K hydroshell run ...) the runs are spread over the\n"
+     "K processes; the file is the same as a serial run's. SIGINT or SIGTERM stops\n"
+     "the current run within one step (exit 130; continue with --resume)."},
+    {"check", "check FILE", "validate FILE and print the expanded run table; computes nothing"},
+    {"merge", "merge OUT SHARD... [--force]",
+     "combine the shard files of one batch into OUT (a new file, renamed over OUT\n"
+     "when whole; never one of the shards). Every run is verified first: a damaged\n"
+     "one stops the merge, naming it"},
+    {"info", "info OUT",
+     "table of the runs in results file OUT: status, regime, end event, peak inner\n"
+     "strain at each probe; every run verified (exit 1 if one is damaged)"},
+    {"salvage", "salvage DAMAGED OUT [--force]",
+     "copy every readable completed run of a damaged results file into the new\n"
+     "file OUT, the others declared pending: `run FILE -o OUT --resume` then\n"
+     "computes them"},
+    {"materials", "materials", "the material presets"},
+};
+
+static void command_usage(FILE *f, const struct command_help *c)
+{
+    fprintf(f, "Usage: hydroshell %s\n", c->usage);
+    for (const char *p = c->text; *p;) {
+        const char *nl = strchr(p, '\n');
+        const int n = nl ? (int)(nl - p) : (int)strlen(p);
+        fprintf(f, "  %.*s\n", n, p);
+        p += n + (nl != NULL);
+    }
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
             "Usage: hydroshell COMMAND [OPTIONS]\n"
             "Water impact of an elastic cylindrical shell on a thin layer (Korobkin's model).\n"
             "\n"
-            "Commands:\n"
-            "  run FILE [-o OUT] [--only NAME]... [--shard I/N] [--resume] [--force] [--quiet]\n"
-            "        compute the runs of config FILE into the HDF5 file OUT (default: the\n"
-            "        config's output.file, else FILE's name with .h5 in the current directory).\n"
-            "        OUT is written as OUT.partial and renamed when the batch ends.\n"
-            "        --only NAME  run only NAME (repeatable)\n"
-            "        --shard I/N  run only the runs I, I+N, I+2N, ... (0 <= I < N) of the\n"
-            "                     selection, for job arrays; combine with `merge`\n"
-            "        --resume     continue OUT.partial (or OUT), skipping completed runs\n"
-            "        --force      replace an existing OUT\n"
-            "        --quiet      no progress on stderr\n"
-            "        Under mpirun (mpirun -n K hydroshell run ...) the runs are spread over the\n"
-            "        K processes; the file is the same as a serial run's.\n"
-            "  check FILE    validate FILE and print the expanded run table; computes nothing\n"
-            "  merge OUT SHARD... [--force]\n"
-            "                combine the shard files of one batch into OUT\n"
-            "  info OUT      table of the runs in results file OUT: status, regime, end event,\n"
-            "                peak inner strain at each probe\n"
-            "  materials     the material presets\n"
+            "Commands (hydroshell COMMAND --help for one):\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+        const struct command_help *c = &commands[i];
+        fprintf(f, "  %s\n", c->usage);
+        for (const char *p = c->text; *p;) {
+            const char *nl = strchr(p, '\n');
+            const int n = nl ? (int)(nl - p) : (int)strlen(p);
+            fprintf(f, "        %.*s\n", n, p);
+            p += n + (nl != NULL);
+        }
+    }
+    fprintf(f,
             "  --help        this text;  --version  the version\n"
             "\n"
-            "Exit status: 0 success; 1 error (bad config, unwritable output, ...); 2 bad usage;\n"
-            "3 some runs failed (recorded in OUT); 130 interrupted by SIGINT/SIGTERM (resume\n"
-            "with --resume).\n"
+            "Exit status: 0 success; 1 error (bad config, unwritable output, a file in use or\n"
+            "damaged, ...); 2 bad usage; 3 some runs failed (recorded in OUT); 130 interrupted\n"
+            "by SIGINT/SIGTERM (resume with --resume).\n"
             "Documentation: docs/config.md, docs/output.md, docs/parallel.md.\n");
 }
 
@@ -115,6 +156,23 @@ static int cmd_check(const char *path)
         printf("%-20s %-9s %8.4g %8.4g %8.4g %6d %-7s %-17s %s\n", c->name, c->material, c->params.thickness * 1e3,
                c->params.depth * 1e3, c->params.velocity, c->params.modes, hs_structure_name(c->model.structure), integ,
                tol);
+    }
+    /* what a run will not record: snapshot times after its end time (the others, before it,
+     * are refused by the reader) */
+    size_t noted = 0;
+    for (size_t i = 0; i < st->n && noted < 20; i++) {
+        const hs_case *c = &st->cases[i];
+        hs_nondim nd;
+        hs_run_options ro;
+        double dt, snaps[HS_SNAPSHOTS_MAX];
+        if (hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, NULL, 0)) continue;
+        for (int k = 0; k < c->n_snapshots; k++)
+            if (snaps[k] > ro.t_end) {
+                printf("note: run '%s': snapshot at %g ms is after its end time %g ms, and not taken\n", c->name,
+                       c->snapshot_times[k] * 1e3, ro.t_end * nd.time_scale * 1e3);
+                if (++noted == 20) printf("note: (further notes left out)\n");
+                break;
+            }
     }
     hs_study_free(st);
     return EXIT_OK;
@@ -180,6 +238,29 @@ typedef struct run_args {
     size_t n_only;
 } run_args;
 
+/* A decimal integer in [0, INT_MAX] spanning [s, end); -1 if not. */
+static long long decimal(const char *s, const char *end)
+{
+    if (s == end || end - s > 10) return -1;
+    long long v = 0;
+    for (const char *p = s; p < end; p++) {
+        if (*p < '0' || *p > '9') return -1;
+        v = 10 * v + (*p - '0');
+    }
+    return v <= 2147483647LL ? v : -1;
+}
+
+/* "I/N" with 0 <= I < N, both decimal ints: sscanf's %d would wrap 4294967297 to 1. */
+static int parse_shard(const char *text, int *i, int *n)
+{
+    const char *slash = strchr(text, '/');
+    if (slash == NULL) return -1;
+    const long long a = decimal(text, slash), b = decimal(slash + 1, slash + strlen(slash));
+    if (a < 0 || b < 1 || a >= b) return -1;
+    *i = (int)a, *n = (int)b;
+    return 0;
+}
+
 /* Parses the arguments after `run`; EXIT_OK or EXIT_USAGE (after a message). */
 static int parse_run_args(int argc, char **argv, run_args *a)
 {
@@ -192,10 +273,9 @@ static int parse_run_args(int argc, char **argv, run_args *a)
             if (i + 1 >= argc) return die_usage("%s needs a run name", arg);
             a->only[a->n_only++] = argv[++i];
         } else if (strcmp(arg, "--shard") == 0) {
-            char tail;
-            if (i + 1 >= argc || sscanf(argv[i + 1], "%d/%d%c", &a->shard_i, &a->shard_n, &tail) != 2 ||
-                a->shard_n < 1 || a->shard_i < 0 || a->shard_i >= a->shard_n)
-                return die_usage("--shard needs I/N with 0 <= I < N (got '%s')", i + 1 < argc ? argv[i + 1] : "");
+            if (i + 1 >= argc || parse_shard(argv[i + 1], &a->shard_i, &a->shard_n))
+                return die_usage("--shard needs I/N with 0 <= I < N < 2^31, in decimal (got '%s')",
+                                 i + 1 < argc ? argv[i + 1] : "");
             i++;
         } else if (strcmp(arg, "--resume") == 0) {
             a->resume = 1;
@@ -224,6 +304,9 @@ static void catch_signals(void)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* a file-size limit (ulimit -f) then makes the write fail with EFBIG, reported as the
+     * write error it is, instead of killing the process without a word */
+    signal(SIGXFSZ, SIG_IGN);
 }
 
 /* The summary table on stdout, and the exit status. */
@@ -243,12 +326,14 @@ static int report(const hs_batch_summary *sum, const char *out, int status, cons
     }
     printf("%zu completed, %zu failed, %zu interrupted, %zu skipped -> %s%s\n", sum->completed, sum->failed,
            sum->interrupted, sum->skipped, out, sum->partial ? ".partial" : "");
+    if (sum->notice[0]) fprintf(stderr, "hydroshell: note: %s\n", sum->notice);
     if (status) {
         fprintf(stderr, "hydroshell: %s\n", msg);
         return EXIT_ERROR;
     }
     if (sum->partial) {
-        fprintf(stderr, "hydroshell: interrupted; results so far in %s.partial (continue with --resume)\n", out);
+        fprintf(stderr, "hydroshell: interrupted; results so far in %s.partial (continue with --resume)%s%s%s\n", out,
+                sum->kept ? "; " : "", sum->kept ? out : "", sum->kept ? ", the earlier results, is kept until then" : "");
         return EXIT_INTERRUPTED;
     }
     return sum->failed ? EXIT_RUNS_FAILED : EXIT_OK;
@@ -288,8 +373,8 @@ static int cmd_run(int argc, char **argv, int rank, int size)
         if (ps.tty && !a.quiet) fprintf(stderr, "\r\033[K");
         rc = report(&sum, a.out, s, msg);
     } else {
-        /* the other ranks computed; rank 0 reports */
-        rc = s ? EXIT_ERROR : EXIT_OK;
+        /* the other ranks computed; rank 0 reports (every rank exits as rank 0 does) */
+        rc = s ? EXIT_ERROR : sum.partial ? EXIT_INTERRUPTED : EXIT_OK;
     }
     hs_batch_summary_free(&sum);
     hs_study_free(st);
@@ -324,6 +409,35 @@ static int cmd_merge(int argc, char **argv)
         return EXIT_ERROR;
     }
     printf("merged %zu shard%s into %s\n", n, n == 1 ? "" : "s", out);
+    return EXIT_OK;
+}
+
+static int cmd_salvage(int argc, char **argv)
+{
+    int force = 0;
+    const char *in = NULL, *out = NULL;
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--force") == 0) force = 1;
+        else if (argv[i][0] == '-' && argv[i][1] != '\0') return die_usage("salvage: unknown option '%s'", argv[i]);
+        else if (in == NULL) in = argv[i];
+        else if (out == NULL) out = argv[i];
+        else return die_usage("salvage: one damaged file and one new file only (extra '%s')", argv[i]);
+    }
+    if (out == NULL) return die_usage("%s", "salvage needs DAMAGED and OUT");
+    char msg[1024];
+    hs_salvage_report rep;
+    if (hs_output_salvage(in, out, force, &rep, msg, sizeof msg)) {
+        fprintf(stderr, "hydroshell: %s\n", msg);
+        return EXIT_ERROR;
+    }
+    for (size_t i = 0; i < rep.n; i++) {
+        const hs_salvage_run *x = &rep.runs[i];
+        printf("%-20s %s%s%s\n", x->name, x->copied ? "copied" : "not copied", x->copied ? "" : ": ", x->why);
+    }
+    printf("%zu of %zu runs copied into %s; the others are pending (hydroshell run CONFIG -o %s --resume "
+           "computes them)\n", rep.copied, rep.n, out, out);
+    if (rep.note[0]) fprintf(stderr, "hydroshell: note: %s\n", rep.note);
+    hs_salvage_report_free(&rep);
     return EXIT_OK;
 }
 
@@ -364,12 +478,18 @@ static int dispatch(int argc, char **argv, int rank, int size)
         return EXIT_OK;
     }
     for (int i = 2; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++)
+                if (strcmp(cmd, commands[k].name) == 0) {
+                    command_usage(stdout, &commands[k]);
+                    return EXIT_OK;
+                }
             usage(stdout);
             return EXIT_OK;
         }
     if (strcmp(cmd, "run") == 0) return cmd_run(argc - 2, argv + 2, rank, size);
     if (strcmp(cmd, "merge") == 0) return cmd_merge(argc - 2, argv + 2);
+    if (strcmp(cmd, "salvage") == 0) return cmd_salvage(argc - 2, argv + 2);
     if (strcmp(cmd, "check") == 0) {
         if (argc != 3) return die_usage("%s", "check takes one config file");
         return cmd_check(argv[2]);
@@ -378,6 +498,9 @@ static int dispatch(int argc, char **argv, int rank, int size)
         if (argc != 3) return die_usage("%s", "info takes one results file");
         return hs_cli_info(argv[2]) ? EXIT_ERROR : EXIT_OK;
     }
-    if (strcmp(cmd, "materials") == 0) return cmd_materials();
+    if (strcmp(cmd, "materials") == 0) {
+        if (argc != 2) return die_usage("%s", "materials takes no argument");
+        return cmd_materials();
+    }
     return die_usage("unknown command '%s'", cmd);
 }

@@ -13,6 +13,8 @@
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/output.h"
 #include "batch_impl.h"
+#include "lock.h"
+#include "output_impl.h"
 
 /* What the observer needs to turn the model's point into a sample. */
 typedef struct recorder {
@@ -30,10 +32,6 @@ typedef struct recorder {
 static int record_sample(void *ctx, double t, const double *y, hs_model *m)
 {
     recorder *r = ctx;
-    if (r->opt->interrupt && *r->opt->interrupt) {
-        r->interrupted = 1;
-        return 1;
-    }
     const hs_nondim *nd = r->nd;
     const double L = nd->length_scale, V = nd->velocity_scale, P = nd->pressure_scale, T = nd->time_scale;
     const hs_flow *f = hs_model_flow(m);
@@ -106,36 +104,157 @@ static int record_snapshot(void *ctx, double t, const double *y, hs_model *m)
 static int exists(const char *path)
 {
     struct stat sb;
-    return stat(path, &sb) == 0;
+    return lstat(path, &sb) == 0;
+}
+
+/* A path the batch may create, rename over or replace: absent or a regular file. */
+static int regular_or_absent(const char *path, char *msg, size_t msglen)
+{
+    struct stat sb;
+    if (lstat(path, &sb) != 0 || S_ISREG(sb.st_mode)) return HS_SUCCESS;
+    return hs_error(msg, msglen, HS_EINVAL, "%s is not a regular file (%s): hydroshell writes results only to regular "
+                    "files; nothing was changed", path, S_ISDIR(sb.st_mode) ? "a folder" : S_ISLNK(sb.st_mode) ? "a symbolic link"
+                    : "a device, FIFO or socket");
+}
+
+/* A new .partial: made complete (runs declared, flushed) under this process's own name, then
+ * renamed over `partial`, so that no .partial is ever a file cut short in its creation. */
+static int create_partial(const hs_study *st, const hsi_selection *sel, const char *partial, hs_output **o, char *msg,
+                          size_t msglen)
+{
+    char *fresh = hsi_own_path(partial, ".new");
+    if (fresh == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    /* a plain open first, for an error message the OS words (no directory, no permission) */
+    const int fd = open(fresh, O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd < 0) {
+        const int e = errno;
+        free(fresh);
+        return hs_error(msg, msglen, HS_EINVAL, "%s: cannot create: %s", partial, strerror(e));
+    }
+    close(fd);
+    unlink(fresh);
+    int s = hs_output_create(fresh, st, sel->names, sel->n_table, sel->shard[0] ? sel->shard : NULL, o, msg, msglen);
+    for (size_t i = 0; !s && i < sel->n; i++) s = hs_output_run_declare(*o, sel->runs[i]->name, msg, msglen);
+    if (!s) s = hsi_output_rename(*o, partial, msg, msglen);
+    if (s && *o) {
+        char m2[256];
+        hs_output_close(*o, m2, sizeof m2);
+        *o = NULL;
+        unlink(fresh);
+    }
+    free(fresh);
+    return s;
+}
+
+/* A name for the damaged file a repair keeps: src.damaged, or src.damaged.N. */
+static char *damaged_name(const char *src)
+{
+    char *p = hsi_batch_path(src, ".damaged");
+    for (int k = 1; p && exists(p) && k < 1000; k++) {
+        free(p);
+        char suffix[32];
+        snprintf(suffix, sizeof suffix, ".damaged.%d", k);
+        p = hsi_batch_path(src, suffix);
+    }
+    return p;
+}
+
+/* --resume of src (OUT.partial, or a complete OUT): checked read-only first (the config's
+ * identity, every completed run verified), so that a refusal changes nothing; then continued
+ * in place if every run is sound, or rebuilt from its sound runs if not. */
+static int resume_from(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, const char *src,
+                       const char *partial, hs_output **o, char *notice, size_t nlen, char *msg, size_t msglen)
+{
+    const char *shard = sel->shard[0] ? sel->shard : NULL;
+    hs_results *r = NULL;
+    char why[1024];
+    if (hsi_results_open(src, 1, &r, why, sizeof why))
+        return hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s; no run can be read from it, and nothing was changed "
+                        "(move it away, or start over with --force)", why);
+    hsi_scan sc = {0};
+    int s = hsi_results_scan(r, &sc, msg, msglen);
+    const int id = s ? s : hsi_output_identity(r->file, src, st, sel->names, sel->n_table, shard, why, sizeof why);
+    if (!s && id) {
+        /* refused: a damaged identity says what can still be saved, another config does not */
+        char good[512];
+        hsi_scan_names(&sc, HSI_RUN_GOOD, good, sizeof good);
+        if (id == HSI_DAMAGED && sc.good)
+            s = hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s. Its %zu completed run%s that can still be read (%s) "
+                         "can be copied with `hydroshell salvage %s NEW.h5` and resumed from there; nothing was changed",
+                         why, sc.good, sc.good == 1 ? "" : "s", good, src);
+        else if (id == HSI_DAMAGED)
+            s = hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s, and no completed run can be read from it; nothing "
+                         "was changed", why);
+        else
+            s = hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s; nothing was changed (resume with the config it was "
+                         "written from, write elsewhere with -o, or start over with --force, which keeps %s until the "
+                         "new batch has ended)", why, opt->output);
+    }
+    if (!s && (sc.damaged || !r->listed || !r->table)) {
+        /* a new .partial from the sound runs; the damaged file is kept beside it */
+        char rwhy[256];
+        snprintf(rwhy, sizeof rwhy, "%s", r->why[0] ? r->why : "its list of runs is damaged");
+        char *fresh = hsi_own_path(partial, ".new"), *keep = damaged_name(src);
+        if (fresh == NULL || keep == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+        if (!s) s = hsi_output_rebuild(r, &sc, fresh, st, sel->names, sel->n_table, shard, o, msg, msglen);
+        hs_results_close(r);
+        r = NULL;
+        if (!s && rename(src, keep))
+            s = hs_error(msg, msglen, HS_EINVAL, "cannot keep the damaged %s as %s: %s", src, keep, strerror(errno));
+        if (!s) s = hsi_output_rename(*o, partial, msg, msglen);
+        if (s && *o) {
+            char m2[256];
+            hs_output_close(*o, m2, sizeof m2);
+            *o = NULL;
+            unlink(fresh);
+        }
+        if (!s) {
+            char bad[512];
+            hsi_scan_names(&sc, HSI_RUN_DAMAGED, bad, sizeof bad);
+            const hsi_scan_run *first = NULL;
+            for (size_t i = 0; i < sc.n && !first; i++)
+                if (sc.runs[i].state == HSI_RUN_DAMAGED) first = &sc.runs[i];
+            if (first)
+                snprintf(notice, nlen, "%s: run%s %s damaged (%s: %s) and computed again; the damaged file is kept as %s",
+                         src, sc.damaged == 1 ? "" : "s", bad, first->name, first->why, keep);
+            else
+                snprintf(notice, nlen, "%s: %s; rebuilt from its %zu sound runs, the damaged file kept as %s", src,
+                         rwhy, sc.good, keep);
+        }
+        free(fresh);
+        free(keep);
+    } else if (!s) {
+        hs_results_close(r);
+        r = NULL;
+        if (strcmp(src, partial) != 0 && rename(src, partial))
+            s = hs_error(msg, msglen, HS_EINVAL, "%s: cannot rename to %s: %s", src, partial, strerror(errno));
+        if (!s) s = hs_output_open(partial, st, sel->names, sel->n_table, shard, o, msg, msglen);
+    }
+    hs_results_close(r);
+    hsi_scan_free(&sc);
+    return s;
 }
 
 int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, const char *partial,
-                  hs_output **o, char *msg, size_t msglen)
+                   hs_output **o, char *notice, size_t nlen, char *msg, size_t msglen)
 {
     const char *out = opt->output;
-    const char *shard = sel->shard[0] ? sel->shard : NULL;
-    int s = -1;
-    if (opt->resume) {
-        if (!exists(partial) && exists(out) && rename(out, partial))
-            return hs_error(msg, msglen, HS_EINVAL, "%s: cannot rename to %s: %s", out, partial, strerror(errno));
-        if (exists(partial)) s = hs_output_open(partial, st, sel->names, sel->n_table, shard, o, msg, msglen);
-    } else if (exists(out) || exists(partial)) {
-        if (!opt->force)
-            return hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it or --resume to continue it",
-                            exists(out) ? out : partial);
-        if ((exists(out) && unlink(out)) || (exists(partial) && unlink(partial)))
-            return hs_error(msg, msglen, HS_EINVAL, "cannot remove the old %s: %s", out, strerror(errno));
-    }
-    if (s < 0) {
-        /* a plain open first, for an error message the OS words (no directory, no permission) */
-        const int fd = open(partial, O_WRONLY | O_CREAT | O_EXCL, 0644);
-        if (fd < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: cannot create: %s", partial, strerror(errno));
-        close(fd);
-        unlink(partial);
-        s = hs_output_create(partial, st, sel->names, sel->n_table, shard, o, msg, msglen);
+    *o = NULL;
+    int s = regular_or_absent(out, msg, msglen);
+    if (!s) s = regular_or_absent(partial, msg, msglen);
+    if (s) return s;
+    const char *src = exists(partial) ? partial : exists(out) ? out : NULL;
+    if (opt->resume && src) {
+        s = resume_from(st, opt, sel, src, partial, o, notice, nlen, msg, msglen);
+    } else if (src && !opt->force && !opt->resume) {
+        return hs_error(msg, msglen, HS_EINVAL, "%s exists; use --resume to continue it, or --force to start over (an "
+                        "existing %s is replaced only when the new batch has ended)", src, out);
+    } else {
+        s = create_partial(st, sel, partial, o, msg, msglen);
     }
     for (size_t i = 0; !s && i < sel->n; i++) s = hs_output_run_declare(*o, sel->runs[i]->name, msg, msglen);
-    if (!s && opt->resume && !shard) s = hs_output_update_table(*o, msg, msglen);
+    if (!s && opt->resume && !sel->shard[0]) s = hs_output_update_table(*o, msg, msglen);
+    if (!s) s = hsi_output_flush(*o, msg, msglen);
     if (s && *o) {
         char m2[256];
         hs_output_close(*o, m2, sizeof m2);
@@ -196,6 +315,7 @@ int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_opti
     hs_run_result res = {.regime = HS_REGIME_FAILED, .end = {.kind = HS_EVENT_FAILURE}};
     recorder r = {0};
     int s = hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, res.message, sizeof res.message);
+    ro.interrupt = opt->interrupt;
     if (!s) s = hs_model_alloc(&nd, &c->model, &m, res.message, sizeof res.message);
     if (!s) {
         y = calloc(hs_model_layout(m).size, sizeof *y);
@@ -211,6 +331,9 @@ int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_opti
         ro.snapshot_observer = record_snapshot;
         if (opt->progress) opt->progress(opt->progress_ctx, &r.progress);
         hs_run(m, &ro, dt, record_sample, &r, y, &res);
+        /* a run the signal stopped; one that reached its end before the signal was seen is
+         * complete, and kept */
+        r.interrupted = opt->interrupt && *opt->interrupt && res.regime == HS_REGIME_FAILED;
         if (r.write_failed) {
             write_error = 1;
             hs_error(msg, msglen, HS_EINVAL, "%s: cannot write the scratch file (disk full?)", scratch);
@@ -297,14 +420,27 @@ void hsi_batch_selection_free(hsi_selection *sel)
 }
 
 int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
-                   char *msg, size_t msglen)
+                    char *msg, size_t msglen)
 {
     char m2[512];
     if (o && hs_output_close(o, m2, sizeof m2) && !status) status = hs_error(msg, msglen, HS_EINVAL, "%s", m2);
     if (status && o) sum->partial = 1;
+    /* the one moment an earlier complete output is replaced: by the whole new file, at once */
     if (!status && !sum->partial && rename(partial, opt->output))
         status = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", partial, opt->output, strerror(errno));
+    if (sum->partial) sum->kept = exists(opt->output);
     return status;
+}
+
+int hsi_batch_check_output(const char *out, char *msg, size_t msglen)
+{
+    const size_t n = strlen(out);
+    const char *base = strrchr(out, '/');
+    base = base ? base + 1 : out;
+    if (n == 0 || base[0] == '\0' || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
+        return hs_error(msg, msglen, HS_EINVAL, "the output \"%s\" names no file (a results file's name, e.g. "
+                        "study.h5)", out);
+    return HS_SUCCESS;
 }
 
 char *hsi_batch_path(const char *path, const char *suffix)
@@ -319,17 +455,26 @@ int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summa
 {
     memset(sum, 0, sizeof *sum);
     hsi_selection sel;
-    if (hsi_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
-    char *partial = hsi_batch_path(opt->output, ".partial"), *scratch = hsi_batch_path(opt->output, ".scratch");
+    if (hsi_batch_check_output(opt->output, msg, msglen) || hsi_batch_select(st, opt, &sel, msg, msglen))
+        return HS_EINVAL;
+    /* the lock first: a process that cannot take it must not touch a file, not even a scratch */
+    hsi_lock *lock;
+    if (hsi_lock_take(opt->output, &lock, msg, msglen)) {
+        hsi_batch_selection_free(&sel);
+        return HS_EINVAL;
+    }
+    hsi_lock_clean(opt->output);
+    char *partial = hsi_batch_path(opt->output, ".partial"), *scratch = hsi_own_path(opt->output, ".scratch");
     sum->runs = calloc(sel.n ? sel.n : 1, sizeof *sum->runs);
     if (partial == NULL || scratch == NULL || sum->runs == NULL) {
         free(partial), free(scratch);
         free(sum->runs), sum->runs = NULL;
         hsi_batch_selection_free(&sel);
+        hsi_lock_release(lock);
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     hs_output *o = NULL;
-    int s = hsi_batch_open(st, opt, &sel, partial, &o, msg, msglen);
+    int s = hsi_batch_open(st, opt, &sel, partial, &o, sum->notice, sizeof sum->notice, msg, msglen);
     for (size_t i = 0; !s && i < sel.n; i++) {
         if (opt->interrupt && *opt->interrupt) {
             sum->partial = 1;
@@ -353,10 +498,11 @@ int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summa
         if (hsi_batch_tally(sum, &info)) break;
     }
     s = hsi_batch_close(opt, o, partial, sum, s, msg, msglen);
-    unlink(scratch);
+    unlink(scratch); /* this process's own */
     free(partial);
     free(scratch);
     hsi_batch_selection_free(&sel);
+    hsi_lock_release(lock);
     return s;
 }
 

@@ -21,9 +21,13 @@ typedef struct hsi_selection {
 int hsi_batch_select(const hs_study *st, const hs_batch_options *opt, hsi_selection *sel, char *msg, size_t msglen);
 void hsi_batch_selection_free(hsi_selection *sel);
 
-/* Opens or creates opt->output + ".partial" as --force/--resume say, and declares the runs. */
+/* The output path names a file (not "", not a folder's name). */
+int hsi_batch_check_output(const char *out, char *msg, size_t msglen);
+
+/* Opens or creates opt->output + ".partial" as --force/--resume say (with the lock of
+ * opt->output held), and declares the runs; a repair made by a resume is described in notice. */
 int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, const char *partial,
-                  hs_output **o, char *msg, size_t msglen);
+                   hs_output **o, char *notice, size_t nlen, char *msg, size_t msglen);
 
 /* 1 (and info as a skipped run) if --resume finds run `name` completed in o. */
 int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char *name, hs_batch_run_info *info);
@@ -44,7 +48,7 @@ int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);
 /* path + suffix, malloc'd (NULL when out of memory): OUT.partial, OUT.scratch, ... */
 char *hsi_batch_path(const char *path, const char *suffix);
 
-/* Renames partial to the output when the batch ended; removes scratch files. */
+/* Closes the file and renames partial over the output when the batch ended. */
 int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
                    char *msg, size_t msglen);
 

@@ -9,6 +9,7 @@
 
 #include "batch_impl.h"
 #include "hydroshell/error.h"
+#include "lock.h"
 
 int hs_batch_mpi_launched(void)
 {
@@ -54,6 +55,7 @@ enum { TAG_DONE = 1, TAG_ASSIGN = 2 };
 /* A finished run as a worker reports it (index -1: the first request, no run). */
 typedef struct wire {
     int index, status, regime, event, has_data, write_error;
+    long pid; /* the worker's: its scratch file is OUT.scratch.<rank>.<pid> */
     double end_time, wall;
     char message[256];
     char error[512];
@@ -69,10 +71,11 @@ int hs_batch_mpi_init(int *argc, char ***argv, int *rank, int *size)
 
 void hs_batch_mpi_finalize(void) { MPI_Finalize(); }
 
-static char *scratch_of(const char *out, int rank)
+/* A process's own scratch file: ranks on different hosts may share a pid, not a rank. */
+static char *scratch_of(const char *out, int rank, long pid)
 {
-    char suffix[32];
-    snprintf(suffix, sizeof suffix, ".scratch.%d", rank);
+    char suffix[48];
+    snprintf(suffix, sizeof suffix, ".scratch.%d.%ld", rank, pid);
     return hsi_batch_path(out, suffix);
 }
 
@@ -141,7 +144,7 @@ static void service(coordinator *c, const wire *w, int src)
             if (!c->fatal) hs_error(c->msg, c->msglen, HS_EINVAL, "rank %d: %s", src, w->error);
             c->stop = c->fatal = 1;
         } else if (!c->fatal) {
-            char *scratch = scratch_of(c->opt->output, src);
+            char *scratch = scratch_of(c->opt->output, src, w->pid);
             if (scratch == NULL || hsi_batch_commit(c->o, &info, scratch, w->has_data, c->msg, c->msglen))
                 c->stop = c->fatal = 1;
             else record(c, k, &info);
@@ -183,12 +186,19 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
 {
     char *partial = hsi_batch_path(opt->output, ".partial");
     coordinator c = {.opt = opt, .sel = sel, .active = size - 1, .msg = msg, .msglen = msglen};
-    int s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, msg, msglen)
-                    : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    /* rank 0 holds the lock for the whole job, taken before any file is touched; the workers
+     * create their scratch files only after the broadcast below */
+    hsi_lock *lock = NULL;
+    int s = hsi_batch_check_output(opt->output, msg, msglen);
+    if (!s) s = hsi_lock_take(opt->output, &lock, msg, msglen);
+    if (!s) hsi_lock_clean(opt->output);
+    if (!s) s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, sum->notice, sizeof sum->notice, msg, msglen)
+                        : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     int ok = s == HS_SUCCESS;
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD); /* the workers wait for it, whatever happened */
     if (!ok) {
         free(partial);
+        hsi_lock_release(lock);
         return s;
     }
     c.todo = calloc(sel->n + 1, sizeof *c.todo);
@@ -206,7 +216,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
             c.todo[c.ntodo++] = i;
         }
     }
-    char *scratch = scratch_of(opt->output, 0);
+    char *scratch = scratch_of(opt->output, 0, (long)getpid());
     if (!scratch && !s) {
         s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
         c.stop = c.fatal = 1;
@@ -243,6 +253,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     }
     if (opt->interrupt && *opt->interrupt) sum->partial = 1;
     s = hsi_batch_close(opt, c.o, partial, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
+    hsi_lock_release(lock);
     free(partial);
     free(c.todo);
     free(c.info);
@@ -256,12 +267,13 @@ static int run_worker(const hs_study *st, const hs_batch_options *opt, const hsi
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (!ok) return HS_EINVAL;
     (void)st;
-    char *scratch = scratch_of(opt->output, rank);
+    char *scratch = scratch_of(opt->output, rank, (long)getpid());
     hs_batch_options mine = *opt;
     mine.progress = NULL; /* progress comes from rank 0 */
     wire w;
     memset(&w, 0, sizeof w);
     w.index = -1;
+    w.pid = (long)getpid();
     for (;;) {
         MPI_Send(&w, (int)sizeof w, MPI_BYTE, 0, TAG_DONE, MPI_COMM_WORLD);
         int k;
@@ -269,6 +281,7 @@ static int run_worker(const hs_study *st, const hs_batch_options *opt, const hsi
         if (k < 0) break;
         memset(&w, 0, sizeof w);
         w.index = k;
+        w.pid = (long)getpid();
         hs_batch_run_info info;
         if (scratch == NULL) {
             w.write_error = 1;
@@ -304,6 +317,7 @@ int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_s
     int all[2] = {s, sum->partial};
     MPI_Bcast(all, 2, MPI_INT, 0, MPI_COMM_WORLD);
     if (rank != 0 && all[0]) hs_error(msg, msglen, HS_EINVAL, "the batch failed (rank 0 reports why)");
+    if (rank != 0) sum->partial = all[1]; /* so that every process exits with the same status */
     return all[0];
 }
 

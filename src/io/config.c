@@ -825,8 +825,10 @@ static int convert_si(const hs_case *c, double T, double L, hs_run_options *ro, 
 }
 
 /* The time-related settings of the I/O layer against the run they belong to: the end after
- * the start, the snapshots inside the run, the planned samples under the cap. t0 and t_end in
- * units of T (t0 0: the default start). */
+ * the start, the snapshots after the start, the planned samples under the cap. t0 and t_end
+ * in units of T (t0 0: the default start). A snapshot after the end time is allowed (a layer's
+ * snapshots apply to runs of every length, and runs end early at events anyway): `check`
+ * lists those a run will not take. */
 static int check_times(const hs_case *c, const hs_nondim *nd, const hs_run_options *ro, double dt, const char **field,
                        char *msg, size_t len)
 {
@@ -840,9 +842,6 @@ static int check_times(const hs_case *c, const hs_nondim *nd, const hs_run_optio
         if (!(t / T > t0))
             return hs_check_fail("snapshot_times", field, msg, len,
                                  "%g s is not after the start of the run (t0 = %g s)", t, t0 * T);
-        if (t / T > ro->t_end)
-            return hs_check_fail("snapshot_times", field, msg, len,
-                                 "%g s is after the end time %g s of the run", t, ro->t_end * T);
     }
     const double planned = floor((ro->t_end - t0) / dt) + 2.0;
     if (planned > (double)c->max_samples) {

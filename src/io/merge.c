@@ -4,26 +4,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "hydroshell/error.h"
+#include "lock.h"
 #include "output_impl.h"
-
-/* The dimension-scale attributes of a copied run point into the file it came from: dropped,
- * then made again in the destination by hsi_output_scales. */
-static herr_t strip_one(hid_t obj, const char *name, const H5O_info_t *info, void *data)
-{
-    (void)data;
-    if (info->type != H5O_TYPE_DATASET) return 0;
-    hid_t d = H5Dopen2(obj, name, H5P_DEFAULT);
-    if (d < 0) return -1;
-    static const char *const attrs[] = {"DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"};
-    int s = 0;
-    for (size_t i = 0; !s && i < 4; i++)
-        if (H5Aexists(d, attrs[i]) > 0) s = H5Adelete(d, attrs[i]) < 0;
-    H5Dclose(d);
-    return s ? -1 : 0;
-}
 
 /* Opens the inputs and checks that they are distinct shards of one batch: written with
  * --shard, from the same config, with the same run table and shard count. */
@@ -75,55 +61,90 @@ static int find_owners(hs_results *const *in, size_t n, int *owner, char *msg, s
     return HS_SUCCESS;
 }
 
-/* Copies run `name` of src into o, with its scales made again there. */
-static int copy_run(hs_output *o, const hs_results *src, const char *name, char *msg, size_t msglen)
-{
-    errno = 0;
-    if (H5Ocopy(src->runs, name, o->runs, name, H5P_DEFAULT, H5P_DEFAULT) < 0)
-        return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
-    hid_t g = H5Gopen2(o->runs, name, H5P_DEFAULT);
-    const int s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || hsi_output_scales(g);
-    if (g >= 0) H5Gclose(g);
-    return s ? hsi_h5_fail(msg, msglen, "cannot copy a run", o->path) : HS_SUCCESS;
-}
-
-/* The merged file: the first input's config and table, each run copied from its owner, the
- * runs no shard holds left pending. */
-static int write_merged(const char *out, hs_results *const *in, const int *owner, char *msg, size_t msglen)
+/* Verifies every run the merged file will take (every byte and digest), so that merge never
+ * carries damaged data into a file that looks whole. */
+static int verify_owned(hs_results *const *in, const int *owner, char *msg, size_t msglen)
 {
     const hs_results *t = in[0];
-    const hs_study st = {.path = t->config_path, .text = t->config, .text_len = strlen(t->config)};
+    for (size_t k = 0; k < t->n_table; k++) {
+        if (owner[k] < 0) continue;
+        const hs_results *r = in[owner[k]];
+        for (size_t i = 0; i < r->n; i++) {
+            if (strcmp(r->names[i], t->table[k]) != 0) continue;
+            if (hs_results_run_verify(r, i, msg, msglen)) {
+                const size_t used = strlen(msg);
+                snprintf(msg + used, msglen - used, "; nothing was merged (hydroshell salvage copies the readable runs "
+                         "of that shard, --resume of it computes the damaged one again)");
+                return HS_EINVAL;
+            }
+        }
+    }
+    return HS_SUCCESS;
+}
+
+/* The merged file at path (a new one): the first input's config and table, each run copied
+ * from its owner, the runs no shard holds left pending. */
+static int write_merged(const char *path, hs_results *const *in, const int *owner, char *msg, size_t msglen)
+{
+    const hs_results *t = in[0];
+    const hs_study st = {.path = t->config_path, .text = t->config, .text_len = strlen(t->config),
+                         .n_includes = t->n_includes, .include_paths = t->include_paths,
+                         .include_texts = t->include_texts};
     hs_output *o = NULL;
-    int s = hs_output_create(out, &st, (const char *const *)t->table, t->n_table, NULL, &o, msg, msglen);
+    int s = hs_output_create(path, &st, (const char *const *)t->table, t->n_table, NULL, &o, msg, msglen);
     for (size_t k = 0; !s && k < t->n_table; k++)
         s = owner[k] < 0 ? hs_output_run_declare(o, t->table[k], msg, msglen)
-                         : copy_run(o, in[owner[k]], t->table[k], msg, msglen);
+                         : hsi_output_copy_run(o, in[owner[k]]->runs, t->table[k], msg, msglen);
     if (o) {
         char m2[256];
         if (hs_output_close(o, m2, sizeof m2) && !s) s = hs_error(msg, msglen, HS_EINVAL, "%s", m2);
-        if (s) unlink(out);
+        if (s) unlink(path); /* this call's own new file */
     }
     return s;
+}
+
+/* 1 if a and b name the same file (both existing). */
+static int same_file(const char *a, const char *b)
+{
+    struct stat x, y;
+    return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
 }
 
 int hs_output_merge(const char *out, const char *const *inputs, size_t n, int force, char *msg, size_t msglen)
 {
     if (n == 0) return hs_error(msg, msglen, HS_EINVAL, "merge: no input files");
+    /* before anything: an output that is one of the inputs would be replaced by the merge of
+     * itself (or, before, deleted when a later input failed) */
+    for (size_t i = 0; i < n; i++)
+        if (same_file(out, inputs[i]))
+            return hs_error(msg, msglen, HS_EINVAL, "merge: the output %s is also an input (%s); give a new name",
+                            out, inputs[i]);
+    struct stat sb;
+    if (lstat(out, &sb) == 0 && !S_ISREG(sb.st_mode))
+        return hs_error(msg, msglen, HS_EINVAL, "%s is not a regular file; merge writes only regular files", out);
+    if (!force && lstat(out, &sb) == 0) return hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it", out);
+    hsi_lock *lock;
+    if (hsi_lock_take(out, &lock, msg, msglen)) return HS_EINVAL;
+    hsi_lock_clean(out);
     hs_results **in = calloc(n, sizeof *in);
-    if (in == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    int s = open_shards(inputs, n, in, msg, msglen);
+    int s = in ? open_shards(inputs, n, in, msg, msglen) : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     int *owner = s ? NULL : calloc(in[0]->n_table + 1, sizeof *owner);
     if (!s && owner == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     if (!s) s = find_owners(in, n, owner, msg, msglen);
-    if (!s) {
-        if (!force && access(out, F_OK) == 0)
-            s = hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it", out);
-        else if (force && access(out, F_OK) == 0 && unlink(out))
-            s = hs_error(msg, msglen, HS_EINVAL, "cannot remove %s: %s", out, strerror(errno));
+    if (!s) s = verify_owned(in, owner, msg, msglen);
+    /* written beside the output under this process's name, renamed over it when whole: a
+     * replaced output stays as it was until then, and no input is ever removed */
+    char *tmp = s ? NULL : hsi_own_path(out, ".new");
+    if (!s && tmp == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    if (!s) s = write_merged(tmp, in, owner, msg, msglen);
+    if (!s && rename(tmp, out)) {
+        s = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", tmp, out, strerror(errno));
+        unlink(tmp);
     }
-    if (!s) s = write_merged(out, in, owner, msg, msglen);
-    for (size_t i = 0; i < n; i++) hs_results_close(in[i]);
+    for (size_t i = 0; in && i < n; i++) hs_results_close(in[i]);
     free(in);
     free(owner);
+    free(tmp);
+    hsi_lock_release(lock);
     return s;
 }

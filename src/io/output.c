@@ -1,5 +1,6 @@
 /* The results file a batch writes: created or reopened, runs declared, marked running and
- * committed from their scratch files (layout in docs/output.md). */
+ * committed from their scratch files (layout in docs/output.md); the config's identity a
+ * resume compares; a run's digest; copying a run between files (merge, salvage). */
 #include <errno.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -10,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "digest.h"
 #include "git_commit.h"
 #include "hydroshell/error.h"
 #include "hydroshell/version.h"
@@ -74,15 +76,37 @@ static int output_abandon(hs_output *o, int s)
     return s;
 }
 
+/* /config (the main text, verbatim, with its path and the identity's digest) and, when the
+ * config includes files, /config_includes/path and /config_includes/text. */
+static int write_config(hid_t f, const hs_study *st)
+{
+    char digest[32];
+    hs_study_digest(st, digest);
+    hid_t t = hsi_h5_str_type(), sp = H5Screate(H5S_SCALAR), pl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_layout(pl, H5D_COMPACT);
+    hid_t d = H5Dcreate2(f, "config", t, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    const char *text = st->text;
+    int s = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) < 0 || hsi_h5_attr_str(d, "units", "1") ||
+            hsi_h5_attr_str(d, "path", st->path ? st->path : "") || hsi_h5_attr_str(d, "digest", digest);
+    if (d >= 0) H5Dclose(d);
+    H5Pclose(pl);
+    H5Sclose(sp);
+    H5Tclose(t);
+    if (!s && st->n_includes > 0) {
+        hid_t g = H5Gcreate2(f, "config_includes", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        s = g < 0 || hsi_h5_write_names(g, "path", (const char *const *)st->include_paths, st->n_includes) ||
+            hsi_h5_write_names(g, "text", (const char *const *)st->include_texts, st->n_includes);
+        if (g >= 0) H5Gclose(g);
+    }
+    return s;
+}
+
 int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n,
                      const char *shard, hs_output **out, char *msg, size_t msglen)
 {
     hs_output *o = output_new(path, out);
     if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
-    H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-    o->file = H5Fcreate(path, H5F_ACC_EXCL, fcpl, H5P_DEFAULT);
-    H5Pclose(fcpl);
+    o->file = hsi_h5_create(path, 1);
     if (o->file < 0) return output_abandon(o, hsi_h5_fail(msg, msglen, "cannot create the results file", path));
     char when[32], hdf5v[32], sunv[32];
     unsigned maj, min, rel;
@@ -93,17 +117,8 @@ int hs_output_create(const char *path, const hs_study *study, const char *const 
     int s = hsi_h5_attr_str(o->file, "program", "hydroshell") || hsi_h5_attr_str(o->file, "version", HS_VERSION) ||
             hsi_h5_attr_str(o->file, "git_commit", HS_GIT_COMMIT) || hsi_h5_attr_str(o->file, "created", when) ||
             hsi_h5_attr_str(o->file, "hdf5_version", hdf5v) || hsi_h5_attr_str(o->file, "sundials_version", sunv) ||
-            (shard && hsi_h5_attr_str(o->file, "shard", shard)) || hsi_h5_write_names(o->file, "run_table", names, n);
-    if (!s) {
-        hid_t t = hsi_h5_str_type(), sp = H5Screate(H5S_SCALAR);
-        hid_t d = H5Dcreate2(o->file, "config", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        const char *text = study->text;
-        s = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) < 0 || hsi_h5_attr_str(d, "units", "1") ||
-            hsi_h5_attr_str(d, "path", study->path);
-        if (d >= 0) H5Dclose(d);
-        H5Sclose(sp);
-        H5Tclose(t);
-    }
+            (shard && hsi_h5_attr_str(o->file, "shard", shard)) || hsi_h5_write_names(o->file, "run_table", names, n) ||
+            write_config(o->file, study);
     if (!s) {
         hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
         H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
@@ -114,10 +129,99 @@ int hs_output_create(const char *path, const hs_study *study, const char *const 
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     if (s) {
         hsi_h5_fail(msg, msglen, "cannot write the results file", path);
-        unlink(path);
-        return output_abandon(o, HS_EINVAL);
+        output_abandon(o, HS_EINVAL);
+        unlink(path); /* this call's own new file */
+        return HS_EINVAL;
     }
     *out = o;
+    return HS_SUCCESS;
+}
+
+/* The texts the file was written from: /config and the included files' (n 0 when none). */
+typedef struct stored_config {
+    char *text;
+    char **paths, **texts;
+    size_t n;
+    char digest[64]; /* "" when the file predates digests */
+} stored_config;
+
+static void stored_free(stored_config *c)
+{
+    free(c->text);
+    hsi_h5_free_names(c->paths, c->n);
+    hsi_h5_free_names(c->texts, c->n);
+    memset(c, 0, sizeof *c);
+}
+
+/* Reads the stored config of file f; HS_EINVAL (damaged) with the reason. */
+static int stored_read(hid_t f, stored_config *c, char *why, size_t len)
+{
+    memset(c, 0, sizeof *c);
+    if (hsi_h5_read_text(f, "config", &c->text)) return hs_error(why, len, HS_EINVAL, "its /config cannot be read");
+    hid_t d = H5Dopen2(f, "config", H5P_DEFAULT);
+    if (d >= 0) {
+        hsi_h5_read_attr_str(d, "digest", c->digest, sizeof c->digest);
+        H5Dclose(d);
+    }
+    if (H5Lexists(f, "config_includes", H5P_DEFAULT) > 0) {
+        size_t np = 0, nt = 0;
+        hid_t g = H5Gopen2(f, "config_includes", H5P_DEFAULT);
+        c->paths = g < 0 ? NULL : hsi_h5_read_names(g, "path", &np);
+        c->texts = g < 0 ? NULL : hsi_h5_read_names(g, "text", &nt);
+        if (g >= 0) H5Gclose(g);
+        if (c->paths == NULL || c->texts == NULL || np != nt) {
+            hsi_h5_free_names(c->paths, np);
+            hsi_h5_free_names(c->texts, nt);
+            c->paths = c->texts = NULL;
+            return hs_error(why, len, HS_EINVAL, "its /config_includes cannot be read");
+        }
+        c->n = np;
+    }
+    if (c->digest[0]) {
+        const hs_study as = {.text = c->text, .n_includes = c->n, .include_texts = c->texts};
+        char have[32];
+        hs_study_digest(&as, have);
+        if (strcmp(have, c->digest) != 0)
+            return hs_error(why, len, HS_EINVAL, "its stored config does not match its digest");
+    }
+    return HS_SUCCESS;
+}
+
+int hsi_output_identity(hid_t f, const char *path, const hs_study *st, const char *const *names, size_t n,
+                        const char *shard, char *msg, size_t msglen)
+{
+    char program[64], why[256];
+    if (hsi_h5_read_attr_str(f, "program", program, sizeof program) || strcmp(program, "hydroshell"))
+        return hs_error(msg, msglen, HS_EINVAL, "%s: not a hydroshell results file (or its root is damaged)", path);
+    stored_config c;
+    if (stored_read(f, &c, why, sizeof why)) {
+        stored_free(&c);
+        return hs_error(msg, msglen, HSI_DAMAGED, "%s: %s (damaged)", path, why);
+    }
+    int s = HS_SUCCESS;
+    if (strcmp(c.text, st->text) != 0) {
+        s = hs_error(msg, msglen, HS_EINVAL, "%s was written from a different config than %s", path, st->path);
+    } else if (c.n != st->n_includes) {
+        s = hs_error(msg, msglen, HS_EINVAL, "%s was written from a config including %zu file%s; %s includes %zu", path,
+                     c.n, c.n == 1 ? "" : "s", st->path, st->n_includes);
+    } else {
+        for (size_t i = 0; !s && i < c.n; i++)
+            if (strcmp(c.texts[i], st->include_texts[i]) != 0)
+                s = hs_error(msg, msglen, HS_EINVAL,
+                             "the included file %s has changed since %s was written (it differs from the text "
+                             "stored there)", st->include_paths[i], path);
+    }
+    stored_free(&c);
+    if (s) return s;
+    char have[64];
+    hsi_h5_read_attr_str(f, "shard", have, sizeof have);
+    /* a shard's run table is what merge relies on; a plain batch may be resumed with another
+     * --only selection, its table then follows the runs it holds */
+    if (shard && names_equal(f, "run_table", names, n) != 1)
+        return hs_error(msg, msglen, HS_EINVAL, "%s holds another selection of runs (--only/--shard) than this batch", path);
+    if (strcmp(have, shard ? shard : "") != 0)
+        return hs_error(msg, msglen, HS_EINVAL, "%s is shard \"%s\", this batch is shard \"%s\"", path,
+                        have[0] ? have : "none", shard ? shard : "none");
     return HS_SUCCESS;
 }
 
@@ -126,35 +230,11 @@ int hs_output_open(const char *path, const hs_study *study, const char *const *n
 {
     hs_output *o = output_new(path, out);
     if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    o->file = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
-    int s = HS_SUCCESS;
-    char program[64];
-    if (o->file < 0) {
-        s = hsi_h5_fail(msg, msglen, "cannot open as an HDF5 file", path);
-    } else if (hsi_h5_read_attr_str(o->file, "program", program, sizeof program) || strcmp(program, "hydroshell")) {
-        s = hs_error(msg, msglen, HS_EINVAL, "%s: not a hydroshell results file", path);
-    } else {
-        char *text = NULL;
-        if (hsi_h5_read_text(o->file, "config", &text))
-            s = hs_error(msg, msglen, HS_EINVAL, "%s: has no readable /config", path);
-        else if (strcmp(text, study->text) != 0)
-            s = hs_error(msg, msglen, HS_EINVAL,
-                         "%s was written from a different config than %s; use --force to start over", path,
-                         study->path);
-        free(text);
-        char have[64];
-        hsi_h5_read_attr_str(o->file, "shard", have, sizeof have);
-        /* a shard's run table is what merge relies on; a plain batch may be resumed with
-         * another --only selection, its table then follows the runs it holds */
-        if (!s && shard && names_equal(o->file, "run_table", names, n) != 1)
-            s = hs_error(msg, msglen, HS_EINVAL, "%s holds another selection of runs (--only/--shard) than this batch", path);
-        if (!s && strcmp(have, shard ? shard : "") != 0)
-            s = hs_error(msg, msglen, HS_EINVAL, "%s is shard \"%s\", this batch is shard \"%s\"", path,
-                         have[0] ? have : "none", shard ? shard : "none");
-        if (!s && (o->runs = H5Gopen2(o->file, "runs", H5P_DEFAULT)) < 0)
-            s = hs_error(msg, msglen, HS_EINVAL, "%s: has no /runs group", path);
-    }
-    if (s) return output_abandon(o, s);
+    o->file = hsi_h5_open(path, 1, msg, msglen);
+    int s = o->file < 0 ? HS_EINVAL : hsi_output_identity(o->file, path, study, names, n, shard, msg, msglen);
+    if (!s && (o->runs = H5Gopen2(o->file, "runs", H5P_DEFAULT)) < 0)
+        s = hs_error(msg, msglen, HS_EINVAL, "%s: has no /runs group", path);
+    if (s) return output_abandon(o, s == HSI_DAMAGED ? HS_EINVAL : s);
     *out = o;
     return HS_SUCCESS;
 }
@@ -169,6 +249,31 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
     free(o->path);
     free(o);
     return s;
+}
+
+int hsi_output_flush(hs_output *o, char *msg, size_t msglen)
+{
+    errno = 0;
+    return H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0 ? hsi_h5_fail(msg, msglen, "cannot write the results file", o->path)
+                                                  : HS_SUCCESS;
+}
+
+int hsi_output_rename(hs_output *o, const char *to, char *msg, size_t msglen)
+{
+    char *p = strdup(to);
+    if (p == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    if (hsi_output_flush(o, msg, msglen)) {
+        free(p);
+        return HS_EINVAL;
+    }
+    if (rename(o->path, to)) {
+        const int e = errno;
+        free(p);
+        return hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", o->path, to, strerror(e));
+    }
+    free(o->path);
+    o->path = p;
+    return HS_SUCCESS;
 }
 
 int hs_output_run_status(hs_output *o, const char *name, hs_run_status *status)
@@ -230,11 +335,19 @@ int hs_output_update_table(hs_output *o, char *msg, size_t msglen)
     size_t n = 0;
     char **names = hsi_output_links(o->runs, H5_INDEX_CRT_ORDER, &n);
     int s = names == NULL;
-    if (!s && H5Lexists(o->file, "run_table", H5P_DEFAULT) > 0) s = H5Ldelete(o->file, "run_table", H5P_DEFAULT) < 0;
-    if (!s) s = hsi_h5_write_names(o->file, "run_table", (const char *const *)names, n);
+    /* rewritten only when it changed (a resume with another --only): the root is then touched
+     * in one short window, not at every resume */
+    const int same = s ? 0 : names_equal(o->file, "run_table", (const char *const *)names, n) == 1;
+    if (!s && !same && H5Lexists(o->file, "run_table", H5P_DEFAULT) > 0)
+        s = H5Ldelete(o->file, "run_table", H5P_DEFAULT) < 0;
+    if (!s && !same) s = hsi_h5_write_names(o->file, "run_table", (const char *const *)names, n);
     hsi_h5_free_names(names, n);
+    if (!s && !same) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     return s ? hsi_h5_fail(msg, msglen, "cannot write the run table", o->path) : HS_SUCCESS;
 }
+
+/* The attributes a run's outcome sets (status apart): removed when a rerun begins. */
+static const char *const outcome_attrs[] = {"regime", "end_event", "message", "end_time", "digest"};
 
 int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen)
 {
@@ -248,13 +361,66 @@ int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen
     if (!s && names == NULL) s = 1;
     for (size_t i = 0; !s && i < n; i++) s = H5Ldelete(g, names[i], H5P_DEFAULT) < 0;
     hsi_h5_free_names(names, n);
-    static const char *const attrs[] = {"regime", "end_event", "message", "end_time"};
-    for (size_t i = 0; !s && i < sizeof attrs / sizeof attrs[0]; i++)
-        if (H5Aexists(g, attrs[i]) > 0) s = H5Adelete(g, attrs[i]) < 0;
+    for (size_t i = 0; !s && i < sizeof outcome_attrs / sizeof outcome_attrs[0]; i++)
+        if (H5Aexists(g, outcome_attrs[i]) > 0) s = H5Adelete(g, outcome_attrs[i]) < 0;
     if (!s) s = hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_RUNNING));
     if (g >= 0) H5Gclose(g);
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     return s ? hsi_h5_fail(msg, msglen, "cannot mark a run as running", o->path) : HS_SUCCESS;
+}
+
+/* ---- a run's digest ---- */
+
+typedef struct digest_ctx {
+    hsi_digest d;
+    const char *object;
+    int failed;
+} digest_ctx;
+
+static herr_t digest_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data)
+{
+    (void)info;
+    digest_ctx *c = data;
+    if (strcmp(name, "digest") == 0) return 0;
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT), t = a < 0 ? -1 : H5Aget_type(a);
+    const int vstr = t >= 0 && H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0;
+    if (t >= 0) H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
+    if (a < 0 || t < 0) {
+        c->failed = 1;
+        return -1;
+    }
+    if (!vstr) return 0;
+    char value[4096];
+    if (hsi_h5_read_attr_str(loc, name, value, sizeof value)) {
+        c->failed = 1;
+        return -1;
+    }
+    hsi_digest_str(&c->d, c->object);
+    hsi_digest_str(&c->d, name);
+    hsi_digest_str(&c->d, value);
+    return 0;
+}
+
+static herr_t digest_object(hid_t g, const char *name, const H5O_info_t *info, void *data)
+{
+    (void)info;
+    digest_ctx *c = data;
+    hid_t o = H5Oopen(g, name, H5P_DEFAULT);
+    if (o < 0) return -1;
+    c->object = name;
+    hsize_t idx = 0;
+    const herr_t r = H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, &idx, digest_attr, c);
+    H5Oclose(o);
+    return r < 0 ? -1 : 0;
+}
+
+int hsi_output_run_digest(hid_t run, char out[HSI_DIGEST_LEN])
+{
+    digest_ctx c = {.d = hsi_digest_begin()};
+    if (H5Ovisit(run, H5_INDEX_NAME, H5_ITER_INC, digest_object, &c) < 0 || c.failed) return -1;
+    hsi_digest_hex(&c.d, out);
+    return 0;
 }
 
 /* ---- commit ---- */
@@ -326,7 +492,39 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs
         s = hsi_h5_attr_str(run, "regime", hs_regime_name(regime)) || hsi_h5_attr_str(run, "end_event", hs_event_name(end_event)) ||
             hsi_h5_attr_str(run, "message", message) || hsi_h5_attr_double(run, "end_time", end_time) ||
             hsi_h5_attr_str(run, "status", hs_run_status_name(status));
+    /* last: the digest of every string the run holds (the global heap keeps them unchecked) */
+    char digest[HSI_DIGEST_LEN];
+    if (!s) s = hsi_output_run_digest(run, digest) || hsi_h5_attr_str(run, "digest", digest);
     if (run >= 0) H5Gclose(run);
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     return s ? hsi_h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
+}
+
+/* ---- copying a run between files ---- */
+
+/* The dimension-scale attributes of a copied run point into the file it came from: dropped,
+ * then made again in the destination by hsi_output_scales. */
+static herr_t strip_one(hid_t obj, const char *name, const H5O_info_t *info, void *data)
+{
+    (void)data;
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    hid_t d = H5Dopen2(obj, name, H5P_DEFAULT);
+    if (d < 0) return -1;
+    static const char *const attrs[] = {"DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"};
+    int s = 0;
+    for (size_t i = 0; !s && i < 4; i++)
+        if (H5Aexists(d, attrs[i]) > 0) s = H5Adelete(d, attrs[i]) < 0;
+    H5Dclose(d);
+    return s ? -1 : 0;
+}
+
+int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *msg, size_t msglen)
+{
+    errno = 0;
+    if (H5Ocopy(src_runs, name, o->runs, name, H5P_DEFAULT, H5P_DEFAULT) < 0)
+        return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
+    hid_t g = H5Gopen2(o->runs, name, H5P_DEFAULT);
+    const int s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || hsi_output_scales(g);
+    if (g >= 0) H5Gclose(g);
+    return s ? hsi_h5_fail(msg, msglen, "cannot copy a run", o->path) : HS_SUCCESS;
 }

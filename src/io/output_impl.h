@@ -1,12 +1,18 @@
 /* Shared by the results-file modules (private): output.c (the file a batch writes),
- * run_writer.c (one run's scratch file), results.c (reading) and merge.c. */
+ * run_writer.c (one run's scratch file), results.c (reading, verifying, scanning), merge.c
+ * and salvage.c (new files from the readable runs of others). */
 #ifndef HYDROSHELL_OUTPUT_IMPL_H
 #define HYDROSHELL_OUTPUT_IMPL_H
 
 #include <hdf5.h>
 
+#include "digest.h"
 #include "h5util.h"
 #include "hydroshell/output.h"
+
+/* A status of the I/O layer only: a file's identity (program, config) cannot be read, as
+ * opposed to one that reads and differs (HS_EINVAL). */
+#define HSI_DAMAGED 100
 
 struct hs_output {
     hid_t file, runs;
@@ -14,16 +20,67 @@ struct hs_output {
 };
 
 struct hs_results {
-    hid_t file, runs;
+    hid_t file, runs;  /* runs -1: /runs cannot be opened (a lenient open) */
     char *path;
-    char *config;      /* /config */
+    char *config;      /* /config; NULL: unreadable (a lenient open) */
     char *config_path; /* its `path` attribute */
+    char **include_paths, **include_texts; /* /config_includes */
+    size_t n_includes;
     char shard[64];    /* "i/n" or "" */
-    char **table;      /* /run_table */
+    char **table;      /* /run_table; NULL: unreadable (a lenient open) */
     size_t n_table;
-    char **names;      /* the groups of /runs, in creation order */
+    char **names;      /* the groups of /runs, in creation order; a lenient open whose /runs
+                          cannot be listed takes the table's names instead */
     size_t n;
+    int listed;        /* names are the listing of /runs */
+    char why[256];     /* a lenient open: what could not be read ("" if nothing) */
 };
+
+/* Opens a results file read-only. Strict (hs_results_open): every part readable. Lenient:
+ * HDF5 must open the file; what cannot be read is left NULL and described in r->why. */
+int hsi_results_open(const char *path, int lenient, hs_results **out, char *msg, size_t msglen);
+
+/* What a resume or a salvage finds of each run: completed with every byte readable and its
+ * digest right (GOOD), not completed (REDO: computed again), or damaged. */
+typedef enum hsi_run_state { HSI_RUN_GOOD, HSI_RUN_REDO, HSI_RUN_DAMAGED } hsi_run_state;
+typedef struct hsi_scan_run {
+    char name[HS_NAME_MAX];
+    hsi_run_state state;
+    char why[256]; /* DAMAGED: what cannot be read */
+} hsi_scan_run;
+typedef struct hsi_scan {
+    hsi_scan_run *runs; /* in the file's order (r->names) */
+    size_t n, good, damaged;
+} hsi_scan;
+int hsi_results_scan(const hs_results *r, hsi_scan *sc, char *msg, size_t msglen);
+void hsi_scan_free(hsi_scan *sc);
+/* The names of the runs of state `state`, ", "-separated, into out (truncated with "..."). */
+void hsi_scan_names(const hsi_scan *sc, hsi_run_state state, char *out, size_t len);
+
+/* 0 if the file f was written from study st (its text and every included file's) and, for a
+ * shard, is that shard of the same run table; HS_EINVAL with the difference, HSI_DAMAGED when
+ * what it holds of its config cannot be read. */
+int hsi_output_identity(hid_t f, const char *path, const hs_study *st, const char *const *names, size_t n,
+                        const char *shard, char *msg, size_t msglen);
+
+/* Flushes the file; renames it (open) to `to`, keeping the handle. */
+int hsi_output_flush(hs_output *o, char *msg, size_t msglen);
+int hsi_output_rename(hs_output *o, const char *to, char *msg, size_t msglen);
+
+/* The digest of every variable-length string attribute of the run group `run` and of the
+ * objects below it (not of `digest` itself), in name order: written last when a run is
+ * committed, checked when it is verified. */
+int hsi_output_run_digest(hid_t run, char out[HSI_DIGEST_LEN]);
+
+/* Copies run `name` of the group src_runs (another file's /runs) into o, with its dimension
+ * scales made again there. */
+int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *msg, size_t msglen);
+
+/* A new results file at path holding, in the scan's order, every GOOD run of r (copied) and
+ * every other run declared pending; its config is st's, its run table names[0..n), its shard
+ * `shard` (NULL: none). *o receives it open (NULL: closed). */
+int hsi_output_rebuild(const hs_results *r, const hsi_scan *sc, const char *path, const hs_study *st,
+                       const char *const *names, size_t n, const char *shard, hs_output **o, char *msg, size_t msglen);
 
 /* The series of a run (run_writer.c): each a dataset of /runs/<name>/series with units, 1-D in
  * time or 2-D with `scale` (probe_angle, mode_a, mode_b) the scale of its second dimension. */

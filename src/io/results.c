@@ -1,5 +1,7 @@
-/* Reading a results file: what `hydroshell info` prints and what `merge` combines. Every value
- * is validated (type, rank, counts) before it is used, so a damaged file gives a message. */
+/* Reading a results file: what `hydroshell info` prints, what `merge` combines, what a resume
+ * or a salvage keeps. Every value is validated (type, rank, counts) before it is used, so a
+ * damaged file gives a message; a run is verified (every byte read, so that HDF5 checks every
+ * checksum, and its digest) before it is trusted. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,12 +18,40 @@ void hs_results_close(hs_results *r)
     free(r->path);
     free(r->config);
     free(r->config_path);
+    hsi_h5_free_names(r->include_paths, r->n_includes);
+    hsi_h5_free_names(r->include_texts, r->n_includes);
     hsi_h5_free_names(r->table, r->n_table);
     hsi_h5_free_names(r->names, r->n);
     free(r);
 }
 
-int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen)
+/* Notes the first thing a lenient open could not read. */
+static void missing(hs_results *r, const char *what)
+{
+    if (r->why[0] == '\0') snprintf(r->why, sizeof r->why, "%s", what);
+}
+
+/* The included files' texts (none when the config includes nothing). */
+static void read_includes(hs_results *r)
+{
+    if (H5Lexists(r->file, "config_includes", H5P_DEFAULT) <= 0) return;
+    hid_t g = H5Gopen2(r->file, "config_includes", H5P_DEFAULT);
+    size_t np = 0, nt = 0;
+    char **p = g < 0 ? NULL : hsi_h5_read_names(g, "path", &np);
+    char **t = g < 0 ? NULL : hsi_h5_read_names(g, "text", &nt);
+    if (g >= 0) H5Gclose(g);
+    if (p == NULL || t == NULL || np != nt) {
+        hsi_h5_free_names(p, np);
+        hsi_h5_free_names(t, nt);
+        missing(r, "its /config_includes cannot be read");
+        free(r->config);
+        r->config = NULL; /* a config without its includes is no identity */
+        return;
+    }
+    r->include_paths = p, r->include_texts = t, r->n_includes = np;
+}
+
+int hsi_results_open(const char *path, int lenient, hs_results **out, char *msg, size_t msglen)
 {
     *out = NULL;
     hs_results *r = calloc(1, sizeof *r);
@@ -32,25 +62,41 @@ int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen
         hs_results_close(r);
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
-    r->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    char program[32];
-    int s = HS_SUCCESS;
+    r->file = hsi_h5_open(path, 0, msg, msglen);
     if (r->file < 0) {
-        s = hsi_h5_fail(msg, msglen, "cannot open as an HDF5 file", path);
-    } else if (hsi_h5_read_attr_str(r->file, "program", program, sizeof program) || strcmp(program, "hydroshell") ||
-               hsi_h5_read_text(r->file, "config", &r->config) ||
-               (r->table = hsi_h5_read_names(r->file, "run_table", &r->n_table)) == NULL ||
-               H5Lexists(r->file, "runs", H5P_DEFAULT) <= 0 || (r->runs = H5Gopen2(r->file, "runs", H5P_DEFAULT)) < 0 ||
-               (r->names = hsi_output_links(r->runs, H5_INDEX_CRT_ORDER, &r->n)) == NULL) {
-        s = hs_error(msg, msglen, HS_EINVAL, "%s: not a hydroshell results file (or a damaged one)", path);
+        hs_results_close(r);
+        return HS_EINVAL;
     }
+    char program[32];
+    if (hsi_h5_read_attr_str(r->file, "program", program, sizeof program) || strcmp(program, "hydroshell"))
+        missing(r, "it carries no program = \"hydroshell\" attribute");
+    if (hsi_h5_read_text(r->file, "config", &r->config)) missing(r, "its /config cannot be read");
+    else read_includes(r);
+    if ((r->table = hsi_h5_read_names(r->file, "run_table", &r->n_table)) == NULL)
+        missing(r, "its /run_table cannot be read");
+    if (H5Lexists(r->file, "runs", H5P_DEFAULT) <= 0 || (r->runs = H5Gopen2(r->file, "runs", H5P_DEFAULT)) < 0)
+        missing(r, "its /runs group cannot be opened");
+    else if ((r->names = hsi_output_links(r->runs, H5_INDEX_CRT_ORDER, &r->n)) == NULL)
+        missing(r, "its /runs group cannot be listed");
+    else r->listed = 1;
+    if (!r->listed && r->table && r->runs >= 0) {
+        /* the run table names the runs the listing cannot */
+        r->names = calloc(r->n_table + 1, sizeof *r->names);
+        for (size_t i = 0; r->names && i < r->n_table; i++)
+            if ((r->names[i] = strdup(r->table[i])) != NULL) r->n = i + 1;
+    }
+    int s = HS_SUCCESS;
+    if (r->why[0] && !lenient)
+        s = hs_error(msg, msglen, HS_EINVAL, "%s: not a hydroshell results file, or a damaged one: %s", path, r->why);
     if (!s) {
         hsi_h5_read_attr_str(r->file, "shard", r->shard, sizeof r->shard);
-        hid_t d = H5Dopen2(r->file, "config", H5P_DEFAULT);
         char where[4096] = "";
-        if (d >= 0) {
-            hsi_h5_read_attr_str(d, "path", where, sizeof where);
-            H5Dclose(d);
+        if (H5Lexists(r->file, "config", H5P_DEFAULT) > 0) {
+            hid_t d = H5Dopen2(r->file, "config", H5P_DEFAULT);
+            if (d >= 0) {
+                hsi_h5_read_attr_str(d, "path", where, sizeof where);
+                H5Dclose(d);
+            }
         }
         r->config_path = strdup(where);
         if (r->config_path == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
@@ -61,6 +107,11 @@ int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen
     }
     *out = r;
     return HS_SUCCESS;
+}
+
+int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen)
+{
+    return hsi_results_open(path, 0, out, msg, msglen);
 }
 
 size_t hs_results_count(const hs_results *r) { return r->n; }
@@ -84,7 +135,7 @@ static int read_peaks(hid_t run, hs_results_run *info)
     hsize_t dims[2] = {0, 0};
     int s = d < 0 || a < 0 || sp < 0 || asp < 0 || H5Sget_simple_extent_ndims(sp) != 2 ||
             H5Sget_simple_extent_dims(sp, dims, NULL) < 0 || dims[1] < 1 || dims[1] > HS_PROBES_MAX ||
-            H5Sget_simple_extent_npoints(asp) != (hssize_t)dims[1];
+            H5Sget_simple_extent_ndims(asp) != 1 || H5Sget_simple_extent_npoints(asp) != (hssize_t)dims[1];
     if (!s) s = H5Dread(a, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, info->probe_angle) < 0;
     /* one row at a time: a long run's series need not fit in memory */
     double row[HS_PROBES_MAX], peak[HS_PROBES_MAX] = {0.0};
@@ -116,8 +167,8 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
                              .end_time = (double)NAN};
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
     snprintf(info->name, sizeof info->name, "%s", r->names[i]);
-    hid_t run = H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
-    if (run < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s cannot be opened", r->path, r->names[i]);
+    hid_t run = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
+    if (run < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path, info->name);
     char text[64];
     if (!hsi_h5_read_attr_str(run, "status", text, sizeof text)) hs_run_status_parse(text, &info->status);
     if (!hsi_h5_read_attr_str(run, "regime", text, sizeof text)) hs_regime_parse(text, &info->regime);
@@ -126,6 +177,102 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
     hsi_h5_read_attr_str(run, "message", info->message, sizeof info->message);
     const int s = read_peaks(run, info);
     H5Gclose(run);
-    if (s) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s: the strain series cannot be read", r->path, info->name);
+    if (s) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its strain series cannot be read", r->path, info->name);
     return HS_SUCCESS;
+}
+
+/* What every completed run holds (run_writer.c writes them all). */
+static const char *const required[] = {"parameters", "series/time", "solver", "events", "final_state"};
+
+/* Verifies run group g (named name): every object and byte readable, the digest of its
+ * strings right; a completed run has what one always has. */
+static int verify_group(hid_t g, const char *name, const char *path, char *msg, size_t msglen)
+{
+    char what[512], text[32];
+    hs_run_status status = HS_RUN_STATUS_COUNT;
+    if (hsi_h5_read_attr_str(g, "status", text, sizeof text) || hs_run_status_parse(text, &status))
+        return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its status cannot be read", path, name);
+    if (hsi_h5_verify(g, what, sizeof what))
+        return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: %s cannot be read", path, name, what);
+    for (size_t k = 0; status == HS_RUN_COMPLETED && k < sizeof required / sizeof required[0]; k++) {
+        /* H5Lexists of "a/b" needs "a" first */
+        const char *slash = strchr(required[k], '/');
+        char parent[32];
+        snprintf(parent, sizeof parent, "%.*s", slash ? (int)(slash - required[k]) : 0, required[k]);
+        if ((slash && H5Lexists(g, parent, H5P_DEFAULT) <= 0) || H5Lexists(g, required[k], H5P_DEFAULT) <= 0)
+            return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: it is completed but has no %s", path, name,
+                            required[k]);
+    }
+    char want[64], have[HSI_DIGEST_LEN];
+    if (H5Aexists(g, "digest") > 0 &&
+        (hsi_h5_read_attr_str(g, "digest", want, sizeof want) || hsi_output_run_digest(g, have) || strcmp(want, have)))
+        return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its texts (status, messages, units) do not "
+                        "match their digest", path, name);
+    return HS_SUCCESS;
+}
+
+int hs_results_run_verify(const hs_results *r, size_t i, char *msg, size_t msglen)
+{
+    if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
+    hid_t g = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
+    if (g < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path, r->names[i]);
+    const int s = verify_group(g, r->names[i], r->path, msg, msglen);
+    H5Gclose(g);
+    return s;
+}
+
+int hsi_results_scan(const hs_results *r, hsi_scan *sc, char *msg, size_t msglen)
+{
+    memset(sc, 0, sizeof *sc);
+    sc->runs = calloc(r->n + 1, sizeof *sc->runs);
+    if (sc->runs == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    for (size_t i = 0; i < r->n; i++) {
+        hsi_scan_run *x = &sc->runs[sc->n++];
+        snprintf(x->name, sizeof x->name, "%s", r->names[i]);
+        hid_t g = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
+        char text[32];
+        hs_run_status status;
+        if (g < 0) {
+            x->state = HSI_RUN_DAMAGED;
+            snprintf(x->why, sizeof x->why, "its group cannot be opened");
+        } else if (hsi_h5_read_attr_str(g, "status", text, sizeof text) || hs_run_status_parse(text, &status)) {
+            x->state = HSI_RUN_DAMAGED;
+            snprintf(x->why, sizeof x->why, "its status cannot be read");
+        } else if (status != HS_RUN_COMPLETED) {
+            x->state = HSI_RUN_REDO;
+        } else {
+            char m[512];
+            x->state = verify_group(g, r->names[i], r->path, m, sizeof m) ? HSI_RUN_DAMAGED : HSI_RUN_GOOD;
+            if (x->state == HSI_RUN_DAMAGED) {
+                const char *why = strstr(m, "is damaged: ");
+                why = why ? why + 12 : m;
+                snprintf(x->why, sizeof x->why, "%.*s", (int)(sizeof x->why - 1), why);
+            }
+        }
+        if (g >= 0) H5Gclose(g);
+        if (x->state == HSI_RUN_GOOD) sc->good++;
+        if (x->state == HSI_RUN_DAMAGED) sc->damaged++;
+    }
+    return HS_SUCCESS;
+}
+
+void hsi_scan_free(hsi_scan *sc)
+{
+    free(sc->runs);
+    memset(sc, 0, sizeof *sc);
+}
+
+void hsi_scan_names(const hsi_scan *sc, hsi_run_state state, char *out, size_t len)
+{
+    out[0] = '\0';
+    size_t used = 0;
+    for (size_t i = 0; i < sc->n; i++) {
+        if (sc->runs[i].state != state) continue;
+        const size_t n = strlen(sc->runs[i].name) + 2;
+        if (used + n + 4 >= len) {
+            snprintf(out + used, len - used, "...");
+            return;
+        }
+        used += (size_t)snprintf(out + used, len - used, "%s%s", used ? ", " : "", sc->runs[i].name);
+    }
 }

@@ -61,10 +61,7 @@ static hid_t extendable(hid_t loc, const char *name, hsize_t width, hsize_t chun
 {
     const int rank = width ? 2 : 1;
     hsize_t dims[2] = {0, width}, maxd[2] = {H5S_UNLIMITED, width}, chunk[2] = {chunk_rows, width ? width : 1};
-    hid_t sp = H5Screate_simple(rank, dims, maxd), pl = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_chunk(pl, rank, chunk);
-    H5Pset_shuffle(pl);
-    H5Pset_deflate(pl, 1);
+    hid_t sp = H5Screate_simple(rank, dims, maxd), pl = hsi_h5_dcpl_series(rank, chunk);
     hid_t d = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     H5Pclose(pl);
     H5Sclose(sp);
@@ -143,9 +140,8 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     w->ncol = elastic ? NCOL : NSCALAR;
-    unlink(path);
-    errno = 0;
-    w->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    unlink(path); /* this process's own scratch file (batch.c names it after the process) */
+    w->file = hsi_h5_create(path, 0);
     s = w->file < 0;
     if (!s) s = write_parameters(w->file, c, nd);
     if (!s) s = (w->series = H5Gcreate2(w->file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0;
@@ -272,28 +268,28 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
 }
 
 typedef struct event_row {
-    char kind[24];
+    const char *kind;
     double time, x, theta;
 } event_row;
 
+/* One row: the terminal event. Its kind is a variable-length UTF-8 string like every string
+ * of the file; the table is compact, inside its checksummed object header (HDF5 puts no filter
+ * on a type holding variable-length data). */
 static int write_events(hid_t file, const hs_run_result *res, double T, double L)
 {
-    hid_t kind = H5Tcopy(H5T_C_S1);
-    H5Tset_size(kind, sizeof ((event_row *)0)->kind);
+    hid_t kind = hsi_h5_str_type();
     hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(event_row));
     H5Tinsert(t, "kind", HOFFSET(event_row, kind), kind);
     H5Tinsert(t, "time", HOFFSET(event_row, time), H5T_NATIVE_DOUBLE);
     H5Tinsert(t, "x", HOFFSET(event_row, x), H5T_NATIVE_DOUBLE);
     H5Tinsert(t, "theta", HOFFSET(event_row, theta), H5T_NATIVE_DOUBLE);
-    event_row row;
-    memset(&row, 0, sizeof row);
-    snprintf(row.kind, sizeof row.kind, "%s", hs_event_name(res->end.kind));
-    row.time = res->end.t * T;
-    row.x = res->end.x * L;
-    row.theta = res->end.theta;
+    const event_row row = {.kind = hs_event_name(res->end.kind), .time = res->end.t * T, .x = res->end.x * L,
+                           .theta = res->end.theta};
     const hsize_t dims[1] = {1};
-    hid_t sp = H5Screate_simple(1, dims, NULL);
-    hid_t d = H5Dcreate2(file, "events", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t sp = H5Screate_simple(1, dims, NULL), pl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_layout(pl, H5D_COMPACT);
+    hid_t d = H5Dcreate2(file, "events", t, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    H5Pclose(pl);
     int s = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &row) < 0 ||
             hsi_h5_attr_str(d, "units", "kind: 1, time: s, x: m, theta: rad");
     if (d >= 0) H5Dclose(d);

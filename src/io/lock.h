@@ -1,0 +1,30 @@
+/* The advisory lock on an output path (private): every process that writes OUT, its
+ * OUT.partial or its scratch and temporary files (a batch, merge, salvage) first takes an
+ * exclusive flock(2) on OUT.lock, and one that cannot refuses before it touches anything.
+ *
+ * The lock file is removed by its holder when it lets go; a process that opened the old file
+ * just before checks, once it holds the lock, that the path still names the file it locked
+ * (and starts again if not), so that two processes never both hold "the" lock. On NFS, Linux
+ * emulates flock with POSIX record locks, which NFSv4 servers honour. */
+#ifndef HYDROSHELL_LOCK_H
+#define HYDROSHELL_LOCK_H
+
+#include <stddef.h>
+
+typedef struct hsi_lock hsi_lock;
+
+/* Takes the lock of `out`; HS_EINVAL with a message (another process holds it: its pid) or
+ * HS_ENOMEM. */
+int hsi_lock_take(const char *out, hsi_lock **lock, char *msg, size_t msglen);
+/* Removes the lock file and lets go (NULL allowed). */
+void hsi_lock_release(hsi_lock *lock);
+
+/* Removes, from the folder of `out`, what earlier processes on it left when they were killed:
+ * scratch files (OUT.scratch, OUT.scratch.<pid>, OUT.scratch.<rank>.<pid>) and unfinished new
+ * files (OUT.partial.new.<pid>, OUT.new.<pid>). Only with the lock held. */
+void hsi_lock_clean(const char *out);
+
+/* The names this process gives its own files: OUT + suffix + "." + pid (malloc'd). */
+char *hsi_own_path(const char *out, const char *suffix);
+
+#endif

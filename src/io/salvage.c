@@ -1,0 +1,117 @@
+/* New results files from the readable runs of a damaged one: the repair a resume makes of its
+ * .partial, and `hydroshell salvage`. Only verified runs are copied (every byte read, every
+ * checksum and digest right); the others are declared pending, for --resume to compute. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "hydroshell/error.h"
+#include "lock.h"
+#include "output_impl.h"
+
+static int in_table(const char *const *names, size_t n, const char *name)
+{
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(names[i], name) == 0) return 1;
+    return 0;
+}
+
+int hsi_output_rebuild(const hs_results *r, const hsi_scan *sc, const char *path, const hs_study *st,
+                       const char *const *names, size_t n, const char *shard, hs_output **out, char *msg, size_t msglen)
+{
+    if (out) *out = NULL;
+    hs_output *o = NULL;
+    int s = hs_output_create(path, st, names, n, shard, &o, msg, msglen);
+    /* in the file's order: the good runs copied, the others of the table declared again (a
+     * name a damaged listing made up, outside the table, holds nothing to keep) */
+    for (size_t i = 0; !s && i < sc->n; i++) {
+        const hsi_scan_run *x = &sc->runs[i];
+        if (x->state == HSI_RUN_GOOD) s = hsi_output_copy_run(o, r->runs, x->name, msg, msglen);
+        else if (in_table(names, n, x->name)) s = hs_output_run_declare(o, x->name, msg, msglen);
+    }
+    for (size_t i = 0; !s && i < n; i++) s = hs_output_run_declare(o, names[i], msg, msglen);
+    if (!s) s = hsi_output_flush(o, msg, msglen);
+    if (o && (s || out == NULL)) {
+        char m2[256];
+        if (hs_output_close(o, m2, sizeof m2) && !s) s = hs_error(msg, msglen, HS_EINVAL, "%s", m2);
+        o = NULL;
+    }
+    if (s) unlink(path); /* this call's own new file */
+    if (out) *out = o;
+    return s;
+}
+
+void hs_salvage_report_free(hs_salvage_report *rep)
+{
+    if (rep == NULL) return;
+    free(rep->runs);
+    memset(rep, 0, sizeof *rep);
+}
+
+/* 1 if a and b name the same file. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat x, y;
+    return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+}
+
+int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_report *rep, char *msg, size_t msglen)
+{
+    memset(rep, 0, sizeof *rep);
+    if (same_file(in, out)) return hs_error(msg, msglen, HS_EINVAL, "salvage: %s is the damaged file itself; give a new name", out);
+    hsi_lock *lock;
+    if (hsi_lock_take(out, &lock, msg, msglen)) return HS_EINVAL;
+    hsi_lock_clean(out);
+    struct stat sb;
+    int s = HS_SUCCESS;
+    if (lstat(out, &sb) == 0 && !S_ISREG(sb.st_mode))
+        s = hs_error(msg, msglen, HS_EINVAL, "%s is not a regular file; salvage writes only regular files", out);
+    else if (lstat(out, &sb) == 0 && !force)
+        s = hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it", out);
+    hs_results *r = NULL;
+    if (!s) s = hsi_results_open(in, 1, &r, msg, msglen);
+    hsi_scan sc = {0};
+    if (!s) s = hsi_results_scan(r, &sc, msg, msglen);
+    char *tmp = s ? NULL : hsi_own_path(out, ".new");
+    if (!s && tmp == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    if (!s) {
+        if (r->config == NULL)
+            snprintf(rep->note, sizeof rep->note, "%s: %s; %s holds an empty /config and cannot be resumed", in, r->why,
+                     out);
+        const hs_study st = {.path = r->config_path, .text = r->config ? r->config : (char *)"",
+                             .text_len = r->config ? strlen(r->config) : 0, .n_includes = r->config ? r->n_includes : 0,
+                             .include_paths = r->include_paths, .include_texts = r->include_texts};
+        /* the table the file had, or the runs it lists when the table is gone */
+        const char **names = r->table ? (const char **)r->table : calloc(sc.n + 1, sizeof *names);
+        const size_t n = r->table ? r->n_table : sc.n;
+        if (names == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+        for (size_t i = 0; !s && !r->table && i < sc.n; i++) names[i] = sc.runs[i].name;
+        if (!s) s = hsi_output_rebuild(r, &sc, tmp, &st, names, n, r->shard[0] ? r->shard : NULL, NULL, msg, msglen);
+        if (!r->table) free((void *)names);
+    }
+    if (!s && rename(tmp, out)) {
+        s = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", tmp, out, strerror(errno));
+        unlink(tmp);
+    }
+    if (!s) {
+        rep->runs = calloc(sc.n + 1, sizeof *rep->runs);
+        if (rep->runs == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+        for (size_t i = 0; !s && i < sc.n; i++) {
+            hs_salvage_run *x = &rep->runs[rep->n++];
+            snprintf(x->name, sizeof x->name, "%s", sc.runs[i].name);
+            x->copied = sc.runs[i].state == HSI_RUN_GOOD;
+            snprintf(x->why, sizeof x->why, "%s",
+                     sc.runs[i].state == HSI_RUN_DAMAGED ? sc.runs[i].why : x->copied ? "" : "not completed");
+            rep->copied += (size_t)x->copied;
+            rep->damaged += sc.runs[i].state == HSI_RUN_DAMAGED;
+        }
+    }
+    free(tmp);
+    hsi_scan_free(&sc);
+    hs_results_close(r);
+    hsi_lock_release(lock);
+    return s;
+}

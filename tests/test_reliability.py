@@ -1,0 +1,662 @@
+#!/usr/bin/python3
+"""No data lost, whatever the user or the machine does. Each section plays a hostile user or a
+failing machine against the real command and checks what is left on disk:
+
+  concurrent   two batches on one OUT: the second is refused by the lock and changes nothing,
+               scratch files included; the first finishes with every run
+  force        --force killed or interrupted: the old OUT intact, byte for byte; a non-regular
+               OUT refused
+  resume       a failed --resume (another config, a damaged /config) leaves OUT or OUT.partial
+               exactly as it was; an edited @include is refused
+  merge        merge into one of its inputs refused, inputs unchanged; a failed merge leaves the
+               old OUT and the inputs alone, with no stray system error in the message
+  repair       a damaged run group or damaged data in a .partial: --resume recomputes that run
+               and ends with the straight run's data; a .partial too damaged to resume names
+               the runs salvage can still copy
+  mutants      byte-flipped and truncated results files: info, merge and --resume end without a
+               signal, name a damaged run, never carry damaged data
+  kills        SIGKILL at random moments of a small batch; every trial resumes to the straight
+               run's data
+  signals      SIGTERM honoured within a second at 1000 modes; SIGXFSZ reported as the write
+               error it is
+  config       check linear in the runs (1e6-run sweep refused at once), the caps, @include
+               relative to the including file, a directory included, messages of the CLI
+
+Usage: test_reliability.py HYDROSHELL [--kills N] [--mutants N] [--seed S]
+Prints PASS/FAIL lines; the counts of the trials at the end."""
+import argparse
+import hashlib
+import os
+import random
+import shutil
+import signal
+import stat
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+ap = argparse.ArgumentParser()
+ap.add_argument("exe")
+ap.add_argument("--kills", type=int, default=12, help="random SIGKILL trials")
+ap.add_argument("--mutants", type=int, default=40, help="byte-flipped and truncated files")
+ap.add_argument("--seed", type=int, default=20240613)
+ap.add_argument("--only", default="", help="comma-separated sections")
+ARGS = ap.parse_args()
+EXE = os.path.abspath(ARGS.exe)
+results = {"passed": 0, "failed": 0}
+counts = {}
+# under AddressSanitizer the model runs several times slower: timings scale, counts stay
+SANITIZED = b"libasan" in subprocess.run(["ldd", EXE], capture_output=True).stdout
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what, flush=True)
+    results["passed" if ok else "failed"] += 1
+    return ok
+
+
+def run(*args, cwd=None, timeout=600, **kw):
+    return subprocess.run([EXE, *args], capture_output=True, text=True, errors="replace", cwd=cwd, timeout=timeout, **kw)
+
+
+def write(d, name, text):
+    p = os.path.join(d, name)
+    os.makedirs(os.path.dirname(p), exist_ok=True)
+    with open(p, "w") as f:
+        f.write(text)
+    return p
+
+
+def digest(path):
+    try:
+        with open(path, "rb") as f:
+            return hashlib.sha256(f.read()).hexdigest()
+    except OSError:
+        return None
+
+
+def tree(d):
+    """Every entry of folder d: name -> sha256 of a regular file, or its kind."""
+    out = {}
+    for n in sorted(os.listdir(d)):
+        p = os.path.join(d, n)
+        st = os.lstat(p)
+        out[n] = digest(p) if stat.S_ISREG(st.st_mode) else stat.S_IFMT(st.st_mode)
+    return out
+
+
+def signalled(rc):
+    return rc < 0 or rc > 128 and rc != 130
+
+
+# A study of six runs of about 0.3 s each (release build): long enough to act while it runs.
+STUDY = """
+defaults = {
+  model = { modes = 10; };
+  solver = { linear_solver = "klu"; };
+  output = { sample_interval = "0.02 ms"; };
+};
+sweeps = ( { name = "h0"; vary = "shell.thickness";
+             values = ["3 mm", "3.5 mm", "4 mm", "4.5 mm", "5 mm", "5.5 mm"]; } );
+"""
+
+# Four short runs (about 0.02 s each), snapshots included: the random-kill trials' batch.
+TINY = """
+defaults = { model = { modes = 6; }; solver = { end_time = "1 ms"; };
+             output = { sample_interval = "0.02 ms"; snapshot_times = ["0.5 ms"]; snapshot_points = 11; }; };
+runs = ( { name = "a"; }, { name = "b"; impact = { velocity = "2 m/s"; }; },
+         { name = "c"; model = { structure = "rigid"; }; }, { name = "d"; shell = { thickness = "4 mm"; }; } );
+"""
+
+
+def order(path):
+    with h5py.File(path, "r") as f:
+        g = f["runs"]
+        names = []
+
+        def cb(n):
+            names.append(n.decode())
+        g.id.links.iterate(cb, idx_type=h5py.h5.INDEX_CRT_ORDER)
+        return names
+
+
+def content(path):
+    """Everything a results file holds of its runs except wall times: attributes, datasets and
+    the order of the runs; None if h5py cannot read all of it."""
+    try:
+        return content_of(path)
+    except (OSError, KeyError, RuntimeError, ValueError) as e:
+        print(f"  h5py cannot read {os.path.basename(path)}: {e}")
+        return None
+
+
+def content_of(path):
+    out = {"order": order(path)}
+    with h5py.File(path, "r") as f:
+        out["run_table"] = [s.decode() if isinstance(s, bytes) else s for s in f["run_table"][()]]
+        for name in f["runs"]:
+            g = f["runs"][name]
+            for k, v in g.attrs.items():
+                out[f"{name}@{k}"] = v
+
+            def visit(sub, obj, name=name):
+                if isinstance(obj, h5py.Dataset) and not sub.endswith("wall_time"):
+                    out[f"{name}/{sub}"] = obj[()]
+            g.visititems(visit)
+    return out
+
+
+def same(a, b, quiet=False):
+    if a is None or b is None:
+        return False
+    if a.keys() != b.keys():
+        if not quiet:
+            print("  keys differ:", sorted(set(a) ^ set(b))[:6])
+        return False
+    for k in a:
+        x, y = np.asarray(a[k]), np.asarray(b[k])
+        eq = x.shape == y.shape and (np.array_equal(x, y, equal_nan=True) if x.dtype.kind == "f" else np.all(x == y))
+        if not eq:
+            if not quiet:
+                print("  differs:", k)
+            return False
+    return True
+
+
+def statuses(path):
+    with h5py.File(path, "r") as f:
+        return {k: f["runs"][k].attrs["status"] for k in f["runs"]}
+
+
+def wait_for(proc, marker, limit=300):
+    t0 = time.time()
+    while time.time() - t0 < limit:
+        line = proc.stderr.readline()
+        if not line:
+            return False
+        if marker in line:
+            return True
+    return False
+
+
+def scratch_files(d, base):
+    return sorted(n for n in os.listdir(d) if n.startswith(base + ".scratch"))
+
+
+def concurrent(d, ref):
+    """A second batch on the same OUT while the first runs: plain, --resume and --force."""
+    cfg = write(d, "conc/study.cfg", STUDY)
+    out = os.path.join(d, "conc", "out.h5")
+    a = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    started = wait_for(a, "[1/6]")
+    check(started, "the first batch is under way")
+    for extra in ([], ["--resume"], ["--force"]):
+        before = scratch_files(os.path.dirname(out), "out.h5")
+        r = run("run", cfg, "-o", out, "--quiet", *extra)
+        after = scratch_files(os.path.dirname(out), "out.h5")
+        check(r.returncode == 1 and "in use by another hydroshell" in r.stderr and before and set(before) <= set(after)
+              and os.path.exists(out + ".partial"),
+              f"a second batch {' '.join(extra) or '(plain)'} is refused and leaves the first one's files: "
+              f"{r.stderr.strip()} {before} -> {after}")
+    a.stderr.read()
+    rc = a.wait()
+    check(rc == 0 and os.path.exists(out) and not os.path.exists(out + ".partial"),
+          f"the first batch finishes (exit {rc})")
+    check(os.path.exists(out) and same(ref, content(out)), "every run of the first batch is there, equal to a straight run")
+    left = [n for n in os.listdir(os.path.dirname(out)) if n != "study.cfg" and n != "out.h5"]
+    check(left == [], f"no scratch, lock or partial file left: {left}")
+
+
+def force(d, ref):
+    cfg = write(d, "force/study.cfg", STUDY)
+    out = os.path.join(d, "force", "out.h5")
+    r = run("run", cfg, "-o", out, "--quiet")
+    old = digest(out)
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out, "--force"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         text=True)
+    ok = wait_for(p, "[2/6]")
+    p.kill()
+    p.wait()
+    check(ok and digest(out) == old, "--force killed after two runs: the old OUT is intact, byte for byte")
+    check(os.path.exists(out + ".partial") and statuses(out + ".partial").get("h0_001") == "completed",
+          "... and the new batch's completed runs are in OUT.partial")
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out, "--force"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         text=True)
+    ok = wait_for(p, "[1/6]")
+    p.send_signal(signal.SIGTERM)
+    err = p.stderr.read()
+    p.wait()
+    check(ok and p.returncode == 130 and digest(out) == old and "--resume" in err,
+          f"--force interrupted by SIGTERM: exit 130, the old OUT intact: {err.strip().splitlines()[-1:]}")
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 0 and not os.path.exists(out + ".partial") and digest(out) != old and same(ref, content(out)),
+          "--resume completes the replacement: OUT replaced at the end, equal to a straight run " + r.stderr.strip())
+    fifo = os.path.join(d, "force", "fifo.h5")
+    os.mkfifo(fifo)
+    r = run("run", cfg, "-o", fifo, "--force", "--quiet")
+    check(r.returncode == 1 and "not a regular file" in r.stderr and stat.S_ISFIFO(os.lstat(fifo).st_mode),
+          "--force refuses to replace a FIFO (a non-regular file): " + r.stderr.strip())
+    r = run("run", cfg, "-o", os.path.join(d, "force"), "--force", "--quiet")
+    check(r.returncode == 1 and "force" in r.stderr and os.path.isdir(os.path.join(d, "force")),
+          "--force refuses to replace a directory: " + r.stderr.strip())
+
+
+SMALL = """
+defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; };
+             output = { snapshot_times = ["0.2 ms", "0.4 ms"]; }; };
+runs = ( { name = "a"; }, { name = "b"; impact = { velocity = "2 m/s"; }; } );
+"""
+
+
+def resume(d):
+    base = os.path.join(d, "resume")
+    cfg = write(d, "resume/small.cfg", SMALL)
+    other = write(d, "resume/other.cfg", SMALL.replace('"2 m/s"', '"2.5 m/s"'))
+    out = os.path.join(base, "out.h5")
+    run("run", cfg, "-o", out, "--quiet")
+    before = tree(base)
+    r = run("run", other, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 1 and "different config" in r.stderr and tree(base) == before,
+          "--resume with another config: refused, the folder unchanged byte for byte: " + r.stderr.strip())
+    check("--force" not in r.stderr or "keeps" in r.stderr,
+          "... and the advice does not offer to delete the file")
+    # /config replaced by a number: a damaged identity
+    dam = os.path.join(base, "damaged.h5")
+    run("run", cfg, "-o", dam, "--quiet")
+    with h5py.File(dam, "r+") as f:
+        del f["config"]
+        f["config"] = 7
+    before = tree(base)
+    r = run("run", cfg, "-o", dam, "--resume", "--quiet")
+    check(r.returncode == 1 and tree(base) == before and not os.path.exists(dam + ".partial"),
+          "--resume of a file with a damaged /config: refused, nothing changed: " + r.stderr.strip())
+    # the same for a .partial
+    part = os.path.join(base, "p.h5")
+    run("run", cfg, "-o", part + ".partial", "--quiet")
+    before = tree(base)
+    r = run("run", other, "-o", part, "--resume", "--quiet")
+    check(r.returncode == 1 and tree(base) == before, "--resume of a .partial with another config: nothing changed")
+
+    # an edited @include
+    inc = write(d, "resume/inc/shell.cfg", 'shell = { thickness = "4 mm"; };\n')
+    main = write(d, "resume/withinc.cfg",
+                 'defaults = {\n  model = { modes = 6; }; solver = { end_time = "0.5 ms"; };\n'
+                 '  @include "inc/shell.cfg"\n};\nruns = ( { name = "a"; }, { name = "b"; } );\n')
+    out2 = os.path.join(base, "inc.h5")
+    r = run("run", main, "-o", out2, "--only", "a", "--quiet")
+    check(r.returncode == 0, "a batch with an @include runs " + r.stderr.strip())
+    with h5py.File(out2, "r") as f:
+        stored = "config_includes" in f and any(b"4 mm" in (t if isinstance(t, bytes) else t.encode())
+                                                for t in f["config_includes/text"][()])
+    check(stored, "the included file's text is stored in the results file")
+    write(d, "resume/inc/shell.cfg", 'shell = { thickness = "4.5 mm"; };\n')
+    before = tree(base)
+    r = run("run", main, "-o", out2, "--resume", "--quiet")
+    check(r.returncode == 1 and "inc/shell.cfg" in r.stderr and "changed" in r.stderr and tree(base) == before,
+          "--resume after an edited @include: refused, nothing changed: " + r.stderr.strip())
+
+
+def merge(d):
+    base = os.path.join(d, "merge")
+    cfg = write(d, "merge/small.cfg", SMALL)
+    s0, s1 = os.path.join(base, "s0.h5"), os.path.join(base, "s1.h5")
+    for target in (s0, os.path.join(base, ".", "s1.h5")):
+        for i, s in enumerate((s0, s1)):
+            run("run", cfg, "--shard", f"{i}/2", "-o", s, "--quiet", "--force")
+        before = tree(base)
+        r = run("merge", target, s0, s1, "--force")
+        check(r.returncode == 1 and "is also an input" in r.stderr and tree(base) == before,
+              f"merge --force into one of its inputs ({os.path.relpath(target, base)}): refused, inputs unchanged: "
+              + r.stderr.strip())
+    for i, s in enumerate((s0, s1)):
+        run("run", cfg, "--shard", f"{i}/2", "-o", s, "--quiet", "--force")
+    out = os.path.join(base, "merged.h5")
+    r = run("merge", out, s0, s1)
+    check(r.returncode == 0, "merge of the two shards " + r.stderr.strip())
+    # a later input that cannot be copied: the old OUT and the inputs stay as they were
+    bad = os.path.join(base, "bad1.h5")
+    shutil.copy(s1, bad)
+    with h5py.File(bad, "r") as f:
+        info = f["runs/b/series/time"].id.get_chunk_info(0)
+    with open(bad, "r+b") as f:
+        f.seek(info.byte_offset + info.size // 2)
+        byte = f.read(1)
+        f.seek(info.byte_offset + info.size // 2)
+        f.write(bytes([byte[0] ^ 0x5A]))
+    before = tree(base)
+    r = run("merge", out, s0, bad, "--force")
+    check(r.returncode == 1 and tree(base) == before and "b" in r.stderr and "damaged" in r.stderr,
+          "merge --force with a damaged input: refused naming the run, OUT and inputs unchanged: " + r.stderr.strip())
+    check(not any(e in r.stderr for e in ("No such file", "Success", "Resource temporarily")),
+          "... and no leftover system error in the message")
+
+
+def corrupt(path, offset, mask=0xFF):
+    with open(path, "r+b") as f:
+        f.seek(offset)
+        b = f.read(1)
+        f.seek(offset)
+        f.write(bytes([b[0] ^ mask]))
+
+
+def repair(d, tiny_ref):
+    """Damage a .partial deterministically where a killed batch or a failing disk would."""
+    base = os.path.join(d, "repair")
+    cfg = write(d, "repair/tiny.cfg", TINY)
+    src = os.path.join(base, "src.h5")
+    r = run("run", cfg, "-o", src, "--quiet")
+    # 1. a pending run's group header damaged (a batch killed while declaring or marking it)
+    out = os.path.join(base, "g.h5")
+    shutil.copy(src, out + ".partial")
+    with h5py.File(out + ".partial", "r+") as f:
+        for k in ("c", "d"):
+            del f["runs"][k]
+            g = f["runs"].create_group(k)
+            g.attrs["status"] = "pending"
+    with h5py.File(out + ".partial", "r") as f:
+        addr = h5py.h5o.get_info(f["runs/c"].id).addr
+    with open(out + ".partial", "r+b") as f:
+        f.seek(addr)
+        f.write(b"\xa5" * 16)
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 0 and os.path.exists(out) and same(tiny_ref, content(out)),
+          "--resume of a .partial with a damaged run group: the run recomputed, equal to a straight run "
+          + r.stderr.strip())
+    # 2. a completed run's series damaged (a failing disk): recomputed, not kept
+    out = os.path.join(base, "data.h5")
+    shutil.copy(src, out + ".partial")
+    with h5py.File(out + ".partial", "r") as f:
+        info = f["runs/b/series/strain_inner"].id.get_chunk_info(0)
+    corrupt(out + ".partial", info.byte_offset + 3)
+    r = run("run", cfg, "-o", out, "--resume")
+    check(r.returncode == 0 and same(tiny_ref, content(out)) and "b" in r.stderr and "damaged" in r.stderr,
+          "--resume of a .partial whose completed run has damaged data: that run recomputed and named: "
+          + " ".join(r.stderr.split("\n")[-3:]))
+    # 3. a .partial whose config can no longer be read: refused, the readable runs named
+    out = os.path.join(base, "gone.h5")
+    shutil.copy(src, out + ".partial")
+    with h5py.File(out + ".partial", "r+") as f:
+        del f["config"]
+    before = tree(base)
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 1 and tree(base) == before and "salvage" in r.stderr and "a, b, c, d" in r.stderr,
+          "--resume of a .partial without /config: refused, the four readable runs named with salvage: "
+          + r.stderr.strip())
+    sal = os.path.join(base, "salvaged.h5")
+    r = run("salvage", out + ".partial", sal)
+    check(r.returncode == 0 and statuses(sal) == {k: "completed" for k in "abcd"},
+          "salvage copies the four readable runs into a new file " + (r.stdout + r.stderr).strip().replace("\n", "; "))
+    # 4. a 96-byte .partial (what a batch killed while creating its file used to leave)
+    out = os.path.join(base, "short.h5")
+    with open(src, "rb") as f, open(out + ".partial", "wb") as g:
+        g.write(f.read(96))
+    before = tree(base)
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 1 and tree(base) == before and "cannot" in r.stderr,
+          "--resume of a truncated 96-byte .partial: refused with a reason, nothing changed: " + r.stderr.strip())
+
+
+def mutants(d, n):
+    """Byte flips and truncations of a small shard file (--shard 0/1: mergeable, resumable)."""
+    base = os.path.join(d, "mutants")
+    cfg = write(d, "mutants/tiny.cfg", TINY)
+    src = os.path.join(base, "src.h5")
+    run("run", cfg, "--shard", "0/1", "-o", src, "--quiet")
+    ref = content(src)
+    size = os.path.getsize(src)
+    rng = random.Random(ARGS.seed)
+    tally = {"files": 0, "signal": 0, "info_damaged": 0, "merge_refused": 0, "merge_carried": 0,
+             "resume_ok": 0, "resume_refused": 0, "resume_wrong": 0}
+    for i in range(n):
+        m = os.path.join(base, f"m{i}.h5")
+        with open(src, "rb") as f:
+            data = bytearray(f.read())
+        if i % 5 == 4:
+            data = data[: rng.randrange(64, size)]
+            kind = f"truncated to {len(data)} B"
+        else:
+            k = rng.randrange(1, 4)
+            offs = [rng.randrange(size) for _ in range(k)]
+            for o in offs:
+                data[o] ^= 1 << rng.randrange(8)
+            kind = f"bits flipped at {offs}"
+        with open(m, "wb") as f:
+            f.write(data)
+        tally["files"] += 1
+        bad = []
+        r = run("info", m, timeout=120)
+        if signalled(r.returncode):
+            bad.append(f"info exit {r.returncode}")
+        elif r.returncode == 1 and "damaged" in r.stderr:
+            tally["info_damaged"] += 1
+        out = os.path.join(base, f"merged{i}.h5")
+        r = run("merge", out, m, timeout=120)
+        if signalled(r.returncode):
+            bad.append(f"merge exit {r.returncode}")
+        elif r.returncode == 0:
+            if not same(ref, content(out), quiet=True):
+                tally["merge_carried"] += 1
+                bad.append("merge carried damaged data")
+        else:
+            tally["merge_refused"] += 1
+            if os.path.exists(out):
+                bad.append("a failed merge left its output")
+        res = os.path.join(base, f"res{i}.h5")
+        shutil.copy(m, res + ".partial")
+        r = run("run", cfg, "--shard", "0/1", "-o", res, "--resume", "--quiet", timeout=300)
+        if signalled(r.returncode):
+            bad.append(f"resume exit {r.returncode}")
+        elif r.returncode == 0:
+            if same(ref, content(res), quiet=True):
+                tally["resume_ok"] += 1
+            else:
+                tally["resume_wrong"] += 1
+                bad.append("resume kept damaged or changed data")
+        else:
+            tally["resume_refused"] += 1
+            if "salvage" not in r.stderr and "cannot" not in r.stderr and "not a hydroshell" not in r.stderr:
+                bad.append("resume refused without a way out: " + r.stderr.strip())
+        if bad:
+            tally["signal"] += any("exit" in b for b in bad)
+            check(False, f"mutant {i} ({kind}): " + "; ".join(bad))
+        for p in os.listdir(base):
+            if p.startswith((f"m{i}.", f"merged{i}.", f"res{i}.")):
+                os.unlink(os.path.join(base, p))
+    check(tally["signal"] == 0 and tally["merge_carried"] == 0 and tally["resume_wrong"] == 0,
+          f"{n} damaged files: no signal exit, no damaged data carried by merge or kept by --resume: {tally}")
+    counts["mutants"] = tally
+
+
+def kills(d, n, ref_dir):
+    base = os.path.join(d, "kills")
+    cfg = write(d, "kills/tiny.cfg", TINY)
+    straight = os.path.join(base, "straight.h5")
+    t0 = time.time()
+    run("run", cfg, "-o", straight, "--quiet")
+    span = time.time() - t0
+    ref = content(straight)
+    rng = random.Random(ARGS.seed + 1)
+    tally = {"trials": 0, "finished_before_kill": 0, "resumed_equal": 0, "repaired": 0, "failed": 0}
+    for i in range(n):
+        out = os.path.join(base, f"k{i}.h5")
+        # a fifth of the kills in the first 60 ms: file creation and the first run's start
+        delay = rng.uniform(0.0, 0.06) if i % 5 == 0 else rng.uniform(0.0, span * 1.05)
+        p = subprocess.Popen([EXE, "run", cfg, "-o", out, "--quiet"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+        time.sleep(delay)
+        p.kill()
+        p.wait()
+        tally["trials"] += 1
+        if os.path.exists(out):
+            tally["finished_before_kill"] += 1
+        r = run("run", cfg, "-o", out, "--resume", "--quiet")
+        ok = r.returncode == 0 and os.path.exists(out) and same(ref, content(out), quiet=True)
+        if "damaged" in r.stderr:
+            tally["repaired"] += 1
+        if ok:
+            tally["resumed_equal"] += 1
+        else:
+            tally["failed"] += 1
+            check(False, f"kill trial {i} at {delay * 1e3:.0f} ms: resume exit {r.returncode}: {r.stderr.strip()}")
+        for p2 in os.listdir(base):
+            if p2.startswith(f"k{i}."):
+                os.unlink(os.path.join(base, p2))
+    check(tally["failed"] == 0, f"{n} random SIGKILLs of a batch ({span:.2f} s straight): every one resumed to the "
+          f"straight run's data: {tally}")
+    counts["kills"] = tally
+
+
+def signals(d):
+    base = os.path.join(d, "signals")
+    # 1000 modes: one right-hand side takes about 0.1 s; the samples are 1 ms apart
+    modes = 400 if SANITIZED else 1000
+    cfg = write(d, "signals/big.cfg", f'defaults = {{ model = {{ modes = {modes}; }}; solver = {{ end_time = "2 ms"; }};\n'
+                '  output = { sample_interval = "1 ms"; }; };\n')
+    out = os.path.join(base, "big.h5")
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    t0 = time.time()
+    p.send_signal(signal.SIGTERM)
+    try:
+        so, se = p.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        so, se = p.communicate()
+    dt = time.time() - t0
+    st = statuses(out + ".partial") if os.path.exists(out + ".partial") else {}
+    check(p.returncode == 130 and dt < 1.0 and st.get("big") == "interrupted",
+          f"SIGTERM at {modes} modes, samples 1 ms apart: honoured in {dt:.2f} s (exit {p.returncode}), the run "
+          f"marked interrupted: {st}")
+    cfg = write(d, "signals/study.cfg", STUDY)
+    out = os.path.join(base, "full.h5")
+    # no `trap '' XFSZ`: the program itself must not die of the signal
+    r = subprocess.run(["bash", "-c", f"ulimit -f 40; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"], capture_output=True,
+                       text=True, timeout=600)
+    check(r.returncode == 1 and "File too large" in r.stderr,
+          f"SIGXFSZ (file-size limit): exit {r.returncode}, the write error reported: {r.stderr.strip()[-200:]}")
+    with h5py.File(out + ".partial", "r") as f:
+        check("runs" in f and "config" in f, "... and the results file is readable")
+
+
+def config(d):
+    base = os.path.join(d, "config")
+    big = write(d, "config/big.cfg", 'sweeps = ( { name = "s"; vary = "shell.thickness"; from = "3 mm"; '
+                'to = "5 mm"; steps = 1000000; } );\n')
+    t0 = time.time()
+    r = run("check", big, timeout=60)
+    dt = time.time() - t0
+    check(r.returncode == 1 and dt < 1.0 and "1000000" in r.stderr and "100000" in r.stderr,
+          f"check of a 1e6-run sweep: refused in {dt:.2f} s with the numbers: {r.stderr.strip()}")
+    two = write(d, "config/two.cfg", 'sweeps = ( { name = "s"; vary = "shell.thickness"; from = "3 mm"; '
+                'to = "5 mm"; steps = 60000; }, { name = "t"; vary = "impact.velocity"; from = "1 m/s"; '
+                'to = "5 m/s"; steps = 60000; } );\n')
+    r = run("check", two, timeout=120)
+    check(r.returncode == 1 and "120000" in r.stderr, "two sweeps of 60000 runs: the total is capped: "
+          + r.stderr.strip())
+    lin = write(d, "config/lin.cfg", 'sweeps = ( { name = "s"; vary = "shell.thickness"; from = "3 mm"; '
+                'to = "5 mm"; steps = 20000; } );\n')
+    t0 = time.time()
+    r = run("check", lin, timeout=300)
+    dt = time.time() - t0
+    check(r.returncode == 0 and "20000 runs" in r.stdout and dt < (10.0 if SANITIZED else 2.0),
+          f"check of a 20000-run sweep answers in {dt:.2f} s")
+    slow = write(d, "config/slow.cfg", 'defaults = { impact = { velocity = "0.001 m/s"; }; };\n')
+    r = run("check", slow)
+    check(r.returncode == 1 and "slow.cfg:1:" in r.stderr and "output.max_samples" in r.stderr and "GB" in r.stderr,
+          "a velocity of 0.001 m/s plans too many samples: refused with the number: " + r.stderr.strip())
+    raised = write(d, "config/raised.cfg", 'defaults = { impact = { velocity = "0.001 m/s"; };\n'
+                   '  output = { max_samples = 300000000; }; };\n')
+    r = run("check", raised)
+    check(r.returncode == 0, "... accepted with output.max_samples raised " + r.stderr.strip())
+    # @include relative to the including file; a directory included
+    write(d, "config/sub/a.cfg", '@include "b.cfg"\n')
+    write(d, "config/sub/b.cfg", 'model = { modes = 7; };\n')
+    nested = write(d, "config/nested.cfg", 'defaults = {\n  @include "sub/a.cfg"\n};\n')
+    r = run("check", nested, cwd=d)
+    check(r.returncode == 0 and " 7 " in r.stdout, "a nested @include resolves against the including file's folder "
+          + r.stderr.strip())
+    dot = write(d, "config/dot.cfg", 'defaults = {};\n@include "."\n')
+    r = run("check", dot)
+    check(r.returncode == 1 and "dot.cfg:2:" in r.stderr and "directory" in r.stderr,
+          "@include of a directory: file:line and the reason, exit 1: " + r.stderr.strip())
+    empty = write(d, "config/empty.cfg", 'defaults = { output = { file = ""; }; };\n')
+    r = run("check", empty)
+    check(r.returncode == 1 and "empty.cfg:1:" in r.stderr and "output.file" in r.stderr,
+          "output.file = \"\" refused at check: " + r.stderr.strip())
+    r = run("run", write(d, "config/ok.cfg", SMALL), "--shard", "0/4294967297")
+    check(r.returncode == 2 and "4294967297" in r.stderr, "--shard 0/4294967297 refused: " + r.stderr.strip())
+
+
+def messages(d):
+    base = os.path.join(d, "messages")
+    os.makedirs(base)
+    text = write(d, "messages/notes.h5", "not an HDF5 file\n")
+    r = run("info", text)
+    check(r.returncode == 1 and "not an HDF5 file" in r.stderr and "No such file" not in r.stderr,
+          "info on a text file: " + r.stderr.strip())
+    r = run("info", os.path.join(base, "missing.h5"))
+    check(r.returncode == 1 and "No such file" in r.stderr, "info on a missing file: " + r.stderr.strip())
+    cfg = write(d, "messages/study.cfg", STUDY)
+    out = os.path.join(base, "busy.h5")
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    wait_for(p, "[1/6]")
+    r = run("info", out + ".partial")
+    p.kill()
+    p.wait()
+    check(r.returncode == 1 and "open for writing by another process" in r.stderr and "HDF5 error" not in r.stderr,
+          "info on a .partial a batch is writing: " + r.stderr.strip())
+    empty = os.path.join(base, "empty.h5")
+    shutil.copy(out + ".partial", empty)
+    with h5py.File(empty, "r+") as f:
+        for k in list(f["runs"]):
+            del f["runs"][k]
+    r = run("info", empty)
+    check(r.returncode == 0 and "no runs" in r.stdout, "info on a file with no runs says so: " + r.stdout.strip())
+    for cmd in ("run", "check", "info", "merge", "salvage", "materials"):
+        r = run(cmd, "--help")
+        check(r.returncode == 0 and f"Usage: hydroshell {cmd}" in r.stdout and "Commands:" not in r.stdout,
+              f"{cmd} --help prints its own usage")
+    dup = write(d, "messages/dup.cfg", 'defaults = {\n  shell = { thickness = "2 mm";\n    thickness = "3 mm"; };\n};\n')
+    r = run("check", dup)
+    check(r.returncode == 1 and "dup.cfg:3:" in r.stderr and "thickness" in r.stderr,
+          "a key given twice: its line and name: " + r.stderr.strip())
+
+
+def main():
+    sections = set(ARGS.only.split(",")) if ARGS.only else None
+
+    def want(s):
+        return sections is None or s in sections
+    with tempfile.TemporaryDirectory() as d:
+        ref = None
+        if want("concurrent") or want("force"):
+            cfg = write(d, "ref/study.cfg", STUDY)
+            run("run", cfg, "-o", os.path.join(d, "ref", "straight.h5"), "--quiet")
+            ref = content(os.path.join(d, "ref", "straight.h5"))
+        tiny_ref = None
+        if want("repair"):
+            cfg = write(d, "ref/tiny.cfg", TINY)
+            run("run", cfg, "-o", os.path.join(d, "ref", "tiny.h5"), "--quiet")
+            tiny_ref = content(os.path.join(d, "ref", "tiny.h5"))
+        for name, fn in (("concurrent", lambda: concurrent(d, ref)), ("force", lambda: force(d, ref)),
+                         ("resume", lambda: resume(d)), ("merge", lambda: merge(d)),
+                         ("repair", lambda: repair(d, tiny_ref)), ("mutants", lambda: mutants(d, ARGS.mutants)),
+                         ("kills", lambda: kills(d, ARGS.kills, d)), ("signals", lambda: signals(d)),
+                         ("config", lambda: config(d)), ("messages", lambda: messages(d))):
+            if want(name):
+                try:
+                    fn()
+                except Exception as e:  # a section that breaks is a failure, the others still run
+                    check(False, f"section {name} raised {type(e).__name__}: {e}")
+    for k, v in counts.items():
+        print(f"counts {k}: {v}")
+    print(f"reliability: {results['passed']} passed, {results['failed']} failed")
+    return 1 if results["failed"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
