@@ -42,7 +42,8 @@ import numpy as np
 ap = argparse.ArgumentParser()
 ap.add_argument("exe")
 ap.add_argument("--kills", type=int, default=12, help="random SIGKILL trials")
-ap.add_argument("--mutants", type=int, default=40, help="byte-flipped and truncated files")
+ap.add_argument("--mutants", type=int, default=None, help="byte-flipped and truncated files (default 40, 20 "
+                "under AddressSanitizer)")
 ap.add_argument("--seed", type=int, default=20240613)
 ap.add_argument("--only", default="", help="comma-separated sections")
 ARGS = ap.parse_args()
@@ -51,6 +52,11 @@ results = {"passed": 0, "failed": 0}
 counts = {}
 # under AddressSanitizer the model runs several times slower: timings scale, counts stay
 SANITIZED = b"libasan" in subprocess.run(["ldd", EXE], capture_output=True).stdout
+# HDF5 leaks a few blocks of its own on its error paths through damaged files (tests/lsan.supp)
+if ARGS.mutants is None:
+    ARGS.mutants = 20 if SANITIZED else 40
+SUPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lsan.supp")
+os.environ["LSAN_OPTIONS"] = (os.environ.get("LSAN_OPTIONS", "") + f":suppressions={SUPP}").lstrip(":")
 
 
 def check(ok, what):
@@ -410,7 +416,8 @@ def mutants(d, n):
     size = os.path.getsize(src)
     rng = random.Random(ARGS.seed)
     tally = {"files": 0, "signal": 0, "info_damaged": 0, "merge_refused": 0, "merge_carried": 0,
-             "resume_ok": 0, "resume_refused": 0, "resume_wrong": 0}
+             "resume_ok": 0, "resume_refused": 0, "salvaged_then_resumed": 0, "resume_wrong": 0}
+    reasons = []
     for i in range(n):
         m = os.path.join(base, f"m{i}.h5")
         with open(src, "rb") as f:
@@ -458,8 +465,21 @@ def mutants(d, n):
                 bad.append("resume kept damaged or changed data")
         else:
             tally["resume_refused"] += 1
-            if "salvage" not in r.stderr and "cannot" not in r.stderr and "not a hydroshell" not in r.stderr:
+            reasons.append(r.stderr.strip().splitlines()[-1][:160] if r.stderr.strip() else "(no message)")
+            if "salvage" not in r.stderr:
                 bad.append("resume refused without a way out: " + r.stderr.strip())
+            else:
+                # the way out it names: salvage what reads, then resume the salvaged file
+                sal = os.path.join(base, f"res{i}.salvaged.h5")
+                r = run("salvage", m, sal, timeout=120)
+                if signalled(r.returncode):
+                    bad.append(f"salvage exit {r.returncode}")
+                elif r.returncode == 0:
+                    r = run("run", cfg, "--shard", "0/1", "-o", sal, "--resume", "--quiet", timeout=300)
+                    if r.returncode == 0 and same(ref, content(sal), quiet=True):
+                        tally["salvaged_then_resumed"] += 1
+                    elif signalled(r.returncode) or r.returncode == 0:
+                        bad.append(f"resume of the salvaged file: exit {r.returncode}, data differ")
         if bad:
             tally["signal"] += any("exit" in b for b in bad)
             check(False, f"mutant {i} ({kind}): " + "; ".join(bad))
@@ -469,6 +489,8 @@ def mutants(d, n):
     check(tally["signal"] == 0 and tally["merge_carried"] == 0 and tally["resume_wrong"] == 0,
           f"{n} damaged files: no signal exit, no damaged data carried by merge or kept by --resume: {tally}")
     counts["mutants"] = tally
+    for why in reasons:
+        print("  resume refused:", why.replace(base + "/", ""))
 
 
 def kills(d, n, ref_dir):

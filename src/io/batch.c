@@ -169,8 +169,8 @@ static int resume_from(const hs_study *st, const hs_batch_options *opt, const hs
     hs_results *r = NULL;
     char why[1024];
     if (hsi_results_open(src, 1, &r, why, sizeof why))
-        return hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s; no run can be read from it, and nothing was changed "
-                        "(move it away, or start over with --force)", why);
+        return hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s; nothing was changed (`hydroshell salvage %s NEW.h5` "
+                        "copies what can still be read of it; or move it away, or start over with --force)", why, src);
     hsi_scan sc = {0};
     int s = hsi_results_scan(r, &sc, msg, msglen);
     const int id = s ? s : hsi_output_identity(r->file, src, st, sel->names, sel->n_table, shard, why, sizeof why);

@@ -38,6 +38,112 @@ hid_t hsi_h5_create(const char *path, int ordered)
     return f;
 }
 
+static unsigned long long le64(const unsigned char *b)
+{
+    unsigned long long v = 0;
+    for (int i = 7; i >= 0; i--) v = v << 8 | b[i];
+    return v;
+}
+
+/* The offset, within the collection image c of n bytes, of an object HDF5 1.10 mishandles, or
+ * 0 if none: a free-space object (index 0) of size 0, on which its reader loops forever, or an
+ * object whose data runs past the collection's end, which its H5HG_read copies from beyond
+ * the buffer (a crash). The walk is HDF5's own (H5HG deserialize): a 16-byte header, then
+ * objects of a 16-byte header (index, references, reserved, size) and their data, padded to
+ * 8 bytes, index 0 being the free space whose size includes its header. *fit receives the size
+ * that would make the object harmless. */
+static size_t collection_trap(const unsigned char *c, size_t n, unsigned long long *fit)
+{
+    for (size_t p = 16; p + 16 <= n;) {
+        const unsigned idx = (unsigned)c[p] | (unsigned)c[p + 1] << 8;
+        const unsigned long long size = le64(c + p + 8);
+        if (idx == 0 && size == 0) {
+            *fit = n - p; /* the free space to the end */
+            return p;
+        }
+        if (idx && size > n - p - 16) {
+            *fit = n - p - 16; /* its data up to the end */
+            return p;
+        }
+        const unsigned long long need = idx ? 16 + ((size + 7) / 8) * 8 : size;
+        if (need >= n - p) break;
+        p += (size_t)need;
+    }
+    return 0;
+}
+
+unsigned long long hsi_h5_recorded_eof(const char *path)
+{
+    unsigned char b[64];
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) return 0;
+    const size_t n = fread(b, 1, sizeof b, f);
+    fclose(f);
+    static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    if (n < 48 || memcmp(b, sig, 8) != 0) return 0;
+    size_t at;
+    if (b[8] == 0 && b[13] == 8) at = 40;                    /* v0: base, free space, EOF */
+    else if (b[8] == 1 && b[13] == 8) at = 44;               /* v1: 4 bytes more before them */
+    else if ((b[8] == 2 || b[8] == 3) && b[9] == 8) at = 28; /* v2/3: base, extension, EOF */
+    else return 0;
+    return le64(b + at);
+}
+
+long long hsi_h5_heap_trap(const char *path, int fix)
+{
+    FILE *f = fopen(path, fix ? "r+b" : "rb");
+    if (f == NULL) return -1;
+    struct stat sb;
+    if (fstat(fileno(f), &sb) != 0) {
+        fclose(f);
+        return -1;
+    }
+    const size_t block = (size_t)1 << 20, keep = 3;
+    unsigned char *buf = malloc(block + keep);
+    long long found = -1;
+    size_t have = 0;       /* bytes in buf */
+    long long base = 0;    /* file offset of buf[0] */
+    for (int more = buf != NULL; more;) {
+        const size_t n = fread(buf + have, 1, block, f);
+        more = n == block;
+        have += n;
+        for (size_t i = 0; i + 4 <= have; i++) {
+            if (memcmp(buf + i, "GCOL", 4) != 0) continue;
+            /* a candidate: version 1, and a size the file can hold (else HDF5 fails, no loop) */
+            unsigned char h[16];
+            const long long at = base + (long long)i;
+            const long pos = ftell(f);
+            unsigned long long size = 0;
+            if (fseek(f, (long)at, SEEK_SET) == 0 && fread(h, 1, 16, f) == 16 && h[4] == 1) size = le64(h + 8);
+            if (size >= 32 && size <= ((unsigned long long)64 << 20) && (long long)size <= (long long)sb.st_size - at) {
+                unsigned char *c = malloc((size_t)size);
+                if (c && fseek(f, (long)at, SEEK_SET) == 0 && fread(c, 1, (size_t)size, f) == (size_t)size) {
+                    unsigned long long fit;
+                    for (size_t trap; (trap = collection_trap(c, (size_t)size, &fit)) != 0;) {
+                        if (found < 0) found = at;
+                        if (!fix) break;
+                        /* the object made harmless, written back */
+                        for (int k = 0; k < 8; k++) c[trap + 8 + (size_t)k] = (unsigned char)(fit >> (8 * k));
+                        if (fseek(f, (long)at, SEEK_SET) != 0 || fwrite(c, 1, (size_t)size, f) != (size_t)size) break;
+                    }
+                }
+                free(c);
+            }
+            fseek(f, pos, SEEK_SET);
+            if (found >= 0 && !fix) break;
+        }
+        if (found >= 0 && !fix) break;
+        /* the last bytes again with the next block: a signature across the boundary */
+        const size_t tail = have < keep ? have : keep;
+        memmove(buf, buf + have - tail, tail);
+        base += (long long)(have - tail);
+        have = tail;
+    }
+    free(buf);
+    fclose(f);
+    return found;
+}
+
 hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen)
 {
     const int fd = open(path, (write ? O_RDWR : O_RDONLY) | O_CLOEXEC | O_NONBLOCK);
@@ -64,15 +170,23 @@ hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen)
         hs_error(msg, msglen, HS_EINVAL, "%s: not an HDF5 file (or its first bytes are damaged)", path);
         return -1;
     }
+    const long long trap = hsi_h5_heap_trap(path, 0);
+    if (trap >= 0) {
+        hs_error(msg, msglen, HS_EINVAL, "%s: its global heap (the store of its strings) is damaged at byte %lld, which "
+                 "HDF5 cannot read safely (hydroshell salvage reads around it)", path, trap);
+        return -1;
+    }
     errno = 0;
     const hid_t f = H5Fopen(path, write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
         const int e = errno;
         if (e == ENOSPC || e == EACCES || e == EROFS || e == EIO)
             hs_error(msg, msglen, HS_EINVAL, "%s: cannot open: %s", path, strerror(e));
+        else if (hsi_h5_recorded_eof(path) > (unsigned long long)sb.st_size)
+            hs_error(msg, msglen, HS_EINVAL, "%s: the file is cut short (%lld of its %llu bytes), which HDF5 will not "
+                     "open", path, (long long)sb.st_size, hsi_h5_recorded_eof(path));
         else
-            hs_error(msg, msglen, HS_EINVAL, "%s: HDF5 cannot read its superblock or root group (damaged, or "
-                     "cut short)", path);
+            hs_error(msg, msglen, HS_EINVAL, "%s: HDF5 cannot read its superblock or root group (damaged)", path);
     }
     return f;
 }
@@ -301,7 +415,7 @@ int hsi_h5_read_text(hid_t loc, const char *name, char **out)
 
 typedef struct verify_ctx {
     hsize_t limit; /* the most bytes a dataset of this file can plausibly hold */
-    const char *object;
+    char object[512]; /* the object being read (H5Ovisit's name lives only in its callback) */
     char *what;
     size_t wlen;
 } verify_ctx;
@@ -384,7 +498,7 @@ static int verify_data(hid_t d, const verify_ctx *c)
 static herr_t verify_object(hid_t g, const char *name, const H5O_info_t *info, void *data)
 {
     verify_ctx *c = data;
-    c->object = name;
+    snprintf(c->object, sizeof c->object, "%s", name);
     hid_t o = H5Oopen(g, name, H5P_DEFAULT);
     hsize_t idx = 0;
     int s = o < 0;
@@ -407,8 +521,9 @@ int hsi_h5_verify(hid_t loc, char *what, size_t wlen)
     const hsize_t size = file_size(loc);
     verify_ctx c = {.limit = size ? 1024 * size + ((hsize_t)1 << 20) : ((hsize_t)1 << 30), .object = ".",
                     .what = what, .wlen = wlen};
+    /* c.object: the last object reached, for a listing that fails past it */
     if (H5Ovisit(loc, H5_INDEX_NAME, H5_ITER_NATIVE, verify_object, &c) < 0) {
-        if (what[0] == '\0') snprintf(what, wlen, "%s (its list of members)", c.object);
+        if (what[0] == '\0') snprintf(what, wlen, "the list of its members (after %s)", c.object);
         return -1;
     }
     return 0;

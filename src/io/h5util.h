@@ -22,8 +22,23 @@ hid_t hsi_h5_str_type(void);
 hid_t hsi_h5_create(const char *path, int ordered);
 /* Opens path for reading or writing after checking it the way a user's error message needs:
  * it exists and is a regular file, no other process is writing it (HDF5 locks files it has
- * open for writing), it is an HDF5 file. Negative with "path: reason" in msg. */
+ * open for writing), it is an HDF5 file, and none of its global heap collections is one HDF5
+ * would loop on forever (hsi_h5_heap_trap). Negative with "path: reason" in msg. */
 hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen);
+
+/* HDF5 1.10 reads a global heap collection (where variable-length strings live, without a
+ * checksum) in a loop that never ends when an object of index 0 has size 0, as a zeroed or
+ * bit-flipped collection may, and copies an object whose size runs past the collection from
+ * beyond its buffer. The byte offset of the first such collection in the file, or
+ * -1 if none (every "GCOL" signature checked: the file is read once). With `fix`, each such
+ * object is cut to what the collection holds, in place, so that HDF5 reads the rest and the
+ * digests report what was lost (only ever on a private copy: hydroshell salvage). */
+long long hsi_h5_heap_trap(const char *path, int fix);
+
+/* The end-of-file address the superblock of path records (format versions 0 to 3, no user
+ * block), or 0 if it is no HDF5 file or cannot be read: more than the file's size is a file
+ * cut short, which HDF5 refuses to open. */
+unsigned long long hsi_h5_recorded_eof(const char *path);
 
 /* Scalar attributes, replaced if they exist. */
 int hsi_h5_attr_str(hid_t loc, const char *name, const char *value);

@@ -51,6 +51,41 @@ void hs_salvage_report_free(hs_salvage_report *rep)
     memset(rep, 0, sizeof *rep);
 }
 
+/* What HDF5 cannot open or would loop on, repaired in a copy beside out (malloc'd name; NULL
+ * if path needs no repair or the copy fails), the input itself never touched: a file cut
+ * short (a full disk, an interrupted copy), which HDF5 refuses as a whole although what lies
+ * before the cut may be intact, is padded with zeros to its recorded length (whatever the cut
+ * took then fails its checksum); a global heap collection HDF5 would read forever is made
+ * free space (the strings in it are lost, and reported so). note receives what was done. */
+static char *private_copy(const char *path, const char *out, char *note, size_t len)
+{
+    struct stat sb;
+    if (stat(path, &sb) != 0) return NULL;
+    const unsigned long long eof = hsi_h5_recorded_eof(path);
+    const int cut = eof > (unsigned long long)sb.st_size && eof <= ((unsigned long long)1 << 40);
+    const long long trap = hsi_h5_heap_trap(path, 0);
+    if (!cut && trap < 0) return NULL;
+    char *copy = hsi_own_path(out, ".new.copy");
+    FILE *from = copy ? fopen(path, "rb") : NULL, *to = from ? fopen(copy, "wb") : NULL;
+    int ok = to != NULL;
+    char buf[65536];
+    for (size_t n; ok && (n = fread(buf, 1, sizeof buf, from)) > 0;) ok = fwrite(buf, 1, n, to) == n;
+    if (to && fclose(to) != 0) ok = 0;
+    if (from) fclose(from);
+    if (ok && cut) ok = truncate(copy, (off_t)eof) == 0;
+    if (ok && (trap >= 0 || cut)) hsi_h5_heap_trap(copy, 1);
+    if (!ok && copy) {
+        unlink(copy);
+        free(copy);
+        return NULL;
+    }
+    if (cut) snprintf(note, len, "%s is cut short (%lld of %llu bytes): read from a copy padded to its length", path,
+                      (long long)sb.st_size, eof);
+    else snprintf(note, len, "%s: its global heap is damaged at byte %lld: read from a copy where that part is "
+                  "dropped", path, trap);
+    return copy;
+}
+
 /* 1 if a and b name the same file. */
 static int same_file(const char *a, const char *b)
 {
@@ -72,15 +107,21 @@ int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_rep
     else if (lstat(out, &sb) == 0 && !force)
         s = hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it", out);
     hs_results *r = NULL;
-    if (!s) s = hsi_results_open(in, 1, &r, msg, msglen);
+    char *padded = NULL;
+    if (!s && hsi_results_open(in, 1, &r, msg, msglen)) {
+        padded = private_copy(in, out, rep->note, sizeof rep->note);
+        if (padded == NULL || hsi_results_open(padded, 1, &r, msg, msglen)) s = HS_EINVAL;
+    }
     hsi_scan sc = {0};
     if (!s) s = hsi_results_scan(r, &sc, msg, msglen);
     char *tmp = s ? NULL : hsi_own_path(out, ".new");
     if (!s && tmp == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     if (!s) {
-        if (r->config == NULL)
-            snprintf(rep->note, sizeof rep->note, "%s: %s; %s holds an empty /config and cannot be resumed", in, r->why,
-                     out);
+        if (r->config == NULL) {
+            const size_t used = strlen(rep->note);
+            snprintf(rep->note + used, sizeof rep->note - used, "%s%s: %s; %s holds an empty /config and cannot be resumed",
+                     used ? "; " : "", in, r->why, out);
+        }
         const hs_study st = {.path = r->config_path, .text = r->config ? r->config : (char *)"",
                              .text_len = r->config ? strlen(r->config) : 0, .n_includes = r->config ? r->n_includes : 0,
                              .include_paths = r->include_paths, .include_texts = r->include_texts};
@@ -112,6 +153,8 @@ int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_rep
     free(tmp);
     hsi_scan_free(&sc);
     hs_results_close(r);
+    if (padded) unlink(padded);
+    free(padded);
     hsi_lock_release(lock);
     return s;
 }
