@@ -6,7 +6,9 @@
 #   build-sanitize/  debug, AddressSanitizer + UndefinedBehaviorSanitizer: unit, cli
 #   build-nompi/     release without MPI (the serial fallback of the MPI layer): unit, cli
 #   build-clang/     release, clang: unit
-# Warnings are errors in all four.
+#   build-fuzz/      clang with libFuzzer, ASan and UBSan: the config and results-file fuzzers,
+#                    45 s each on their corpora (scripts/fuzz.sh SECONDS for longer)
+# Warnings are errors in all five.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh || exit 1
@@ -22,6 +24,7 @@ meson test -C build --print-errorlogs >build.test.log 2>&1 || status=1
 meson test -C build-sanitize --suite unit --suite cli --print-errorlogs >build-sanitize.test.log 2>&1 || status=1
 meson test -C build-nompi --suite unit --suite cli --print-errorlogs >build-nompi.test.log 2>&1 || status=1
 meson test -C build-clang --suite unit --print-errorlogs >build-clang.test.log 2>&1 || status=1
+bash scripts/fuzz.sh 45 >build-fuzz.test.log 2>&1 || status=1
 python3 scripts/summarize.py build/meson-logs/testlog.json build-sanitize/meson-logs/testlog.json \
-  build-nompi/meson-logs/testlog.json build-clang/meson-logs/testlog.json || status=1
+  build-nompi/meson-logs/testlog.json build-clang/meson-logs/testlog.json build-fuzz/meson-logs/testlog.json || status=1
 exit $status

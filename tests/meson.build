@@ -49,3 +49,8 @@ endif
 # Static analysis of the sources (cppcheck, installed by scripts/setup.sh).
 test('lint', find_program('bash'), args : [meson.project_source_root() / 'scripts' / 'lint.sh'], suite : 'lint',
   timeout : 300)
+
+# libFuzzer targets (scripts/fuzz.sh; built only with -Dfuzz=true and clang).
+if get_option('fuzz')
+  subdir('fuzz')
+endif

@@ -191,9 +191,11 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     hsi_lock *lock = NULL;
     int s = hsi_batch_check_output(opt->output, msg, msglen);
     if (!s) s = hsi_lock_take(opt->output, &lock, msg, msglen);
-    if (!s) hsi_lock_clean(opt->output);
-    if (!s) s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, sum->notice, sizeof sum->notice, msg, msglen)
-                        : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    if (!s) {
+        hsi_lock_clean(opt->output);
+        s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, sum->notice, sizeof sum->notice, msg, msglen)
+                    : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    }
     int ok = s == HS_SUCCESS;
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD); /* the workers wait for it, whatever happened */
     if (!ok) {

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "config_impl.h"
 #include "config_include.h"
 #include "config_keys.h"
 #include "digest.h"
@@ -731,7 +732,7 @@ static int load(reader *r, hs_study *st, table *t)
     return s;
 }
 
-int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen)
+int hsi_study_load_units(const char *path, hs_units *units, hs_study **out, char *msg, size_t msglen)
 {
     *out = NULL;
     hs_study *st = calloc(1, sizeof *st);
@@ -743,17 +744,11 @@ int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen)
         hs_study_free(st);
         return s;
     }
-    reader r = {.path = path, .msg = msg, .msglen = msglen};
-    int s = hs_units_alloc(&r.units, msg, msglen);
-    if (s) {
-        hs_study_free(st);
-        return s;
-    }
+    reader r = {.path = path, .units = units, .msg = msg, .msglen = msglen};
     config_init(&r.cfg);
     table t = {0};
-    s = load(&r, st, &t);
+    int s = load(&r, st, &t);
     config_destroy(&r.cfg);
-    hs_units_free(r.units);
     hsi_expanded_free(&r.exp);
     free(t.slot);
     t.slot = NULL;
@@ -766,6 +761,16 @@ int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen)
     st->n = t.n;
     *out = st;
     return HS_SUCCESS;
+}
+
+int hs_study_load(const char *path, hs_study **out, char *msg, size_t msglen)
+{
+    *out = NULL;
+    hs_units *units;
+    int s = hs_units_alloc(&units, msg, msglen);
+    if (!s) s = hsi_study_load_units(path, units, out, msg, msglen);
+    hs_units_free(units);
+    return s;
 }
 
 void hs_study_free(hs_study *s)

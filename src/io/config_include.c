@@ -135,7 +135,7 @@ static int directive(const char *s, size_t n, char *path, size_t plen, const cha
 {
     size_t i = 0;
     while (i < n && (s[i] == ' ' || s[i] == '\t')) i++;
-    if (n - i < 8 || strncmp(s + i, "@include", 8) != 0) return 0;
+    if (i + 8 > n || strncmp(s + i, "@include", 8) != 0) return 0;
     i += 8;
     const size_t ws = i;
     while (i < n && (s[i] == ' ' || s[i] == '\t')) i++;

@@ -493,8 +493,10 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs
             hsi_h5_attr_str(run, "message", message) || hsi_h5_attr_double(run, "end_time", end_time) ||
             hsi_h5_attr_str(run, "status", hs_run_status_name(status));
     /* last: the digest of every string the run holds (the global heap keeps them unchecked) */
-    char digest[HSI_DIGEST_LEN];
-    if (!s) s = hsi_output_run_digest(run, digest) || hsi_h5_attr_str(run, "digest", digest);
+    if (!s) {
+        char digest[HSI_DIGEST_LEN];
+        s = hsi_output_run_digest(run, digest) || hsi_h5_attr_str(run, "digest", digest);
+    }
     if (run >= 0) H5Gclose(run);
     if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
     return s ? hsi_h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
