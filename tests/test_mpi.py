@@ -86,6 +86,38 @@ def same(a, b):
     return True
 
 
+def launch(cmd):
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=ENV,
+                            start_new_session=True)
+
+
+def wait_done(p, limit=300):
+    """Until the batch reports its first finished run."""
+    t0 = time.time()
+    while time.time() - t0 < limit:
+        line = p.stderr.readline()
+        if not line or (line.startswith("[") and "completed" in line):
+            return
+
+
+def processes_of(group):
+    """The hydroshell processes of the session this test started for mpirun (its ranks)."""
+    out = []
+    for e in os.listdir("/proc"):
+        if not e.isdigit():
+            continue
+        try:
+            with open(f"/proc/{e}/stat") as f:
+                fields = f.read().rsplit(")", 1)
+            comm = fields[0].split("(", 1)[1]
+            session = int(fields[1].split()[3])  # Open MPI gives each rank a process group of its own
+        except (OSError, IndexError, ValueError):
+            continue
+        if session == group and comm == "hydroshell":
+            out.append(int(e))
+    return out
+
+
 def main():
     with tempfile.TemporaryDirectory() as d:
         cfg = os.path.join(d, "study.cfg")
@@ -168,6 +200,34 @@ def main():
         r = hydro("run", cfg, "-o", killed, "--resume", "--quiet", mpi=2)
         check(r.returncode == 3 and os.path.exists(killed), "--resume under mpirun completes it")
         check(same(ref, content(killed)), "the resumed MPI study equals the serial one")
+
+        # killed again, then resumed serially: the dead ranks' scratch files are removed by the
+        # process that holds the lock, and nothing of the batch's own is left
+        again = os.path.join(d, "again.h5")
+        p = launch(["mpirun", "-n", "3", EXE, "run", cfg, "-o", again])
+        wait_done(p)
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        time.sleep(0.5)
+        stale = [n for n in os.listdir(d) if n.startswith("again.h5.scratch")]
+        r = hydro("run", cfg, "-o", again, "--resume", "--quiet")
+        left = [n for n in os.listdir(d) if n.startswith("again.h5.")]
+        check(r.returncode == 3 and stale and left == [] and same(ref, content(again)),
+              f"a serial --resume after killed MPI ranks: {stale} removed, nothing left ({left}), the serial file")
+
+        # SIGTERM to the hydroshell processes (a scheduler's cancel): every rank exits 130, and
+        # so does mpirun (a signal to mpirun itself makes Open MPI's mpirun exit 1, docs/parallel.md)
+        term = os.path.join(d, "term.h5")
+        p = launch(["mpirun", "-n", "2", EXE, "run", cfg, "-o", term])
+        wait_done(p)
+        ranks = processes_of(p.pid)
+        for pid in ranks:
+            os.kill(pid, signal.SIGTERM)
+        p.communicate(timeout=120)
+        with h5py.File(term + ".partial", "r") as f:
+            st = {k: f["runs"][k].attrs["status"] for k in f["runs"]}
+        check(len(ranks) == 2 and p.returncode == 130 and "interrupted" in st.values() and "running" not in st.values(),
+              f"SIGTERM to both ranks: mpirun exits {p.returncode}, runs {st}")
     print(f"mpi: {results['passed']} passed, {results['failed']} failed")
     return 1 if results["failed"] else 0
 
