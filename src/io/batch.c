@@ -199,7 +199,10 @@ static int resume_from(const hs_study *st, const hs_batch_options *opt, const hs
         if (!s) s = hsi_output_rebuild(r, &sc, fresh, st, sel->names, sel->n_table, shard, o, msg, msglen);
         hs_results_close(r);
         r = NULL;
-        if (!s && rename(src, keep))
+        /* a second name for the damaged file first, then the new one renamed over the .partial:
+         * a kill at any moment leaves a file to resume under the .partial's name or OUT's (a
+         * file system without hard links: moved away, a short window without a .partial) */
+        if (!s && link(src, keep) != 0 && rename(src, keep) != 0)
             s = hs_error(msg, msglen, HS_EINVAL, "cannot keep the damaged %s as %s: %s", src, keep, strerror(errno));
         if (!s) s = hsi_output_rename(*o, partial, msg, msglen);
         if (s && *o) {

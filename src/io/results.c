@@ -229,10 +229,14 @@ int hsi_results_scan(const hs_results *r, hsi_scan *sc, char *msg, size_t msglen
     for (size_t i = 0; i < r->n; i++) {
         hsi_scan_run *x = &sc->runs[sc->n++];
         snprintf(x->name, sizeof x->name, "%s", r->names[i]);
-        hid_t g = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
+        const int long_name = strlen(r->names[i]) >= HS_NAME_MAX;
+        hid_t g = r->runs < 0 || long_name ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
         char text[32];
         hs_run_status status;
-        if (g < 0) {
+        if (long_name) {
+            x->state = HSI_RUN_DAMAGED;
+            snprintf(x->why, sizeof x->why, "its name is longer than a run's can be");
+        } else if (g < 0) {
             x->state = HSI_RUN_DAMAGED;
             snprintf(x->why, sizeof x->why, "its group cannot be opened");
         } else if (hsi_h5_read_attr_str(g, "status", text, sizeof text) || hs_run_status_parse(text, &status)) {

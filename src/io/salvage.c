@@ -1,6 +1,7 @@
 /* New results files from the readable runs of a damaged one: the repair a resume makes of its
  * .partial, and `hydroshell salvage`. Only verified runs are copied (every byte read, every
  * checksum and digest right); the others are declared pending, for --resume to compute. */
+#include <ctype.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +20,15 @@ static int in_table(const char *const *names, size_t n, const char *name)
     return 0;
 }
 
+/* A name a run can have (docs/config.md): what a damaged table may hold otherwise is skipped. */
+static int run_name(const char *s)
+{
+    if (s[0] == '\0' || s[0] == '.' || strlen(s) >= HS_NAME_MAX) return 0;
+    for (const char *p = s; *p; p++)
+        if (!(isalnum((unsigned char)*p) || *p == '_' || *p == '-' || *p == '.')) return 0;
+    return 1;
+}
+
 int hsi_output_rebuild(const hs_results *r, const hsi_scan *sc, const char *path, const hs_study *st,
                        const char *const *names, size_t n, const char *shard, hs_output **out, char *msg, size_t msglen)
 {
@@ -30,9 +40,10 @@ int hsi_output_rebuild(const hs_results *r, const hsi_scan *sc, const char *path
     for (size_t i = 0; !s && i < sc->n; i++) {
         const hsi_scan_run *x = &sc->runs[i];
         if (x->state == HSI_RUN_GOOD) s = hsi_output_copy_run(o, r->runs, x->name, msg, msglen);
-        else if (in_table(names, n, x->name)) s = hs_output_run_declare(o, x->name, msg, msglen);
+        else if (run_name(x->name) && in_table(names, n, x->name)) s = hs_output_run_declare(o, x->name, msg, msglen);
     }
-    for (size_t i = 0; !s && i < n; i++) s = hs_output_run_declare(o, names[i], msg, msglen);
+    for (size_t i = 0; !s && i < n; i++)
+        if (run_name(names[i])) s = hs_output_run_declare(o, names[i], msg, msglen);
     if (!s) s = hsi_output_flush(o, msg, msglen);
     if (o && (s || out == NULL)) {
         char m2[256];
