@@ -8,7 +8,9 @@ want="CC=${CC:-} $*"
 stamp="$dir/.hydroshell-options"
 if [ ! -f "$dir/build.ninja" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   if [ -f "$dir/build.ninja" ]; then
-    meson setup --wipe "$dir" "$@" >"$dir.setup.log" 2>&1 || { cat "$dir.setup.log" >&2; exit 1; }
+    # a wipe keeps the old options, which fails once one of them is gone: then from scratch
+    meson setup --wipe "$dir" "$@" >"$dir.setup.log" 2>&1 ||
+      { rm -rf "$dir" && meson setup "$dir" "$@" >"$dir.setup.log" 2>&1; } || { cat "$dir.setup.log" >&2; exit 1; }
   else
     meson setup "$dir" "$@" >"$dir.setup.log" 2>&1 || { cat "$dir.setup.log" >&2; exit 1; }
   fi

@@ -108,6 +108,10 @@ long long hsi_h5_heap_trap(const char *path, int fix)
         more = n == block;
         have += n;
         for (size_t i = 0; i + 4 <= have; i++) {
+            /* to the next 'G' at memchr's speed: the scan reads every byte of the file */
+            const unsigned char *g = memchr(buf + i, 'G', have - 3 - i);
+            if (g == NULL) break;
+            i = (size_t)(g - buf);
             if (memcmp(buf + i, "GCOL", 4) != 0) continue;
             /* a candidate: version 1, and a size the file can hold (else HDF5 fails, no loop) */
             unsigned char h[16];
