@@ -15,6 +15,8 @@ failing machine against the real command and checks what is left on disk:
                the runs salvage can still copy
   mutants      byte-flipped and truncated results files: info, merge and --resume end without a
                signal, name a damaged run, never carry damaged data
+  legacy       the same for a file in the format before checksums (what hydroshell wrote before):
+               no signal exit, no hang
   kills        SIGKILL at random moments of a small batch; every trial resumes to the straight
                run's data
   signals      SIGTERM honoured within a second at 1000 modes; SIGXFSZ reported as the write
@@ -44,6 +46,8 @@ ap.add_argument("exe")
 ap.add_argument("--kills", type=int, default=12, help="random SIGKILL trials")
 ap.add_argument("--mutants", type=int, default=None, help="byte-flipped and truncated files (default 40, 20 "
                 "under AddressSanitizer)")
+ap.add_argument("--legacy", type=int, default=None, help="the same for a file in the format before checksums "
+                "(default 12, 6 under AddressSanitizer)")
 ap.add_argument("--seed", type=int, default=20240613)
 ap.add_argument("--only", default="", help="comma-separated sections")
 ARGS = ap.parse_args()
@@ -55,6 +59,8 @@ SANITIZED = b"libasan" in subprocess.run(["ldd", EXE], capture_output=True).stdo
 # HDF5 leaks a few blocks of its own on its error paths through damaged files (tests/lsan.supp)
 if ARGS.mutants is None:
     ARGS.mutants = 20 if SANITIZED else 40
+if ARGS.legacy is None:
+    ARGS.legacy = 6 if SANITIZED else 12
 SUPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lsan.supp")
 os.environ["LSAN_OPTIONS"] = (os.environ.get("LSAN_OPTIONS", "") + f":suppressions={SUPP}").lstrip(":")
 
@@ -406,13 +412,42 @@ def repair(d, tiny_ref):
           "--resume of a truncated 96-byte .partial: refused with a reason, nothing changed: " + r.stderr.strip())
 
 
-def mutants(d, n):
-    """Byte flips and truncations of a small shard file (--shard 0/1: mergeable, resumable)."""
-    base = os.path.join(d, "mutants")
-    cfg = write(d, "mutants/tiny.cfg", TINY)
+def legacy_copy(src, dst):
+    """src rewritten by h5py in the format before checksums (superblock 0, object headers 1), as
+    hydroshell wrote its files before it wrote checksums: data, attributes, run order."""
+    with h5py.File(src, "r") as f, h5py.File(dst, "w", libver="earliest") as g:
+        def copy(a, b):
+            for k, v in a.attrs.items():
+                if k not in ("DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"):
+                    b.attrs[k] = v
+            names = []
+            a.id.links.iterate(lambda n: names.append(n.decode()), idx_type=h5py.h5.INDEX_CRT_ORDER) \
+                if a.name == "/runs" else names.extend(a.keys())
+            for k in names:
+                o = a[k]
+                if isinstance(o, h5py.Group):
+                    copy(o, b.create_group(k, track_order=True))
+                else:
+                    b.create_dataset(k, data=o[()], dtype=o.dtype)
+                    for ak, av in o.attrs.items():
+                        if ak not in ("DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"):
+                            b[k].attrs[ak] = av
+        copy(f, g)
+
+
+def mutants(d, n, legacy=False):
+    """Byte flips and truncations of a small shard file (--shard 0/1: mergeable, resumable);
+    with legacy, of that file in the format before checksums."""
+    base = os.path.join(d, "legacy" if legacy else "mutants")
+    cfg = write(d, os.path.basename(base) + "/tiny.cfg", TINY)
     src = os.path.join(base, "src.h5")
     run("run", cfg, "--shard", "0/1", "-o", src, "--quiet")
     ref = content(src)
+    if legacy:
+        legacy_copy(src, src + ".old")
+        os.replace(src + ".old", src)
+        with open(src, "rb") as f:
+            check(f.read(9)[8] == 0 and same(ref, content(src)), "the legacy copy: superblock 0, the same content")
     size = os.path.getsize(src)
     rng = random.Random(ARGS.seed)
     tally = {"files": 0, "signal": 0, "info_damaged": 0, "merge_refused": 0, "merge_carried": 0,
@@ -447,7 +482,9 @@ def mutants(d, n):
         elif r.returncode == 0:
             if not same(ref, content(out), quiet=True):
                 tally["merge_carried"] += 1
-                bad.append("merge carried damaged data")
+                # without checksums (legacy) a changed number cannot be told from a right one
+                if not legacy:
+                    bad.append("merge carried damaged data")
         else:
             tally["merge_refused"] += 1
             if os.path.exists(out):
@@ -462,7 +499,8 @@ def mutants(d, n):
                 tally["resume_ok"] += 1
             else:
                 tally["resume_wrong"] += 1
-                bad.append("resume kept damaged or changed data")
+                if not legacy:
+                    bad.append("resume kept damaged or changed data")
         else:
             tally["resume_refused"] += 1
             reasons.append(r.stderr.strip().splitlines()[-1][:160] if r.stderr.strip() else "(no message)")
@@ -486,9 +524,13 @@ def mutants(d, n):
         for p in os.listdir(base):
             if p.startswith((f"m{i}.", f"merged{i}.", f"res{i}.")):
                 os.unlink(os.path.join(base, p))
-    check(tally["signal"] == 0 and tally["merge_carried"] == 0 and tally["resume_wrong"] == 0,
-          f"{n} damaged files: no signal exit, no damaged data carried by merge or kept by --resume: {tally}")
-    counts["mutants"] = tally
+    if legacy:
+        check(tally["signal"] == 0, f"{n} damaged files in the format before checksums: no signal exit, no hang "
+              f"(a changed number there cannot be detected: merge_carried and resume_wrong count those): {tally}")
+    else:
+        check(tally["signal"] == 0 and tally["merge_carried"] == 0 and tally["resume_wrong"] == 0,
+              f"{n} damaged files: no signal exit, no damaged data carried by merge or kept by --resume: {tally}")
+    counts["legacy" if legacy else "mutants"] = tally
     for why in reasons:
         print("  resume refused:", why.replace(base + "/", ""))
 
@@ -667,6 +709,7 @@ def main():
         for name, fn in (("concurrent", lambda: concurrent(d, ref)), ("force", lambda: force(d, ref)),
                          ("resume", lambda: resume(d)), ("merge", lambda: merge(d)),
                          ("repair", lambda: repair(d, tiny_ref)), ("mutants", lambda: mutants(d, ARGS.mutants)),
+                         ("legacy", lambda: mutants(d, ARGS.legacy, legacy=True)),
                          ("kills", lambda: kills(d, ARGS.kills, d)), ("signals", lambda: signals(d)),
                          ("config", lambda: config(d)), ("messages", lambda: messages(d))):
             if want(name):

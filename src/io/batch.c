@@ -446,6 +446,16 @@ int hsi_batch_check_output(const char *out, char *msg, size_t msglen)
     return HS_SUCCESS;
 }
 
+void hsi_batch_write_hint(char *msg, size_t msglen)
+{
+    /* no system error behind it: the file's structure refused the write (damaged where the
+     * read-only checks of a resume do not look); a new file of its sound runs is the way on */
+    if (strstr(msg, "(HDF5 error)") == NULL) return;
+    const size_t n = strlen(msg);
+    snprintf(msg + n, msglen - n, "; `hydroshell salvage` copies its completed runs into a new file, which --resume "
+             "continues");
+}
+
 char *hsi_batch_path(const char *path, const char *suffix)
 {
     const size_t n = strlen(path) + strlen(suffix) + 1;
@@ -493,7 +503,10 @@ int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summa
         s = hs_output_run_begin(o, c->name, msg, msglen);
         if (!s) s = hsi_batch_compute(c, scratch, opt, i, sel.n, &info, &has_data, msg, msglen);
         if (!s) s = hsi_batch_commit(o, &info, scratch, has_data, msg, msglen);
-        if (s) break;
+        if (s) {
+            hsi_batch_write_hint(msg, msglen);
+            break;
+        }
         if (opt->progress) {
             const hs_progress p = {.index = i, .count = sel.n, .name = c->name, .time = info.end_time, .done = &info};
             opt->progress(opt->progress_ctx, &p);

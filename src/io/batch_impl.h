@@ -45,6 +45,10 @@ int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *sc
 /* Adds a finished run to the summary; returns 1 if the batch must stop (interrupted). */
 int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);
 
+/* Appends to a write error without a system reason (a refusal by the file's structure) the
+ * way on: salvage, then resume. */
+void hsi_batch_write_hint(char *msg, size_t msglen);
+
 /* path + suffix, malloc'd (NULL when out of memory): OUT.partial, OUT.scratch, ... */
 char *hsi_batch_path(const char *path, const char *suffix);
 

@@ -127,6 +127,7 @@ static int take(coordinator *c)
     if (!may_assign(c)) return -1;
     const size_t k = c->todo[c->next++];
     if (hs_output_run_begin(c->o, c->sel->runs[k]->name, c->msg, c->msglen)) {
+        hsi_batch_write_hint(c->msg, c->msglen);
         c->stop = c->fatal = 1;
         return -1;
     }

@@ -72,6 +72,17 @@ static size_t collection_trap(const unsigned char *c, size_t n, unsigned long lo
     return 0;
 }
 
+int hsi_h5_superblock_version(const char *path)
+{
+    unsigned char b[9];
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) return -1;
+    const size_t n = fread(b, 1, sizeof b, f);
+    fclose(f);
+    static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    return n == sizeof b && memcmp(b, sig, 8) == 0 ? b[8] : -1;
+}
+
 unsigned long long hsi_h5_recorded_eof(const char *path)
 {
     unsigned char b[64];
@@ -449,8 +460,9 @@ static herr_t verify_attr(hid_t loc, const char *name, const H5A_info_t *info, v
     hid_t mt = ft < 0 ? -1 : H5Tget_native_type(ft, H5T_DIR_ASCEND);
     const hssize_t n = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
     const size_t size = mt < 0 ? 0 : H5Tget_size(mt);
-    /* attributes are small: anything beyond 16 MiB is a damaged dataspace */
-    int s = n < 0 || size == 0 || (hsize_t)n * size > ((hsize_t)16 << 20) ||
+    /* hydroshell's attributes hold one value, a dimension list a few: a dataspace of more than
+     * 4096 values, or beyond 16 MiB, is damaged (HDF5 would convert each of them) */
+    int s = n < 0 || n > 4096 || size == 0 || (hsize_t)n * size > ((hsize_t)16 << 20) ||
             read_values(a, -1, mt, sp, sp, sp, (size_t)n);
     if (mt >= 0) H5Tclose(mt);
     if (ft >= 0) H5Tclose(ft);

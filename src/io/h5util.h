@@ -39,6 +39,9 @@ long long hsi_h5_heap_trap(const char *path, int fix);
  * block), or 0 if it is no HDF5 file or cannot be read: more than the file's size is a file
  * cut short, which HDF5 refuses to open. */
 unsigned long long hsi_h5_recorded_eof(const char *path);
+/* The superblock's version (0 or 1: the format before 1.8, with no checksum on any metadata;
+ * hydroshell writes 2), or -1 if path is no HDF5 file (no user block) or cannot be read. */
+int hsi_h5_superblock_version(const char *path);
 
 /* Scalar attributes, replaced if they exist. */
 int hsi_h5_attr_str(hid_t loc, const char *name, const char *value);

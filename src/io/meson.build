@@ -4,7 +4,7 @@ git_commit_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--a
 io_deps = [hydroshell_dep, libconfig_dep, udunits_dep, hdf5_dep, hdf5_hl_dep, sundials_dep]
 libhydroshell_io = static_library('hydroshell_io',
   files('units.c', 'suggest.c', 'config_keys.c', 'config_include.c', 'config.c', 'h5util.c', 'output.c', 'run_writer.c',
-        'results.c', 'merge.c', 'salvage.c', 'lock.c', 'batch.c', 'batch_mpi.c'),
+        'results.c', 'isolate.c', 'merge.c', 'salvage.c', 'lock.c', 'batch.c', 'batch_mpi.c'),
   git_commit_h, include_directories : inc, dependencies : io_deps + [mpi_dep], c_args : mpi_args)
 hydroshell_io_dep = declare_dependency(link_with : libhydroshell_io, include_directories : inc,
   sources : git_commit_h, dependencies : io_deps + [mpi_dep])

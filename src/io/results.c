@@ -22,6 +22,7 @@ void hs_results_close(hs_results *r)
     hsi_h5_free_names(r->include_texts, r->n_includes);
     hsi_h5_free_names(r->table, r->n_table);
     hsi_h5_free_names(r->names, r->n);
+    free(r->poison);
     free(r);
 }
 
@@ -52,6 +53,30 @@ static void read_includes(hs_results *r)
 }
 
 int hsi_results_open(const char *path, int lenient, hs_results **out, char *msg, size_t msglen)
+{
+    *out = NULL;
+    unsigned char *poison = NULL;
+    size_t np = 0;
+    /* no checksums in this format: HDF5 could crash or hang on its damage (isolate.c) */
+    const int v = hsi_h5_superblock_version(path);
+    if ((v == 0 || v == 1) && hsi_rehearse(path, &poison, &np, msg, msglen)) return HS_EINVAL;
+    int s = hsi_results_open_raw(path, lenient, out, msg, msglen);
+    if (s == HS_SUCCESS && poison) {
+        hs_results *r = *out;
+        r->poison = calloc(r->n + 1, 1);
+        if (r->poison == NULL) {
+            hs_results_close(r);
+            *out = NULL;
+            free(poison);
+            return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+        }
+        for (size_t i = 0; i < r->n && i < np; i++) r->poison[i] = poison[i];
+    }
+    free(poison);
+    return s;
+}
+
+int hsi_results_open_raw(const char *path, int lenient, hs_results **out, char *msg, size_t msglen)
 {
     *out = NULL;
     hs_results *r = calloc(1, sizeof *r);
@@ -161,12 +186,19 @@ static int read_peaks(hid_t run, hs_results_run *info)
     return s ? -1 : 0;
 }
 
+static int poisoned(const hs_results *r, size_t i, char *msg, size_t msglen)
+{
+    return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: HDF5 crashes or does not return reading it (a "
+                    "file in the format before checksums)", r->path, r->names[i]);
+}
+
 int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, char *msg, size_t msglen)
 {
     *info = (hs_results_run){.status = HS_RUN_STATUS_COUNT, .regime = HS_REGIME_COUNT, .end_event = HS_EVENT_COUNT,
                              .end_time = (double)NAN};
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
     snprintf(info->name, sizeof info->name, "%s", r->names[i]);
+    if (r->poison && r->poison[i]) return poisoned(r, i, msg, msglen);
     hid_t run = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
     if (run < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path, info->name);
     char text[64];
@@ -214,6 +246,7 @@ static int verify_group(hid_t g, const char *name, const char *path, char *msg, 
 int hs_results_run_verify(const hs_results *r, size_t i, char *msg, size_t msglen)
 {
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
+    if (r->poison && r->poison[i]) return poisoned(r, i, msg, msglen);
     hid_t g = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
     if (g < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path, r->names[i]);
     const int s = verify_group(g, r->names[i], r->path, msg, msglen);
@@ -229,11 +262,14 @@ int hsi_results_scan(const hs_results *r, hsi_scan *sc, char *msg, size_t msglen
     for (size_t i = 0; i < r->n; i++) {
         hsi_scan_run *x = &sc->runs[sc->n++];
         snprintf(x->name, sizeof x->name, "%s", r->names[i]);
-        const int long_name = strlen(r->names[i]) >= HS_NAME_MAX;
-        hid_t g = r->runs < 0 || long_name ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
+        const int long_name = strlen(r->names[i]) >= HS_NAME_MAX, poisoned_run = r->poison && r->poison[i];
+        hid_t g = r->runs < 0 || long_name || poisoned_run ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
         char text[32];
         hs_run_status status;
-        if (long_name) {
+        if (poisoned_run) {
+            x->state = HSI_RUN_DAMAGED;
+            snprintf(x->why, sizeof x->why, "HDF5 crashes or does not return reading it");
+        } else if (long_name) {
             x->state = HSI_RUN_DAMAGED;
             snprintf(x->why, sizeof x->why, "its name is longer than a run's can be");
         } else if (g < 0) {

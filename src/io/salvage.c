@@ -73,7 +73,9 @@ static char *private_copy(const char *path, const char *out, char *note, size_t 
     struct stat sb;
     if (stat(path, &sb) != 0) return NULL;
     const unsigned long long eof = hsi_h5_recorded_eof(path);
-    const int cut = eof > (unsigned long long)sb.st_size && eof <= ((unsigned long long)1 << 40);
+    /* a recorded length far beyond the file is a damaged superblock, not a cut: no padding to it */
+    const unsigned long long size = (unsigned long long)sb.st_size;
+    const int cut = eof > size && eof <= 64 * size + ((unsigned long long)64 << 20);
     const long long trap = hsi_h5_heap_trap(path, 0);
     if (!cut && trap < 0) return NULL;
     char *copy = hsi_own_path(out, ".new.copy");
