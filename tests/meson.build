@@ -48,6 +48,10 @@ test('output', output_test, suite : 'unit', timeout : 300)
 # The command line and crash behaviour (h5py from Debian's python3-h5py, hence /usr/bin).
 system_python = find_program('/usr/bin/python3', required : true)
 test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+# No data lost: locking, replacement, damaged files, signals, random kills (bounded counts here;
+# scripts/stress.sh runs the long version).
+test('reliability', system_python, args : [files('test_reliability.py'), hydroshell_exe], suite : 'cli',
+  timeout : 1200)
 # tools/plot on small results files (matplotlib from Debian's python3-matplotlib).
 test('plot', system_python, args : [files('test_plot.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 
@@ -60,3 +64,8 @@ endif
 # Static analysis of the sources (cppcheck, installed by scripts/setup.sh).
 test('lint', find_program('bash'), args : [meson.project_source_root() / 'scripts' / 'lint.sh'], suite : 'lint',
   timeout : 300)
+
+# libFuzzer targets (scripts/fuzz.sh; built only with -Dfuzz=true and clang).
+if get_option('fuzz')
+  subdir('fuzz')
+endif

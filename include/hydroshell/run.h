@@ -8,6 +8,7 @@
 #ifndef HYDROSHELL_RUN_H
 #define HYDROSHELL_RUN_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "hydroshell/model.h"
@@ -71,6 +72,10 @@ typedef struct hs_run_options {
     /* The state at t0 (hs_model_layout(m).size values, not owned); NULL: the rigid-body
      * asymptotic start state (hs_model_rigid_start), which is what every config run uses. */
     const double *y0;
+    /* Polled at every step (CVODE: at every right-hand side too; NULL: never): once nonzero,
+     * the run stops within one step and ends as a failure with the message "interrupted"
+     * (a signal handler sets it; a sample interval longer than the run does not delay it). */
+    const volatile sig_atomic_t *interrupt;
 } hs_run_options;
 
 /* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in

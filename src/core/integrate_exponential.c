@@ -525,6 +525,7 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
     /* the first adaptive step: a tenth of t0, the scale of the singular start */
     double h = 0.1 * t0;
     while (!s) {
+        if (hsi_run_interrupted(ctx)) break;
         if (steps >= o->max_steps) {
             snprintf(res->message, sizeof res->message, "exponential: max_steps (%ld) reached at t = %.9g",
                      o->max_steps, t);

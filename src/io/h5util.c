@@ -1,11 +1,19 @@
 #include "h5util.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include "digest.h"
 #include "hydroshell/error.h"
+
+/* Reads are done in pieces of at most this many bytes: a long series need not fit in memory. */
+#define PIECE ((size_t)8 << 20)
 
 hid_t hsi_h5_str_type(void)
 {
@@ -14,6 +22,188 @@ hid_t hsi_h5_str_type(void)
     H5Tset_size(t, H5T_VARIABLE);
     H5Tset_cset(t, H5T_CSET_UTF8);
     return t;
+}
+
+hid_t hsi_h5_create(const char *path, int ordered)
+{
+    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE), fapl = H5Pcreate(H5P_FILE_ACCESS);
+    if (ordered) H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+    /* the 1.8 format's metadata checksums; a 1.10-only low bound would add the superblock's
+     * "open for writing" flag, which a killed batch would leave set (h5clear to open again) */
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    errno = 0;
+    const hid_t f = H5Fcreate(path, H5F_ACC_EXCL, fcpl, fapl);
+    H5Pclose(fapl);
+    H5Pclose(fcpl);
+    return f;
+}
+
+static unsigned long long le64(const unsigned char *b)
+{
+    unsigned long long v = 0;
+    for (int i = 7; i >= 0; i--) v = v << 8 | b[i];
+    return v;
+}
+
+/* The offset, within the collection image c of n bytes, of an object HDF5 1.10 mishandles, or
+ * 0 if none: a free-space object (index 0) of size 0, on which its reader loops forever, or an
+ * object whose data runs past the collection's end, which its H5HG_read copies from beyond
+ * the buffer (a crash). The walk is HDF5's own (H5HG deserialize): a 16-byte header, then
+ * objects of a 16-byte header (index, references, reserved, size) and their data, padded to
+ * 8 bytes, index 0 being the free space whose size includes its header. *fit receives the size
+ * that would make the object harmless. */
+static size_t collection_trap(const unsigned char *c, size_t n, unsigned long long *fit)
+{
+    for (size_t p = 16; p + 16 <= n;) {
+        const unsigned idx = (unsigned)c[p] | (unsigned)c[p + 1] << 8;
+        const unsigned long long size = le64(c + p + 8);
+        if (idx == 0 && size == 0) {
+            *fit = n - p; /* the free space to the end */
+            return p;
+        }
+        if (idx && size > n - p - 16) {
+            *fit = n - p - 16; /* its data up to the end */
+            return p;
+        }
+        const unsigned long long need = idx ? 16 + ((size + 7) / 8) * 8 : size;
+        if (need >= n - p) break;
+        p += (size_t)need;
+    }
+    return 0;
+}
+
+int hsi_h5_superblock_version(const char *path)
+{
+    unsigned char b[9];
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) return -1;
+    const size_t n = fread(b, 1, sizeof b, f);
+    fclose(f);
+    static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    return n == sizeof b && memcmp(b, sig, 8) == 0 ? b[8] : -1;
+}
+
+unsigned long long hsi_h5_recorded_eof(const char *path)
+{
+    unsigned char b[64];
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) return 0;
+    const size_t n = fread(b, 1, sizeof b, f);
+    fclose(f);
+    static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+    if (n < 48 || memcmp(b, sig, 8) != 0) return 0;
+    size_t at;
+    if (b[8] == 0 && b[13] == 8) at = 40;                    /* v0: base, free space, EOF */
+    else if (b[8] == 1 && b[13] == 8) at = 44;               /* v1: 4 bytes more before them */
+    else if ((b[8] == 2 || b[8] == 3) && b[9] == 8) at = 28; /* v2/3: base, extension, EOF */
+    else return 0;
+    return le64(b + at);
+}
+
+long long hsi_h5_heap_trap(const char *path, int fix)
+{
+    FILE *f = fopen(path, fix ? "r+b" : "rb");
+    if (f == NULL) return -1;
+    struct stat sb;
+    if (fstat(fileno(f), &sb) != 0) {
+        fclose(f);
+        return -1;
+    }
+    const size_t block = (size_t)1 << 20, keep = 3;
+    unsigned char *buf = malloc(block + keep);
+    long long found = -1;
+    size_t have = 0;       /* bytes in buf */
+    long long base = 0;    /* file offset of buf[0] */
+    for (int more = buf != NULL; more;) {
+        const size_t n = fread(buf + have, 1, block, f);
+        more = n == block;
+        have += n;
+        for (size_t i = 0; i + 4 <= have; i++) {
+            /* to the next 'G' at memchr's speed: the scan reads every byte of the file */
+            const unsigned char *g = memchr(buf + i, 'G', have - 3 - i);
+            if (g == NULL) break;
+            i = (size_t)(g - buf);
+            if (memcmp(buf + i, "GCOL", 4) != 0) continue;
+            /* a candidate: version 1, and a size the file can hold (else HDF5 fails, no loop) */
+            unsigned char h[16];
+            const long long at = base + (long long)i;
+            const long pos = ftell(f);
+            unsigned long long size = 0;
+            if (fseek(f, (long)at, SEEK_SET) == 0 && fread(h, 1, 16, f) == 16 && h[4] == 1) size = le64(h + 8);
+            if (size >= 32 && size <= ((unsigned long long)64 << 20) && (long long)size <= (long long)sb.st_size - at) {
+                unsigned char *c = malloc((size_t)size);
+                if (c && fseek(f, (long)at, SEEK_SET) == 0 && fread(c, 1, (size_t)size, f) == (size_t)size) {
+                    unsigned long long fit;
+                    for (size_t trap; (trap = collection_trap(c, (size_t)size, &fit)) != 0;) {
+                        if (found < 0) found = at;
+                        if (!fix) break;
+                        /* the object made harmless, written back */
+                        for (int k = 0; k < 8; k++) c[trap + 8 + (size_t)k] = (unsigned char)(fit >> (8 * k));
+                        if (fseek(f, (long)at, SEEK_SET) != 0 || fwrite(c, 1, (size_t)size, f) != (size_t)size) break;
+                    }
+                }
+                free(c);
+            }
+            fseek(f, pos, SEEK_SET);
+            if (found >= 0 && !fix) break;
+        }
+        if (found >= 0 && !fix) break;
+        /* the last bytes again with the next block: a signature across the boundary */
+        const size_t tail = have < keep ? have : keep;
+        memmove(buf, buf + have - tail, tail);
+        base += (long long)(have - tail);
+        have = tail;
+    }
+    free(buf);
+    fclose(f);
+    return found;
+}
+
+hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen)
+{
+    const int fd = open(path, (write ? O_RDWR : O_RDONLY) | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) {
+        hs_error(msg, msglen, HS_EINVAL, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    struct stat sb;
+    const int regular = fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode);
+    /* HDF5 locks what it opens (exclusively for writing): probing the lock ourselves turns its
+     * bare "HDF5 error" into the reason */
+    const int busy = regular && flock(fd, (write ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+    close(fd);
+    if (!regular) {
+        hs_error(msg, msglen, HS_EINVAL, "%s: not a regular file", path);
+        return -1;
+    }
+    if (busy) {
+        hs_error(msg, msglen, HS_EINVAL, "%s: open for writing by another process (a batch still running?); "
+                 "try again when it has ended", path);
+        return -1;
+    }
+    if (H5Fis_hdf5(path) <= 0) {
+        hs_error(msg, msglen, HS_EINVAL, "%s: not an HDF5 file (or its first bytes are damaged)", path);
+        return -1;
+    }
+    const long long trap = hsi_h5_heap_trap(path, 0);
+    if (trap >= 0) {
+        hs_error(msg, msglen, HS_EINVAL, "%s: its global heap (the store of its strings) is damaged at byte %lld, which "
+                 "HDF5 cannot read safely (hydroshell salvage reads around it)", path, trap);
+        return -1;
+    }
+    errno = 0;
+    const hid_t f = H5Fopen(path, write ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        const int e = errno;
+        if (e == ENOSPC || e == EACCES || e == EROFS || e == EIO)
+            hs_error(msg, msglen, HS_EINVAL, "%s: cannot open: %s", path, strerror(e));
+        else if (hsi_h5_recorded_eof(path) > (unsigned long long)sb.st_size)
+            hs_error(msg, msglen, HS_EINVAL, "%s: the file is cut short (%lld of its %llu bytes), which HDF5 will not "
+                     "open", path, (long long)sb.st_size, hsi_h5_recorded_eof(path));
+        else
+            hs_error(msg, msglen, HS_EINVAL, "%s: HDF5 cannot read its superblock or root group (damaged)", path);
+    }
+    return f;
 }
 
 int hsi_h5_attr_str(hid_t loc, const char *name, const char *value)
@@ -43,14 +233,20 @@ int hsi_h5_read_attr_str(hid_t loc, const char *name, char *out, size_t len)
 {
     out[0] = '\0';
     if (H5Aexists(loc, name) <= 0) return -1;
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT), t = hsi_h5_str_type();
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    if (a < 0) return -1;
+    hid_t sp = H5Aget_space(a), ft = H5Aget_type(a), t = hsi_h5_str_type();
     char *v = NULL;
-    int s = a < 0 ? -1 : H5Aread(a, t, &v) < 0 ? -1 : 0;
+    /* one variable-length string, or nothing: reading an array into one pointer would overrun */
+    int s = sp < 0 || ft < 0 || H5Sget_simple_extent_npoints(sp) != 1 || H5Tget_class(ft) != H5T_STRING ||
+            H5Tis_variable_str(ft) <= 0 || H5Aread(a, t, &v) < 0;
     if (!s && v) snprintf(out, len, "%s", v);
     if (v) H5free_memory(v);
-    if (a >= 0) H5Aclose(a);
     H5Tclose(t);
-    return s;
+    if (ft >= 0) H5Tclose(ft);
+    if (sp >= 0) H5Sclose(sp);
+    H5Aclose(a);
+    return s ? -1 : 0;
 }
 
 int hsi_h5_read_attr_double(hid_t loc, const char *name, double *v)
@@ -68,17 +264,51 @@ int hsi_h5_read_attr_double(hid_t loc, const char *name, double *v)
     return s ? -1 : 0;
 }
 
+/* Compact for a scalar (its value inside the checksummed object header), chunked with
+ * Fletcher32 for more than one value; a dataset of no values is compact too. */
+static hid_t dcpl_for(int rank, const hsize_t *dims)
+{
+    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+    hsize_t n = 1, chunk[H5S_MAX_RANK];
+    for (int i = 0; i < rank; i++) n *= dims[i];
+    if (rank == 0 || n == 0) {
+        H5Pset_layout(pl, H5D_COMPACT);
+        return pl;
+    }
+    /* one chunk of up to 64 Ki values along the first dimension */
+    hsize_t rest = 1;
+    for (int i = 1; i < rank; i++) rest *= dims[i], chunk[i] = dims[i];
+    const hsize_t rows = (hsize_t)65536 / (rest ? rest : 1);
+    chunk[0] = dims[0] < rows ? dims[0] : (rows ? rows : 1);
+    H5Pset_chunk(pl, rank, chunk);
+    H5Pset_fletcher32(pl);
+    return pl;
+}
+
 int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims,
                     const void *data, const char *units)
 {
     hid_t sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
-    hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t pl = dcpl_for(rank, dims);
+    hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     int s = d < 0 ? -1 : 0;
     if (!s && data && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) s = -1;
     if (!s && hsi_h5_attr_str(d, "units", units)) s = -1;
     if (d >= 0) H5Dclose(d);
+    H5Pclose(pl);
     H5Sclose(sp);
     return s;
+}
+
+hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk)
+{
+    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(pl, rank, chunk);
+    H5Pset_shuffle(pl);
+    H5Pset_deflate(pl, 1);
+    /* last, so that it checks the bytes on disk: damage is found before inflate sees it */
+    H5Pset_fletcher32(pl);
+    return pl;
 }
 
 int hsi_h5_ds_double(hid_t loc, const char *name, double v, const char *units)
@@ -97,18 +327,39 @@ int hsi_h5_ds_vector(hid_t loc, const char *name, size_t n, const double *v, con
     return hsi_h5_ds_write(loc, name, H5T_NATIVE_DOUBLE, 1, dims, v, units);
 }
 
+static void names_digest(const char *const *names, size_t n, char out[HSI_DIGEST_LEN])
+{
+    hsi_digest d = hsi_digest_begin();
+    for (size_t i = 0; i < n; i++) hsi_digest_str(&d, names[i]);
+    hsi_digest_hex(&d, out);
+}
+
 int hsi_h5_write_names(hid_t loc, const char *name, const char *const *names, size_t n)
 {
     hid_t t = hsi_h5_str_type();
     const hsize_t dims[1] = {n};
     hid_t sp = H5Screate_simple(1, dims, NULL);
     hid_t d = H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    char dg[HSI_DIGEST_LEN];
+    names_digest(names, n, dg);
     int s = d < 0 || (n > 0 && H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, names) < 0) ||
-            hsi_h5_attr_str(d, "units", "1");
+            hsi_h5_attr_str(d, "units", "1") || hsi_h5_attr_str(d, "digest", dg);
     if (d >= 0) H5Dclose(d);
     H5Sclose(sp);
     H5Tclose(t);
     return s ? -1 : 0;
+}
+
+/* The size of the file holding loc (0 if unknown): the bound of any plausible count in it. */
+static hsize_t file_size(hid_t loc)
+{
+    hsize_t size = 0;
+    const hid_t f = H5Iget_file_id(loc);
+    if (f >= 0) {
+        if (H5Fget_filesize(f, &size) < 0) size = 0;
+        H5Fclose(f);
+    }
+    return size;
 }
 
 char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n)
@@ -119,9 +370,11 @@ char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n)
     if (d < 0) return NULL;
     hid_t sp = H5Dget_space(d), ft = H5Dget_type(d), t = hsi_h5_str_type();
     const hssize_t m = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
-    /* a 1-D variable-length string dataset of a plausible size, or nothing */
+    /* a 1-D variable-length string dataset whose count the file can hold (each name takes at
+     * least a 16-byte heap reference), or nothing */
     const int ok = m >= 0 && sp >= 0 && H5Sget_simple_extent_ndims(sp) == 1 && ft >= 0 &&
-                   H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 && (size_t)m < ((size_t)1 << 26);
+                   H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 &&
+                   (hsize_t)m * 16 <= file_size(loc);
     char **raw = ok ? calloc((size_t)m + 1, sizeof *raw) : NULL;
     char **v = ok ? calloc((size_t)m + 1, sizeof *v) : NULL;
     int s = raw == NULL || v == NULL || (m > 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw) < 0);
@@ -129,6 +382,12 @@ char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n)
     for (hssize_t i = 0; raw && i < m; i++)
         if (raw[i]) H5free_memory(raw[i]);
     free(raw);
+    if (!s && H5Aexists(d, "digest") > 0) {
+        /* files since the digest was added carry one: the names must match it */
+        char want[64], have[HSI_DIGEST_LEN];
+        names_digest((const char *const *)v, (size_t)m, have);
+        s = hsi_h5_read_attr_str(d, "digest", want, sizeof want) || strcmp(want, have) != 0;
+    }
     if (s) {
         hsi_h5_free_names(v, (size_t)(m > 0 ? m : 0));
         v = NULL;
@@ -167,10 +426,132 @@ int hsi_h5_read_text(hid_t loc, const char *name, char **out)
     return *out ? 0 : -1;
 }
 
+/* ---- verification ---- */
+
+typedef struct verify_ctx {
+    hsize_t limit; /* the most bytes a dataset of this file can plausibly hold */
+    char object[512]; /* the object being read (H5Ovisit's name lives only in its callback) */
+    char *what;
+    size_t wlen;
+} verify_ctx;
+
+/* Reads n elements of memory type mt from attribute a or from the selection fs of dataset d
+ * into a buffer of the memory space `space` (whose variable-length parts are then freed). */
+static int read_values(hid_t a, hid_t d, hid_t mt, hid_t ms, hid_t fs, hid_t space, size_t n)
+{
+    const size_t size = H5Tget_size(mt);
+    if (size == 0) return -1;
+    void *buf = calloc(n ? n : 1, size);
+    if (buf == NULL) return -1;
+    const herr_t r = a >= 0 ? H5Aread(a, mt, buf) : H5Dread(d, mt, ms, fs, H5P_DEFAULT, buf);
+    /* strings and other variable-length values were allocated by HDF5 */
+    if (r >= 0 && (H5Tdetect_class(mt, H5T_VLEN) > 0 || H5Tdetect_class(mt, H5T_STRING) > 0))
+        H5Dvlen_reclaim(mt, space, H5P_DEFAULT, buf);
+    free(buf);
+    return r < 0 ? -1 : 0;
+}
+
+static herr_t verify_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data)
+{
+    (void)info;
+    verify_ctx *c = data;
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    hid_t sp = a < 0 ? -1 : H5Aget_space(a), ft = a < 0 ? -1 : H5Aget_type(a);
+    hid_t mt = ft < 0 ? -1 : H5Tget_native_type(ft, H5T_DIR_ASCEND);
+    const hssize_t n = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+    const size_t size = mt < 0 ? 0 : H5Tget_size(mt);
+    /* hydroshell's attributes hold one value, a dimension list a few: a dataspace of more than
+     * 4096 values, or beyond 16 MiB, is damaged (HDF5 would convert each of them) */
+    int s = n < 0 || n > 4096 || size == 0 || (hsize_t)n * size > ((hsize_t)16 << 20) ||
+            read_values(a, -1, mt, sp, sp, sp, (size_t)n);
+    if (mt >= 0) H5Tclose(mt);
+    if (ft >= 0) H5Tclose(ft);
+    if (sp >= 0) H5Sclose(sp);
+    if (a >= 0) H5Aclose(a);
+    if (s) snprintf(c->what, c->wlen, "%s (attribute %s)", c->object, name);
+    return s ? -1 : 0;
+}
+
+/* All of dataset d, in pieces of up to PIECE bytes along its first dimension. */
+static int verify_data(hid_t d, const verify_ctx *c)
+{
+    hid_t fs = H5Dget_space(d), ft = H5Dget_type(d);
+    hid_t mt = ft < 0 ? -1 : H5Tget_native_type(ft, H5T_DIR_ASCEND);
+    const int rank = fs < 0 ? -1 : H5Sget_simple_extent_ndims(fs);
+    hsize_t dims[H5S_MAX_RANK];
+    const size_t size = mt < 0 ? 0 : H5Tget_size(mt);
+    int s = rank < 0 || size == 0 || H5Sget_simple_extent_dims(fs, dims, NULL) < 0;
+    hsize_t total = 1, row = 1;
+    for (int i = 0; !s && i < rank; i++) {
+        /* beyond what the file can hold, even compressed: a damaged dataspace, not a read */
+        if (dims[i] && total > c->limit / dims[i]) s = 1;
+        else total *= dims[i];
+        if (i > 0) row *= dims[i];
+    }
+    if (!s && total * size > c->limit) s = 1;
+    if (!s && (rank == 0 || total == 0)) {
+        if (total > 0) s = read_values(-1, d, mt, H5S_ALL, H5S_ALL, fs, 1);
+    } else if (!s) {
+        const size_t row_bytes = (size_t)row * size;
+        hsize_t step = row_bytes >= PIECE ? 1 : (hsize_t)(PIECE / row_bytes);
+        for (hsize_t first = 0; !s && first < dims[0]; first += step) {
+            hsize_t off[H5S_MAX_RANK] = {0}, count[H5S_MAX_RANK];
+            for (int i = 0; i < rank; i++) count[i] = dims[i];
+            off[0] = first;
+            count[0] = dims[0] - first < step ? dims[0] - first : step;
+            hid_t ms = H5Screate_simple(rank, count, NULL);
+            s = ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, off, NULL, count, NULL) < 0 ||
+                read_values(-1, d, mt, ms, fs, ms, (size_t)(count[0] * row));
+            if (ms >= 0) H5Sclose(ms);
+        }
+    }
+    if (mt >= 0) H5Tclose(mt);
+    if (ft >= 0) H5Tclose(ft);
+    if (fs >= 0) H5Sclose(fs);
+    return s ? -1 : 0;
+}
+
+static herr_t verify_object(hid_t g, const char *name, const H5O_info_t *info, void *data)
+{
+    verify_ctx *c = data;
+    snprintf(c->object, sizeof c->object, "%s", name);
+    hid_t o = H5Oopen(g, name, H5P_DEFAULT);
+    hsize_t idx = 0;
+    int s = o < 0;
+    if (!s && H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &idx, verify_attr, c) < 0) {
+        if (c->what[0] == '\0') snprintf(c->what, c->wlen, "%s (its attributes)", name);
+        s = 1;
+    }
+    if (!s && info->type == H5O_TYPE_DATASET && verify_data(o, c)) {
+        snprintf(c->what, c->wlen, "%s", name);
+        s = 1;
+    }
+    if (o >= 0) H5Oclose(o);
+    if (s && c->what[0] == '\0') snprintf(c->what, c->wlen, "%s", name);
+    return s ? -1 : 0;
+}
+
+int hsi_h5_verify(hid_t loc, char *what, size_t wlen)
+{
+    what[0] = '\0';
+    const hsize_t size = file_size(loc);
+    verify_ctx c = {.limit = size ? 1024 * size + ((hsize_t)1 << 20) : ((hsize_t)1 << 30), .object = ".",
+                    .what = what, .wlen = wlen};
+    /* c.object: the last object reached, for a listing that fails past it */
+    if (H5Ovisit(loc, H5_INDEX_NAME, H5_ITER_NATIVE, verify_object, &c) < 0) {
+        if (what[0] == '\0') snprintf(what, wlen, "the list of its members (after %s)", c.object);
+        return -1;
+    }
+    return 0;
+}
+
 int hsi_h5_fail(char *msg, size_t msglen, const char *what, const char *path)
 {
     const int e = errno;
-    if (e == ENOSPC || e == EFBIG || e == EDQUOT || e == EACCES || e == EROFS || e == ENOENT)
+    if (e == EWOULDBLOCK)
+        return hs_error(msg, msglen, HS_EINVAL, "%s: %s: open for writing by another process", path, what);
+    if (e == ENOSPC || e == EFBIG || e == EDQUOT || e == EACCES || e == EROFS || e == ENOENT || e == EIO ||
+        e == EISDIR || e == ENOTDIR || e == ENAMETOOLONG)
         return hs_error(msg, msglen, HS_EINVAL, "%s: %s: %s", path, what, strerror(e));
     return hs_error(msg, msglen, HS_EINVAL, "%s: %s (HDF5 error)", path, what);
 }
