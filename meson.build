@@ -8,6 +8,11 @@ cc = meson.get_compiler('c')
 add_project_arguments(cc.get_supported_arguments([
   '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wconversion', '-Wno-sign-conversion',
   '-Wdouble-promotion', '-Wundef', '-fno-math-errno']), language : 'c')
+# The default build targets plain x86-64 (SSE2) and runs anywhere; -Dnative=true lets the
+# compiler use the build machine's vector units (benchmarks/RESULTS.md compares the two).
+if get_option('native')
+  add_project_arguments('-march=native', language : 'c')
+endif
 # aligned_alloc and M_PI-free code need nothing beyond C17; POSIX for clock_gettime.
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 
@@ -32,6 +37,17 @@ klu_dep = declare_dependency(
   include_directories : include_directories('/usr/include/suitesparse'))
 if not cc.has_header('klu.h', include_directories : include_directories('/usr/include/suitesparse'))
   error('klu.h not found: install libsuitesparse-dev')
+endif
+# LAPACK (dsygvd, dpotrf) and BLAS for the exponential integrator's modal basis: Debian's
+# OpenBLAS, single-threaded (libopenblas-serial-dev), since batches already run one process
+# per core; any other LAPACK that pkg-config finds also works, only slower.
+lapack_dep = dependency('openblas', required : false)
+if not lapack_dep.found()
+  lapack_dep = declare_dependency(dependencies : [dependency('lapack', required : true),
+                                                  dependency('blas', required : true)])
+endif
+if not cc.has_function('dsygvd_', dependencies : lapack_dep) or not cc.has_function('dgemv_', dependencies : lapack_dep)
+  error('LAPACK with dsygvd_ and BLAS with dgemv_ not found: install libopenblas-serial-dev')
 endif
 # libsundials-dev pulls in the MPI build of HDF5, which a bare 'hdf5' would resolve to.
 hdf5_dep = dependency('hdf5-serial', required : true)

@@ -26,8 +26,8 @@ declare -A figures=(
   [steel_thickness]="h0_000 h0_004" [steel_threshold]="h0_002 h0_003" [aluminium]=""
   [gfp_fig10]="gfp_fig10" [gfp_soft]="modes50 caption" [gfp_slow]="depth10 depth25"
   [gfp_velocity]="V_002 V_004" [convergence]="" [steel_capture]="N25_004 N35_011"
-  [gfp_depth15]="" [gfp_thick3]="" [steel_threshold_depth]="" [aluminium_map]="" [gfp_map]=""
-  [steel_capture_map]="")
+  [gfp_depth15]="" [gfp_thick3]="" [deep_water_steel]="wagner layer_004" [deep_water_gfp]="wagner"
+  [steel_threshold_depth]="" [aluminium_map]="" [gfp_map]="" [steel_capture_map]="")
 maps=${HS_PAPER_MAPS:-1}
 timing=results/paper/timing.txt
 : >"$timing"

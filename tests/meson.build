@@ -20,8 +20,23 @@ foreach name, src : unit_tests
   test(name, exe, suite : 'unit', timeout : 300)
 endforeach
 
+wagner_test = executable('test_wagner', 'test_wagner.c', dependencies : [hydroshell_dep],
+  include_directories : core_private_inc)
+test('wagner', wagner_test, suite : 'unit', timeout : 300)
+
+wagner_runs = executable('test_wagner_runs', 'test_wagner_runs.c', dependencies : [hydroshell_dep])
+test('wagner_runs', wagner_runs, suite : 'integration', timeout : 900)
+
 integrate = executable('test_integrate', 'test_integrate.c', dependencies : [hydroshell_dep])
+exponential = executable('test_exponential', 'test_exponential.c', dependencies : [hydroshell_io_dep])
+test('exponential', exponential, args : [meson.project_source_root() / 'config' / 'paper'],
+  suite : 'integration', timeout : 900)
 test('integrate', integrate, suite : 'integration', timeout : 900)
+
+# The exponential integrator's phi functions and modal basis (private headers from src/core/).
+modal_test = executable('test_modal', 'test_modal.c', dependencies : [hydroshell_dep],
+  include_directories : include_directories('../src/core'))
+test('modal', modal_test, suite : 'unit')
 
 # Config files, results files, batches (the I/O layer; its private headers for the key table).
 config_test = executable('test_config', 'test_config.c', dependencies : [hydroshell_io_dep],
@@ -44,6 +59,10 @@ test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite 
 test('maps', system_python, args : [files('test_maps.py'), hydroshell_exe], suite : 'cli', timeout : 900)
 test('maps_steel', system_python, args : [files('test_maps.py'), hydroshell_exe, '--real'], suite : 'integration',
   timeout : 900)
+# No data lost: locking, replacement, damaged files, signals, random kills (bounded counts here;
+# scripts/stress.sh runs the long version).
+test('reliability', system_python, args : [files('test_reliability.py'), hydroshell_exe], suite : 'cli',
+  timeout : 1200)
 # tools/plot on small results files (matplotlib from Debian's python3-matplotlib).
 test('plot', system_python, args : [files('test_plot.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 
@@ -56,3 +75,8 @@ endif
 # Static analysis of the sources (cppcheck, installed by scripts/setup.sh).
 test('lint', find_program('bash'), args : [meson.project_source_root() / 'scripts' / 'lint.sh'], suite : 'lint',
   timeout : 300)
+
+# libFuzzer targets (scripts/fuzz.sh; built only with -Dfuzz=true and clang).
+if get_option('fuzz')
+  subdir('fuzz')
+endif

@@ -1,6 +1,6 @@
-/* A whole impact: from the rigid-body start state to the event that ends it, with CVODE or the
- * fixed-step RK4 reference behind one interface, events located by root finding, and the
- * regime the impact fell into. Times are nondimensional (units of h'/V).
+/* A whole impact: from the rigid-body start state to the event that ends it, with CVODE, the
+ * fixed-step RK4 reference or the exponential integrator behind one interface, events located
+ * by root finding, and the regime the impact fell into. Times are nondimensional (units of h'/V).
  *
  * Angles: one convention, theta = x/R, the model's own identification of the shell point over
  * the horizontal position x (eq 17, the projections of eqs 19-22, the strains). The event
@@ -8,6 +8,7 @@
 #ifndef HYDROSHELL_RUN_H
 #define HYDROSHELL_RUN_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "hydroshell/model.h"
@@ -36,6 +37,8 @@ typedef struct hs_run_options {
     hs_integrator integrator;
     hs_method method;               /* CVODE; AUTO: Adams (elastic), BDF (rigid) */
     hs_linear_solver linear_solver; /* CVODE; AUTO: fixed point for Adams, else KLU (elastic) or dense */
+    /* Tolerances; 0 (the default): the integrator's own, CVODE's 1e-8 and 1e-12 (a, b), 1e-10
+     * (a', b', c), the exponential integrator's HS_EXPO_RTOL and rtol / 1000 for every block. */
     double rtol;
     double atol_displacement; /* a, b */
     double atol_velocity;     /* a', b' */
@@ -44,9 +47,15 @@ typedef struct hs_run_options {
     double max_step;          /* 0: unlimited */
     int stability_limit_detection; /* BDF only; on by default */
     long max_steps;           /* per run */
-    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max (set to 0
-                                 for the other integrators, which do not use it) */
-    double event_tolerance;   /* RK4 event location, in time (nondimensional) */
+    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max. The
+                                 exponential integrator: a fixed step if > 0, else adaptive
+                                 under rtol/atol. Set to 0 for CVODE, which does not use it */
+    double event_tolerance;   /* RK4 and exponential event location, in time (nondimensional) */
+    hs_expo_scheme expo_scheme; /* exponential integrator only */
+    /* The exponential integrator's modal basis is refreshed when that pays for itself (its cost
+     * against the shorter steps of a stale basis, docs/integration.md); instead, if > 0: */
+    double basis_drift;       /* when the Rayleigh-quotient drift of a frequency passes this */
+    int basis_every;          /* every so many steps */
     double t0;                /* start time, at most 1e-2; 0 selects HS_T0_DEFAULT */
     double t_end;             /* end time */
     double max_contact_angle; /* theta_max [rad] in (0, 1): the run ends at c = R theta_max */
@@ -60,6 +69,13 @@ typedef struct hs_run_options {
     const double *snapshot_times;
     size_t n_snapshot_times;
     hs_observer snapshot_observer;
+    /* The state at t0 (hs_model_layout(m).size values, not owned); NULL: the rigid-body
+     * asymptotic start state (hs_model_rigid_start), which is what every config run uses. */
+    const double *y0;
+    /* Polled at every step (CVODE: at every right-hand side too; NULL: never): once nonzero,
+     * the run stops within one step and ends as a failure with the message "interrupted"
+     * (a signal handler sets it; a sample interval longer than the run does not delay it). */
+    const volatile sig_atomic_t *interrupt;
 } hs_run_options;
 
 /* t0 = 1e-6 (h'/V): where the rigid-body start state's O(t0) error no longer shows at 1e-6 in
@@ -73,6 +89,9 @@ typedef struct hs_run_options {
 /* The automatic RK4 step: h omega_max = 1, 35 % of the limit, where RK4's error in the fastest
  * mode is already small (docs/integration.md, "RK4 convergence"). */
 #define HS_RK4_AUTO 1.0
+/* The exponential integrator's automatic rtol: with atol = rtol / 1000 the smallest that meets
+ * the accuracy target T2 on every run of config/paper (benchmarks/bench_paper). */
+#define HS_EXPO_RTOL 1e-9
 
 hs_run_options hs_run_options_default(void);
 
@@ -87,6 +106,7 @@ int hs_run_options_check(const hs_run_options *o, const hs_nondim *nd, const hs_
 typedef struct hs_stats {
     long steps, rhs_evals, rhs_evals_jacobian, jacobian_evals, linear_setups;
     long nonlinear_iters, nonlinear_fails, error_test_fails, root_evals, stability_order_reductions;
+    long basis_refreshes; /* exponential: eigendecompositions of the water-loaded ring */
     double wall_seconds;
 } hs_stats;
 

@@ -12,18 +12,22 @@
 static const hsi_stepper *const steppers[HS_INTEGRATOR_COUNT] = {
     [HS_INTEGRATOR_CVODE] = &hsi_stepper_cvode,
     [HS_INTEGRATOR_RK4] = &hsi_stepper_rk4,
+    [HS_INTEGRATOR_EXPONENTIAL] = &hsi_stepper_exponential,
 };
 
 hs_run_options hs_run_options_default(void)
 {
     return (hs_run_options){
-        .integrator = HS_INTEGRATOR_CVODE,
+        /* the fastest integrator that meets the accuracy target T2 on every study of
+         * config/paper (docs/integration.md, "Which integrator") */
+        .integrator = HS_INTEGRATOR_EXPONENTIAL,
         .method = HS_METHOD_AUTO,
         .linear_solver = HS_LINSOL_AUTO,
-        .rtol = 1e-8,
-        .atol_displacement = 1e-12,
-        .atol_velocity = 1e-10,
-        .atol_contact = 1e-10,
+        /* tolerances: automatic, each integrator's own (resolved below) */
+        .rtol = 0.0,
+        .atol_displacement = 0.0,
+        .atol_velocity = 0.0,
+        .atol_contact = 0.0,
         .stability_limit_detection = 1,
         .max_steps = 1000000,
         .rk4_step = 0.0,
@@ -54,6 +58,12 @@ void hs_run_options_resolve(hs_run_options *o, const hs_nondim *nd, const hs_mod
                                                         : HS_LINSOL_DENSE;
     if ((unsigned)o->integrator < HS_INTEGRATOR_COUNT && steppers[o->integrator]->resolve)
         steppers[o->integrator]->resolve(o, nd, mo);
+    /* the tolerances the integrator left automatic: CVODE's, measured (docs/integration.md,
+     * "Defaults"); RK4 does not use them */
+    if (o->rtol == 0.0) o->rtol = 1e-8;
+    if (o->atol_displacement == 0.0) o->atol_displacement = 1e-12;
+    if (o->atol_velocity == 0.0) o->atol_velocity = 1e-10;
+    if (o->atol_contact == 0.0) o->atol_contact = 1e-10;
 }
 
 /* The checks every integrator shares; the stepper's own follow. */
@@ -116,8 +126,22 @@ int hs_run_options_check(const hs_run_options *opt, const hs_nondim *nd, const h
     hs_run_options o = *opt;
     hs_run_options_resolve(&o, nd, mo);
     int s = check_common(&o, mo, field, msg, msglen);
+    /* the rigid-body start (c = sqrt(6 R t0), docs/model.md) must lie inside the contact limit
+     * c = R theta_max: beyond it the validity event function starts negative and never falls
+     * through zero, and the run would go on past its limit without a word */
+    if (!s && !(sqrt(6.0 * nd->R * o.t0) < nd->R * o.max_contact_angle))
+        s = hs_check_fail("max_contact_angle", field, msg, msglen,
+                          "the start's contact half-width sqrt(6 R t0) = %g h' is beyond the limit R max_contact_angle "
+                          "= %g h': raise max_contact_angle or lower t0", sqrt(6.0 * nd->R * o.t0),
+                          nd->R * o.max_contact_angle);
     if (!s && steppers[o.integrator]->check) s = steppers[o.integrator]->check(&o, nd, mo, field, msg, msglen);
     return s;
+}
+
+int hsi_run_interrupted(hsi_run_ctx *ctx)
+{
+    if (ctx->opt->interrupt && *ctx->opt->interrupt) ctx->interrupted = 1;
+    return ctx->interrupted;
 }
 
 int hsi_run_sample(hsi_run_ctx *ctx, double t, const double *y)
@@ -159,10 +183,9 @@ int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y)
     return 0;
 }
 
-void hsi_run_note_gap(hsi_run_ctx *ctx, const double *g)
+void hsi_run_note_gap(hsi_run_ctx *ctx, double lowest)
 {
-    const double H = g[HS_ROOT_BOTTOM] + ctx->opt->contact_gap;
-    if (H < ctx->min_gap) ctx->min_gap = H;
+    if (lowest < ctx->min_gap) ctx->min_gap = lowest;
 }
 
 void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double t, const double *yt, double *y)
@@ -200,11 +223,14 @@ void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double 
  * the shell "does not enter the water" and when it "penetrates the liquid, but the size of the
  * contact region decreases before the shell reaches the bottom"; what tells them apart is how
  * deep the shell got, 1 - min_gap (docs/integration.md, "Regimes against the paper"). */
-static hs_regime classify(const hs_run_options *o, const hs_event *e, double min_gap)
+static hs_regime classify(const hs_run_options *o, const hs_model_options *mo, const hs_event *e, double min_gap)
 {
     switch (e->kind) {
     case HS_EVENT_BOTTOM: return e->theta > o->capture_angle ? HS_REGIME_FLUID_CAPTURE : HS_REGIME_BOTTOM_CENTRE;
-    case HS_EVENT_REVERSAL: return 1.0 - min_gap < o->entry_depth ? HS_REGIME_NO_ENTRY : HS_REGIME_REFLECTION;
+    case HS_EVENT_REVERSAL:
+        /* in deep water there is no layer to enter: a shrinking contact is the body's exit */
+        if (mo->flow == HS_FLOW_WAGNER) return HS_REGIME_REFLECTION;
+        return 1.0 - min_gap < o->entry_depth ? HS_REGIME_NO_ENTRY : HS_REGIME_REFLECTION;
     case HS_EVENT_JET_BREAKDOWN: return HS_REGIME_NO_ENTRY;
     case HS_EVENT_VALIDITY: return HS_REGIME_VALIDITY_LIMIT;
     case HS_EVENT_END_TIME: return HS_REGIME_TIME_LIMIT;
@@ -245,12 +271,12 @@ static hsi_run_ctx context_for(hs_model *m, const hs_run_options *o, double samp
 static void finish(hsi_run_ctx *ctx, double *y)
 {
     hs_run_result *res = ctx->res;
-    if (ctx->observer_stopped) {
+    if (ctx->observer_stopped || ctx->interrupted) {
         res->end.kind = HS_EVENT_FAILURE;
-        hs_error(res->message, sizeof res->message, 0, "stopped by observer");
+        hs_error(res->message, sizeof res->message, 0, ctx->interrupted ? "interrupted" : "stopped by observer");
     }
     res->min_gap = ctx->min_gap;
-    res->regime = classify(ctx->opt, &res->end, ctx->min_gap);
+    res->regime = classify(ctx->opt, hs_model_options_get(ctx->m), &res->end, ctx->min_gap);
     if (res->end.kind == HS_EVENT_FAILURE) return;
     /* the final sample: the state at the terminal event (unless a grid sample was there) */
     if (res->end.t != ctx->last_sample) hsi_run_sample(ctx, res->end.t, y);
@@ -275,9 +301,14 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     hsi_run_ctx ctx = context_for(m, o, sample_interval, obs, obs_ctx, res);
     ctx.work = malloc(ctx.n * sizeof *ctx.work);
     if (ctx.work == NULL) return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
-    hs_model_rigid_start(m, o->t0, y);
+    if (o->y0)
+        memcpy(y, o->y0, ctx.n * sizeof *y);
+    else
+        hs_model_rigid_start(m, o->t0, y);
     double g0[HS_NROOTS];
-    if (hs_event_functions(m, o, o->t0, y, g0) == HS_SUCCESS) hsi_run_note_gap(&ctx, g0);
+    double lowest;
+    if (hs_model_kinematics(m, o->t0, y) == HS_SUCCESS && hsi_event_values(m, o, g0, &lowest) == HS_SUCCESS)
+        hsi_run_note_gap(&ctx, lowest);
     const double w0 = wall_now();
     if (hsi_run_sample(&ctx, o->t0, y)) {
         res->end = (hs_event){.kind = HS_EVENT_FAILURE, .t = o->t0};

@@ -20,6 +20,7 @@ typedef struct hsi_run_ctx {
     double *work;       /* n doubles of scratch for the sampler */
     hs_run_result *res;
     int observer_stopped;
+    int interrupted;    /* opt->interrupt was seen set (hsi_run_interrupted) */
     double min_gap;     /* smallest min over [0, c] of H noted so far (hsi_run_note_gap) */
 } hsi_run_ctx;
 
@@ -38,6 +39,11 @@ typedef struct hsi_stepper {
 
 extern const hsi_stepper hsi_stepper_cvode;
 extern const hsi_stepper hsi_stepper_rk4;
+extern const hsi_stepper hsi_stepper_exponential;
+
+/* 1 (and the run marked interrupted) once opt->interrupt is set: every integrator polls it at
+ * each step and before each right-hand side, and stops as on a failure when it is 1. */
+int hsi_run_interrupted(hsi_run_ctx *ctx);
 
 /* Evaluates the model at (t, y) and calls the observer; returns nonzero if the observer asked
  * to stop (or the state could not be evaluated). */
@@ -49,12 +55,13 @@ int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y);
 
 /* The event functions at the model's current point (set by hs_model_rhs or
  * hs_model_kinematics), so an integrator that has just evaluated F there need not evaluate the
- * kinematics again. HS_EINVAL if any is NaN. */
-int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g);
+ * kinematics again, and *lowest the smallest 1 + f over [0, c] (the gap H under the thin
+ * layer). HS_EINVAL if any is NaN. */
+int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g, double *lowest);
 
-/* Notes the gap min_x H from event values g (at an accepted step) for the penetration record
- * that tells no_entry from reflection. */
-void hsi_run_note_gap(hsi_run_ctx *ctx, const double *g);
+/* Notes the lowest point's gap min_x H of an accepted step (hsi_event_values) for the
+ * penetration record that tells no_entry from reflection. */
+void hsi_run_note_gap(hsi_run_ctx *ctx, double lowest);
 
 /* Ends the run at (t, yt): copies yt into y (unless they are the same array) and records the
  * terminal event in ctx->res->end: the one among the roots flagged in found[] (priority:

@@ -1,6 +1,8 @@
-/* The config reader's pieces (config.c) that its reader of `maps` (config_maps.c) uses
- * (private): the reader with its error reporting (file:line), and a case being assembled
- * layer by layer with where each key was set, both opaque outside config.c. */
+/* The config reader's private pieces: the reader with a unit system loaded once, for callers
+ * that read many configs in one process (the config fuzzer; UDUNITS-2's database being the slow
+ * part), and what its reader of `maps` (config_maps.c) uses: the reader with its error
+ * reporting (file:line), and a case being assembled layer by layer with where each key was set,
+ * both opaque outside config.c. */
 #ifndef HYDROSHELL_CONFIG_IMPL_H
 #define HYDROSHELL_CONFIG_IMPL_H
 
@@ -9,6 +11,10 @@
 
 #include "config_keys.h"
 #include "hydroshell/study.h"
+#include "units.h"
+
+/* hs_study_load with `units` (hs_units_alloc) instead of a database of its own. */
+int hsi_study_load_units(const char *path, hs_units *units, hs_study **out, char *msg, size_t msglen);
 
 typedef struct reader hsi_reader;
 typedef struct builder hsi_builder;

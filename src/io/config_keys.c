@@ -9,7 +9,8 @@
 /* Enum members are stored as ints (hsi_key_set_int); every enum of names.h is one. */
 _Static_assert(sizeof(hs_structure) == sizeof(int) && sizeof(hs_motion) == sizeof(int) &&
                    sizeof(hs_integrator) == sizeof(int) && sizeof(hs_method) == sizeof(int) &&
-                   sizeof(hs_linear_solver) == sizeof(int),
+                   sizeof(hs_linear_solver) == sizeof(int) && sizeof(hs_expo_scheme) == sizeof(int) &&
+                   sizeof(hs_flow_model) == sizeof(int),
                "enum members must be int-sized");
 
 /* Keys that set more than one member. A time step (or end time) in seconds replaces one given
@@ -57,6 +58,7 @@ static const hsi_key keys[] = {
     REAL("impact.velocity", "m/s", "velocity", params.velocity),
     ENUM("impact.motion", hs_motion_names, "motion", model.motion),
     ENUM("model.structure", hs_structure_names, "structure", model.structure),
+    ENUM("model.flow", hs_flow_model_names, "flow", model.flow),
     INT("model.modes", "modes", params.modes),
     INT("model.quadrature_nodes", "quadrature_nodes", model.quadrature_nodes),
     REAL("model.max_contact_angle", "rad", "max_contact_angle", run.max_contact_angle),
@@ -66,6 +68,7 @@ static const hsi_key keys[] = {
     ENUM("solver.integrator", hs_integrator_names, "integrator", run.integrator),
     ENUM("solver.method", hs_method_names, "method", run.method),
     ENUM("solver.linear_solver", hs_linear_solver_names, "linear_solver", run.linear_solver),
+    ENUM("solver.exponential_scheme", hs_expo_scheme_names, "expo_scheme", run.expo_scheme),
     REAL("solver.rtol", "1", "rtol", run.rtol),
     REAL_SET("solver.atol", "1", "atol_displacement atol_velocity atol_contact", set_atol),
     REAL("solver.atol_displacement", "1", "atol_displacement", run.atol_displacement),
@@ -81,6 +84,7 @@ static const hsi_key keys[] = {
     REAL("solver.max_step", "s", "max_step", max_step),
     STRING("output.file", 1),
     IO_REAL("output.sample_interval", "s", 0, HUGE_VAL, sample_interval),
+    IO_INT("output.max_samples", 1, 1e15, max_samples),
     IO_LIST("output.probe_angles", "rad", -HS_PI, HS_PI, set_probes, HS_PROBES_MAX),
     IO_LIST("output.snapshot_times", "s", 0, HUGE_VAL, set_snapshots, HS_SNAPSHOTS_MAX),
     IO_INT("output.snapshot_points", 2, 100000, snapshot_points),
@@ -121,6 +125,8 @@ int hsi_key_set_int(const hsi_key *k, hs_case *c, long long v)
 
 int hsi_key_has_field(const hsi_key *k, const char *field)
 {
+    /* a key of the I/O layer is judged under its own name (output.max_samples: max_samples) */
+    if (k->field == NULL) return strcmp(strchr(k->path, '.') + 1, field) == 0;
     const size_t n = strlen(field);
     for (const char *p = k->field; p && *p;) {
         const char *end = strchr(p, ' ');

@@ -61,10 +61,7 @@ static hid_t extendable(hid_t loc, const char *name, hsize_t width, hsize_t chun
 {
     const int rank = width ? 2 : 1;
     hsize_t dims[2] = {0, width}, maxd[2] = {H5S_UNLIMITED, width}, chunk[2] = {chunk_rows, width ? width : 1};
-    hid_t sp = H5Screate_simple(rank, dims, maxd), pl = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_chunk(pl, rank, chunk);
-    H5Pset_shuffle(pl);
-    H5Pset_deflate(pl, 1);
+    hid_t sp = H5Screate_simple(rank, dims, maxd), pl = hsi_h5_dcpl_series(rank, chunk);
     hid_t d = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     H5Pclose(pl);
     H5Sclose(sp);
@@ -103,7 +100,8 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
             hsi_h5_ds_double(g, "length_scale", nd->length_scale, "m") ||
             hsi_h5_ds_double(g, "pressure_scale", nd->pressure_scale, "Pa") ||
             hsi_h5_attr_str(g, "structure", hs_structure_name(c->model.structure)) ||
-            hsi_h5_attr_str(g, "motion", hs_motion_name(c->model.motion));
+            hsi_h5_attr_str(g, "motion", hs_motion_name(c->model.motion)) ||
+            hsi_h5_attr_str(g, "flow", hs_flow_model_name(c->model.flow));
     H5Gclose(g);
     return s ? -1 : 0;
 }
@@ -143,9 +141,8 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     w->ncol = elastic ? NCOL : NSCALAR;
-    unlink(path);
-    errno = 0;
-    w->file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    unlink(path); /* this process's own scratch file (batch.c names it after the process) */
+    w->file = hsi_h5_create(path, 0);
     s = w->file < 0;
     if (!s) s = write_parameters(w->file, c, nd);
     if (!s) s = (w->series = H5Gcreate2(w->file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0;
@@ -245,6 +242,7 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
     int s = hsi_h5_attr_str(g, "integrator", hs_integrator_name(ro->integrator)) ||
             hsi_h5_attr_str(g, "method", hs_method_name(ro->method)) ||
             hsi_h5_attr_str(g, "linear_solver", hs_linear_solver_name(ro->linear_solver)) ||
+            hsi_h5_attr_str(g, "exponential_scheme", hs_expo_scheme_name(ro->expo_scheme)) ||
             hsi_h5_ds_double(g, "rtol", ro->rtol, "1") || hsi_h5_ds_double(g, "atol_displacement", ro->atol_displacement, "1") ||
             hsi_h5_ds_double(g, "atol_velocity", ro->atol_velocity, "1") || hsi_h5_ds_double(g, "atol_contact", ro->atol_contact, "1") ||
             hsi_h5_ds_double(g, "time_step", ro->rk4_step * T, "s") || hsi_h5_ds_double(g, "end_time", ro->t_end * T, "s") ||
@@ -265,6 +263,7 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
             hsi_h5_ds_long(st, "nonlinear_fails", x->nonlinear_fails, "1") ||
             hsi_h5_ds_long(st, "error_test_fails", x->error_test_fails, "1") || hsi_h5_ds_long(st, "root_evals", x->root_evals, "1") ||
             hsi_h5_ds_long(st, "stability_order_reductions", x->stability_order_reductions, "1") ||
+            hsi_h5_ds_long(st, "basis_refreshes", x->basis_refreshes, "1") ||
             hsi_h5_ds_double(st, "wall_time", x->wall_seconds, "s");
     if (st >= 0) H5Gclose(st);
     H5Gclose(g);
@@ -272,28 +271,28 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
 }
 
 typedef struct event_row {
-    char kind[24];
+    const char *kind;
     double time, x, theta;
 } event_row;
 
+/* One row: the terminal event. Its kind is a variable-length UTF-8 string like every string
+ * of the file; the table is compact, inside its checksummed object header (HDF5 puts no filter
+ * on a type holding variable-length data). */
 static int write_events(hid_t file, const hs_run_result *res, double T, double L)
 {
-    hid_t kind = H5Tcopy(H5T_C_S1);
-    H5Tset_size(kind, sizeof ((event_row *)0)->kind);
+    hid_t kind = hsi_h5_str_type();
     hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(event_row));
     H5Tinsert(t, "kind", HOFFSET(event_row, kind), kind);
     H5Tinsert(t, "time", HOFFSET(event_row, time), H5T_NATIVE_DOUBLE);
     H5Tinsert(t, "x", HOFFSET(event_row, x), H5T_NATIVE_DOUBLE);
     H5Tinsert(t, "theta", HOFFSET(event_row, theta), H5T_NATIVE_DOUBLE);
-    event_row row;
-    memset(&row, 0, sizeof row);
-    snprintf(row.kind, sizeof row.kind, "%s", hs_event_name(res->end.kind));
-    row.time = res->end.t * T;
-    row.x = res->end.x * L;
-    row.theta = res->end.theta;
+    const event_row row = {.kind = hs_event_name(res->end.kind), .time = res->end.t * T, .x = res->end.x * L,
+                           .theta = res->end.theta};
     const hsize_t dims[1] = {1};
-    hid_t sp = H5Screate_simple(1, dims, NULL);
-    hid_t d = H5Dcreate2(file, "events", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t sp = H5Screate_simple(1, dims, NULL), pl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_layout(pl, H5D_COMPACT);
+    hid_t d = H5Dcreate2(file, "events", t, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    H5Pclose(pl);
     int s = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &row) < 0 ||
             hsi_h5_attr_str(d, "units", "kind: 1, time: s, x: m, theta: rad");
     if (d >= 0) H5Dclose(d);
