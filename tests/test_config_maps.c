@@ -193,7 +193,7 @@ static void errors(ht *t)
                  "  { name = \"h0\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; }\n);\n",
                  3, "like run 'h0_000'", NULL);
     expect_error(t, "a corner the owner's check refuses, at the line of `to`",
-                 MAP("  { name = \"m\"; shell = { radius = \"10 mm\"; };\n"
+                 MAP("  { name = \"m\"; shell = { radius = \"10 mm\"; }; water = { depth = \"5 mm\"; };\n"
                      "    threshold = { key = \"shell.thickness\"; from = \"1 mm\";\n      to = \"20 mm\"; tolerance = \"1 mm\"; }; }"),
                  5, "run 'm_000_01'", "smaller than the radius");
     expect_error(t, "an over value the owner refuses",
