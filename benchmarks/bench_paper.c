@@ -67,7 +67,8 @@ static int run_one(const hs_case *c0, const setting *s, double t_end, int impose
     hs_run_options ro;
     double dt, snaps[HS_SNAPSHOTS_MAX];
     char msg[512];
-    if (hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, msg, sizeof msg)) return fprintf(stderr, "%s: %s\n", c->name, msg), 1;
+    if (hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, msg, sizeof msg))
+        return fprintf(stderr, "%s: %s\n", c->name, msg), 1;
     ro.snapshot_times = NULL;
     ro.n_snapshot_times = 0;
     if (t_end > 0) ro.t_end = t_end;
@@ -133,7 +134,8 @@ int main(int argc, char **argv)
         }
     }
     if (nfiles == 0) {
-        fprintf(stderr, "usage: bench_paper [--tiny] [--no-cvode] [--no-rk4] [--imposed] [--expo RTOL[:ATOL_SCALE]]... CONFIG...\n");
+        fprintf(stderr, "usage: bench_paper [--tiny] [--no-cvode] [--no-rk4] [--imposed] [--expo RTOL[:ATOL_SCALE]]... "
+                        "CONFIG...\n");
         return 2;
     }
     /* the reference and CVODE at the config's settings are always run: the others compare with both */
@@ -144,7 +146,8 @@ int main(int argc, char **argv)
     for (int k = 0; k < nexpo; k++) {
         set[ns] = (setting){"", HS_INTEGRATOR_EXPONENTIAL, 0, expo_rtol[k], expo_asc[k]};
         if (expo_asc[k] > 0)
-            snprintf(set[ns].label, sizeof set[ns].label, "exponential rtol %g, atol %g rtol", expo_rtol[k], expo_asc[k]);
+            snprintf(set[ns].label, sizeof set[ns].label, "exponential rtol %g, atol %g rtol", expo_rtol[k],
+                     expo_asc[k]);
         else
             snprintf(set[ns].label, sizeof set[ns].label, "exponential rtol %g", expo_rtol[k]);
         ns++;
@@ -183,7 +186,8 @@ int main(int argc, char **argv)
                 t->refreshes += r[k].r.stats.basis_refreshes;
                 t->wall += r[k].r.stats.wall_seconds;
                 if (k < first) continue;
-                printf(" %s%.1e, %.1e, %ld", same_end(&r[k], &r[0]) ? "" : "**differs** ", dte, dp, r[k].r.stats.rhs_evals);
+                printf(" %s%.1e, %.1e, %ld", same_end(&r[k], &r[0]) ? "" : "**differs** ", dte, dp,
+                       r[k].r.stats.rhs_evals);
                 if (r[k].r.stats.basis_refreshes) printf(" (%ld bases)", r[k].r.stats.basis_refreshes);
                 printf(" |");
             }

@@ -105,8 +105,8 @@ int main(int argc, char **argv)
     const double sse2 = best_of(sse2_gflops, it, reps);
     printf("| quantity | measured (one core) | per cycle |\n|---|---|---|\n");
     printf("| clock | %.3f GHz | |\n", hz * 1e-9);
-    printf("| SSE2 multiply + add, 2-wide (what the release build emits) | %.2f GFLOP/s | %.2f flops |\n",
-           sse2, hz > 0 ? sse2 * 1e9 / hz : 0.0);
+    printf("| SSE2 multiply + add, 2-wide (what the release build emits) | %.2f GFLOP/s | %.2f flops |\n", sse2,
+           hz > 0 ? sse2 * 1e9 / hz : 0.0);
     double avx = 0.0;
 #if HAVE_X86
     __builtin_cpu_init();

@@ -40,10 +40,10 @@ static int cmp(const void *a, const void *b)
 
 /* The benchmark's settings, from the command line. */
 typedef struct bench {
-    double min_batch;            /* seconds per timed batch */
-    int batches;                 /* timed batches per median */
-    double peak_sse2, peak_avx;  /* GFLOP/s of one core (bench_peak), 0: unknown */
-    FILE *csv;                   /* NULL: no CSV */
+    double min_batch;           /* seconds per timed batch */
+    int batches;                /* timed batches per median */
+    double peak_sse2, peak_avx; /* GFLOP/s of one core (bench_peak), 0: unknown */
+    FILE *csv;                  /* NULL: no CSV */
 } bench;
 
 /* median seconds per call of f over b->batches batches, each at least b->min_batch long */
@@ -177,7 +177,8 @@ static double hs_time(const bench *b, const hs_nondim *nd, int Q, const double *
     return t;
 }
 
-static double lit_time(const bench *b, const hs_nondim *nd, int M, const double *y, double *acc_err, const double *acc_hs)
+static double lit_time(const bench *b, const hs_nondim *nd, int M, const double *y, double *acc_err,
+                       const double *acc_hs)
 {
     lit_model *l = lit_alloc(nd, M);
     const size_t n = 4 * (size_t)nd->modes + 3, n1 = (size_t)nd->modes + 1;
@@ -206,8 +207,7 @@ typedef struct scan {
     double e[MAX_SCAN];
 } scan;
 
-static void lit_scan(const hs_nondim *nd, const double *y, const double *Kr, const double *Sr, int Mmax,
-                     scan *s)
+static void lit_scan(const hs_nondim *nd, const double *y, const double *Kr, const double *Sr, int Mmax, scan *s)
 {
     s->n = 0;
     for (int M = 16; M <= Mmax && s->n < MAX_SCAN; M = next_M(M)) {
@@ -231,7 +231,6 @@ static int match_M(const scan *s, double target, int *reached)
     *reached = 0;
     return best;
 }
-
 
 typedef struct tol_row {
     int N;
@@ -307,11 +306,11 @@ static int section_mid(const bench *b, int tiny)
             if (b->peak_avx > 0) snprintf(p2, sizeof p2, "%.1f", 100 * gf / b->peak_avx);
             printf("| %d | %d | %.2f | %.1e | %.1f | %.2f | %s | %s | %d%s | %.0f | %.1e | %.2f | %.1e "
                    "| %.0f | %.0e |\n",
-                   N, Q, t * 1e6, emax(e), f * 1e-3, gf, p1, p2, s.M[k], reached ? "" : "*", tl * 1e6,
-                   s.e[k], gfl, adiff, tl / t, eref);
+                   N, Q, t * 1e6, emax(e), f * 1e-3, gf, p1, p2, s.M[k], reached ? "" : "*", tl * 1e6, s.e[k], gfl,
+                   adiff, tl / t, eref);
             if (b->csv)
-                fprintf(b->csv, "rhs,%d,%d,%.6e,%.3e,%.3e,%.6e,%d,%.6e,%.3e,%.6e\n", N, Q, t, e.K, e.S, f,
-                        s.M[k], tl, s.e[k], fl);
+                fprintf(b->csv, "rhs,%d,%d,%.6e,%.3e,%.3e,%.6e,%d,%.6e,%.3e,%.6e\n", N, Q, t, e.K, e.S, f, s.M[k], tl,
+                        s.e[k], fl);
             fflush(stdout);
         }
         if (!tiny) {
@@ -337,7 +336,12 @@ static int section_mid(const bench *b, int tiny)
                 off += snprintf(buf + off, sizeof buf - (size_t)off, " M=%d %.0e,", s.M[k], s.e[k]);
             snprintf(scans[nscan++], sizeof scans[0], "%s", buf);
         }
-        free(y); free(yd); free(Kr); free(Sr); free(K2); free(S2);
+        free(y);
+        free(yd);
+        free(Kr);
+        free(Sr);
+        free(K2);
+        free(S2);
         hs_model_free(m);
     }
     if (!tiny) {
@@ -349,11 +353,10 @@ static int section_mid(const bench *b, int tiny)
                "|---|---|---|---|---|---|---|---|---|\n");
         for (int k = 0; k < ntol; k++) {
             const tol_row *r = &tol_rows[k];
-            printf("| %d | %.0e | %d | %.1e | %.2f | %d | %.1e | %.0f | %.0f |\n", r->N, r->tol, r->Q,
-                   r->eq, r->t * 1e6, r->M, r->em, r->tl * 1e6, r->tl / r->t);
+            printf("| %d | %.0e | %d | %.1e | %.2f | %d | %.1e | %.0f | %.0f |\n", r->N, r->tol, r->Q, r->eq,
+                   r->t * 1e6, r->M, r->em, r->tl * 1e6, r->tl / r->t);
             if (b->csv)
-                fprintf(b->csv, "tol,%d,%d,%.6e,%.3e,,,%d,%.6e,%.3e,\n", r->N, r->Q, r->t, r->eq, r->M,
-                        r->tl, r->em);
+                fprintf(b->csv, "tol,%d,%d,%.6e,%.3e,,,%d,%.6e,%.3e,\n", r->N, r->Q, r->t, r->eq, r->M, r->tl, r->em);
         }
     }
     printf("\n");
@@ -420,8 +423,7 @@ static int section_bottom(const bench *b)
         hs_model_kinematics(m, r.end.t, st + 2 * l.size);
         double xm;
         hs_model_gap_minimum(m, &xm, &gaps[2]);
-        printf("Steel, N = %d (run: %.1f s, bottom contact at t = %.6f h'/V, x* = %.3g).\n\n", N, wall,
-               r.end.t, xm);
+        printf("Steel, N = %d (run: %.1f s, bottom contact at t = %.6f h'/V, x* = %.3g).\n\n", N, wall, r.end.t, xm);
         printf("| min H | c/R |");
         for (int j = 0; j < nQ; j++) printf(" Q=%d |", Qs[j]);
         printf(" Q for 1e-8 | Q for 1e-12 | ref |\n|---|---|");
@@ -446,7 +448,10 @@ static int section_bottom(const bench *b)
                 if (b->csv) fprintf(b->csv, "bottom,%d,%d,%.3e,%.3e\n", N, Qs[j], gaps[s], e);
             }
             printf(" %d | %d | %.0e |\n", qneed[s][0], qneed[s][1], eref);
-            free(Kr); free(Sr); free(K2); free(S2);
+            free(Kr);
+            free(Sr);
+            free(K2);
+            free(S2);
         }
         /* cost of those Q, at the contact state */
         printf("\nTime per right-hand side at the contact state, N = %d:", N);
@@ -510,9 +515,8 @@ static int section_runs(void)
     }
     const int r = nQ - 1;
     for (int j = 0; j < nQ; j++)
-        printf("| %d | %s | %.12f | %.1e | %.12f | %.1e | %.9e | %.1e | %.2f |\n", Qs[j],
-               hs_event_name(rs[j].end.kind), te[j], te[j] - te[r], ce[j], ce[j] - ce[r], pk[j],
-               (pk[j] - pk[r]) / fabs(pk[r]), wall[j]);
+        printf("| %d | %s | %.12f | %.1e | %.12f | %.1e | %.9e | %.1e | %.2f |\n", Qs[j], hs_event_name(rs[j].end.kind),
+               te[j], te[j] - te[r], ce[j], ce[j] - ce[r], pk[j], (pk[j] - pk[r]) / fabs(pk[r]), wall[j]);
     printf("\n");
     return 0;
 }

@@ -36,10 +36,9 @@ static int run_case(const char *label, hs_params p, const config *c, double t_en
     hs_run(m, &o, 0.0, NULL, NULL, y, &r);
     const hs_layout l = hs_model_layout(m);
     const hs_strain st = hs_strain_at(&nd, &l, y, 0.0);
-    printf("%-6s %-18s %-20s %10.5f ms %-15s %8ld steps %9ld rhs %8.3f s  c=%.6f  eps0=%.4e  %s\n", label,
-           c->name, hs_event_name(r.end.kind), r.end.t * nd.time_scale * 1e3, hs_regime_name(r.regime),
-           r.stats.steps, r.stats.rhs_evals, r.stats.wall_seconds, y[l.c], st.inner,
-           r.end.kind == HS_EVENT_FAILURE ? r.message : "");
+    printf("%-6s %-18s %-20s %10.5f ms %-15s %8ld steps %9ld rhs %8.3f s  c=%.6f  eps0=%.4e  %s\n", label, c->name,
+           hs_event_name(r.end.kind), r.end.t * nd.time_scale * 1e3, hs_regime_name(r.regime), r.stats.steps,
+           r.stats.rhs_evals, r.stats.wall_seconds, y[l.c], st.inner, r.end.kind == HS_EVENT_FAILURE ? r.message : "");
     free(y);
     hs_model_free(m);
     return 0;

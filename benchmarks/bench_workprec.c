@@ -83,8 +83,9 @@ typedef enum kind {
     K_EXPO_FIXED, /* Krogstad, fixed step */
     NKIND
 } kind;
-static const char *kind_name[] = {"rk4",         "bdf-dense",  "bdf-klu",   "adams-fp", "adams-dense",
-                                  "exponential", "exp-cox-matthews", "exp-hochbruck-ostermann", "exp-fixed"};
+static const char *kind_name[] = {"rk4",         "bdf-dense",   "bdf-klu",          "adams-fp",
+                                  "adams-dense", "exponential", "exp-cox-matthews", "exp-hochbruck-ostermann",
+                                  "exp-fixed"};
 static int is_expo(kind k) { return k >= K_EXPO && k <= K_EXPO_FIXED; }
 static int is_fixed(kind k) { return k == K_RK4 || k == K_EXPO_FIXED; }
 
@@ -146,7 +147,7 @@ static hs_run_options options_for(const config *c)
         break;
     default:
         o.integrator = HS_INTEGRATOR_EXPONENTIAL;
-        o.expo_scheme = c->k == K_EXPO_CM ? HS_EXPO_COX_MATTHEWS
+        o.expo_scheme = c->k == K_EXPO_CM   ? HS_EXPO_COX_MATTHEWS
                         : c->k == K_EXPO_HO ? HS_EXPO_HOCHBRUCK_OSTERMANN
                                             : HS_EXPO_KROGSTAD;
         o.basis_every = c->every;
@@ -250,7 +251,10 @@ static void describe(const config *c, char *buf, size_t n)
         snprintf(buf, n, "%s rtol=%.0e%s", kind_name[c->k], c->x, c->max_order ? " q<=2" : "");
 }
 
-static double rhs_equivalents(const wcase *wc, const outcome *o) { return (double)o->rhs + wc->basis_rhs * (double)o->refreshes; }
+static double rhs_equivalents(const wcase *wc, const outcome *o)
+{
+    return (double)o->rhs + wc->basis_rhs * (double)o->refreshes;
+}
 
 static void report(const wcase *wc, const config *c, const outcome *o, const outcome *ref)
 {
@@ -269,15 +273,14 @@ static void report(const wcase *wc, const config *c, const outcome *o, const out
         if (wc->csv) fprintf(wc->csv, "%s,%s,%g,%g,failed,,,,,,,,,,,\n", wc->name, series, c->x, c->ascale);
         return;
     }
-    const double et = rel(o->t_end, ref->t_end), ec = rel(o->c_end, ref->c_end),
-                 ep = rel(o->peak, ref->peak);
+    const double et = rel(o->t_end, ref->t_end), ec = rel(o->c_end, ref->c_end), ep = rel(o->peak, ref->peak);
     printf("| %s | %.2e | %.2e | %.2e | %.3f%s | %ld | %ld | %.0f | %ld | %.2f | %ld | %ld | %ld/%ld/%ld |\n", d, et,
            ec, ep, o->wall, o->timed_clean ? "" : "+", o->rhs, o->refreshes, rhs_equivalents(wc, o), o->steps,
            wc->omega_max * o->t_end / (double)o->steps, o->jac, o->setups, o->nliters, o->nlfails, o->etfails);
     if (wc->csv)
-        fprintf(wc->csv, "%s,%s,%g,%g,%s,%.10e,%.10e,%.10e,%.3e,%.3e,%.3e,%.6e,%ld,%ld,%ld,%.0f\n", wc->name,
-                series, c->x, c->ascale, hs_event_name(o->end), o->t_end, o->c_end, o->peak, et,
-                ec, ep, o->wall, o->rhs, o->steps, o->refreshes, rhs_equivalents(wc, o));
+        fprintf(wc->csv, "%s,%s,%g,%g,%s,%.10e,%.10e,%.10e,%.3e,%.3e,%.3e,%.6e,%ld,%ld,%ld,%.0f\n", wc->name, series,
+                c->x, c->ascale, hs_event_name(o->end), o->t_end, o->c_end, o->peak, et, ec, ep, o->wall, o->rhs,
+                o->steps, o->refreshes, rhs_equivalents(wc, o));
     fflush(stdout);
     if (wc->csv) fflush(wc->csv);
 }
@@ -358,8 +361,8 @@ static int meets(const outcome *o, const outcome *ref, double et, double ep)
 
 /* The cheapest run (rhs-equivalents) of the integrator `which` (0 RK4, 1 CVODE, 2 exponential)
  * that meets (et, ep) together with every finer run of its series; -1 if none. */
-static int cheapest(const wcase *wc, const config *cs, const outcome *os, int n, int which, const outcome *ref, double et,
-                    double ep)
+static int cheapest(const wcase *wc, const config *cs, const outcome *os, int n, int which, const outcome *ref,
+                    double et, double ep)
 {
     int best = -1;
     for (int i = 0; i < n; i++) {
@@ -402,7 +405,8 @@ static void summary(const wcase *wc, const config *cs, const outcome *os, int n,
     printf("\nRatios, RK4's cheapest setting over the exponential integrator's. Wall times re-measured here "
            "for the two settings alternately, 5 unsampled runs each, medians (a load that changes over the scan "
            "shifts its wall times; alternating runs share the load):\n\n"
-           "| target | RK4 setting | exponential setting | rhs-equivalents | wall s, RK4 | wall s, exponential | wall time |\n"
+           "| target | RK4 setting | exponential setting | rhs-equivalents | wall s, RK4 | wall s, exponential | wall "
+           "time |\n"
            "|---|---|---|---|---|---|---|\n");
     for (int t = 0; t < 2; t++) {
         const int r = best[t][0], e = best[t][2];
@@ -440,9 +444,8 @@ static int run_case(const wcase *wc0, int quick, int cvode)
     hs_params_nondim(&wc->p, &nd, NULL, 0);
     w.basis_rhs = basis_in_rhs(&wc->p);
     const double omega_max = wc->omega_max;
-    printf("## Work-precision: %s (N = %d, h' = %g mm, h0 = %g mm, V = %g m/s; h'/V = %.4g ms)\n\n",
-           wc->name, wc->p.modes, wc->p.depth * 1e3, wc->p.thickness * 1e3, wc->p.velocity,
-           nd.time_scale * 1e3);
+    printf("## Work-precision: %s (N = %d, h' = %g mm, h0 = %g mm, V = %g m/s; h'/V = %.4g ms)\n\n", wc->name,
+           wc->p.modes, wc->p.depth * 1e3, wc->p.thickness * 1e3, wc->p.velocity, nd.time_scale * 1e3);
     /* the reference: Richardson extrapolation of RK4 at two fine steps (fourth order: the
      * finer run's error is about 1/15 of the difference), checked against CVODE BDF KLU at
      * rtol 1e-11 */
@@ -458,7 +461,8 @@ static int run_case(const wcase *wc0, int quick, int cvode)
     printf("Reference: Richardson extrapolation of RK4 at h = %g and %g (fourth order: X_ref = "
            "X(h/2) + (X(h/2) - X(h))/15), checked against CVODE BDF KLU at rtol 1e-11, atol 1e-14 "
            "(all components). Peak strain: the maximum of eps_inner over the probes 0, 10, 20, 30 deg and "
-           "over samples every %g h'/V (the same sample times in every run).\n\n", r4a.x, r4b.x, wc->ds);
+           "over samples every %g h'/V (the same sample times in every run).\n\n",
+           r4a.x, r4b.x, wc->ds);
     printf("| run | end event | t_e (h'/V) | c_end | peak eps_inner | d t_e | d c | d peak | wall s | rhs |\n"
            "|---|---|---|---|---|---|---|---|---|---|\n");
     reference_row("reference (extrapolated)", &ref, &ref);
@@ -481,7 +485,8 @@ static int run_case(const wcase *wc0, int quick, int cvode)
     static outcome os[MAXC];
     int n = 0;
     /* RK4 up to its stability limit (7.8e-4 and 7.9e-4), finely where T1 and T2 are crossed */
-    const double rk[] = {7.5e-4, 7e-4, 6.5e-4, 6e-4, 5.5e-4, 5e-4, 4.5e-4, 4e-4, 3.5e-4, 3e-4, 2.5e-4, 2e-4, 1.5e-4, 1e-4, 5e-5};
+    const double rk[] = {7.5e-4, 7e-4, 6.5e-4, 6e-4, 5.5e-4, 5e-4, 4.5e-4, 4e-4,
+                         3.5e-4, 3e-4, 2.5e-4, 2e-4, 1.5e-4, 1e-4, 5e-5};
     for (size_t i = 0; i < sizeof rk / sizeof rk[0]; i++) cs[n++] = (config){K_RK4, rk[i], 0, 0, 0, 0};
     if (cvode) {
         const double tols[] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
@@ -512,8 +517,10 @@ static int run_case(const wcase *wc0, int quick, int cvode)
     const int every[] = {1, 5, 20, 80, 1000000};
     const double drift[] = {3e-3, 2e-2, 1e-1};
     for (int t = 0; t < 2; t++) {
-        for (size_t i = 0; i < sizeof every / sizeof every[0]; i++) cs[n++] = (config){K_EXPO, ptol[t], 0, 0, every[i], 0};
-        for (size_t i = 0; i < sizeof drift / sizeof drift[0]; i++) cs[n++] = (config){K_EXPO, ptol[t], 0, 0, 0, drift[i]};
+        for (size_t i = 0; i < sizeof every / sizeof every[0]; i++)
+            cs[n++] = (config){K_EXPO, ptol[t], 0, 0, every[i], 0};
+        for (size_t i = 0; i < sizeof drift / sizeof drift[0]; i++)
+            cs[n++] = (config){K_EXPO, ptol[t], 0, 0, 0, drift[i]};
     }
     printf("| run | d t_e | d c_end | d peak | wall s | rhs | basis refreshes | rhs-equiv. | steps | mean h w_max | "
            "Jacobians | lin. setups | Newton iters/fails/err-test fails (exponential: rejected steps) |\n"
@@ -575,13 +582,13 @@ int main(int argc, char **argv)
             if (run_once(&wc, &c, 1, &o)) return 1;
             printf("%s %s %g %g: %s t_e=%.12f c=%.12f peak=%.10e (t=%.4f) wall=%.3f rhs=%ld steps=%ld "
                    "jac=%ld (rhs %ld) setups=%ld nl=%ld/%ld etf=%ld refreshes=%ld\n",
-                   wc.name, kind_name[c.k], c.x, c.ascale, hs_event_name(o.end), o.t_end, o.c_end, o.peak,
-                   o.t_peak, o.wall, o.rhs, o.steps, o.jac, o.jac_rhs, o.setups, o.nliters, o.nlfails, o.etfails,
-                   o.refreshes);
+                   wc.name, kind_name[c.k], c.x, c.ascale, hs_event_name(o.end), o.t_end, o.c_end, o.peak, o.t_peak,
+                   o.wall, o.rhs, o.steps, o.jac, o.jac_rhs, o.setups, o.nliters, o.nlfails, o.etfails, o.refreshes);
             return 0;
         } else {
-            fprintf(stderr, "usage: bench_workprec [--tiny] [--quick] [--no-cvode] [--case steel|gfp50|all] [--csv FILE]\n"
-                            "       bench_workprec --one CASE METHOD RTOL_OR_STEP [ATOL_SCALE [MAXORD]]\n");
+            fprintf(stderr,
+                    "usage: bench_workprec [--tiny] [--quick] [--no-cvode] [--case steel|gfp50|all] [--csv FILE]\n"
+                    "       bench_workprec --one CASE METHOD RTOL_OR_STEP [ATOL_SCALE [MAXORD]]\n");
             return 2;
         }
     }
@@ -592,9 +599,10 @@ int main(int argc, char **argv)
         const config c[3] = {{K_BDF_KLU, 1e-6, 1e-3, 0, 0, 0}, {K_RK4, 5e-4, 0, 0, 0, 0}, {K_EXPO, 1e-6, 0, 0, 0, 0}};
         outcome ref, o, e;
         if (measure(&wc, &c[0], &ref) || measure(&wc, &c[1], &o) || measure(&wc, &c[2], &e)) return 1;
-        printf("| run | d t_e | d c_end | d peak | wall s | rhs | basis refreshes | rhs-equiv. | steps | mean h w_max | "
-               "Jacobians | lin. setups | Newton iters/fails/err-test fails |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        printf(
+            "| run | d t_e | d c_end | d peak | wall s | rhs | basis refreshes | rhs-equiv. | steps | mean h w_max | "
+            "Jacobians | lin. setups | Newton iters/fails/err-test fails |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         report(&wc, &c[1], &o, &ref);
         report(&wc, &c[2], &e, &ref);
         return ref.ok && o.ok && e.ok ? 0 : 1;

@@ -38,8 +38,8 @@ lit_model *lit_alloc(const hs_nondim *nd, int M)
     l->S = calloc(n * n, sizeof(double));
     l->A = calloc(n * n, sizeof(double));
     l->rhs = calloc(n, sizeof(double));
-    if (!l->kaa || !l->kab || !l->kbb || !l->cn || !l->sn || !l->g || !l->usq || !l->I || !l->T ||
-        !l->K || !l->S || !l->A || !l->rhs) {
+    if (!l->kaa || !l->kab || !l->kbb || !l->cn || !l->sn || !l->g || !l->usq || !l->I || !l->T || !l->K || !l->S ||
+        !l->A || !l->rhs) {
         lit_free(l);
         return NULL;
     }
@@ -55,8 +55,19 @@ lit_model *lit_alloc(const hs_nondim *nd, int M)
 void lit_free(lit_model *l)
 {
     if (!l) return;
-    free(l->kaa); free(l->kab); free(l->kbb); free(l->cn); free(l->sn); free(l->g);
-    free(l->usq); free(l->I); free(l->T); free(l->K); free(l->S); free(l->A); free(l->rhs);
+    free(l->kaa);
+    free(l->kab);
+    free(l->kbb);
+    free(l->cn);
+    free(l->sn);
+    free(l->g);
+    free(l->usq);
+    free(l->I);
+    free(l->T);
+    free(l->K);
+    free(l->S);
+    free(l->A);
+    free(l->rhs);
     free(l);
 }
 
@@ -89,10 +100,7 @@ static void kin(const lit_model *l, const double *y, double x, double *H, double
     *U = u;
 }
 
-static double simpson_weight(int i, int M)
-{
-    return (i == 0 || i == M) ? 1.0 : (i % 2 ? 4.0 : 2.0);
-}
+static double simpson_weight(int i, int M) { return (i == 0 || i == M) ? 1.0 : (i % 2 ? 4.0 : 2.0); }
 
 int lit_hydro(lit_model *l, const double *y, double *Kout, double *Sout)
 {
@@ -133,8 +141,7 @@ int lit_hydro(lit_model *l, const double *y, double *Kout, double *Sout)
      * the quadratic through the last three points) */
     l->I[M] = 0.0;
     l->I[M - 1] = h / 12.0 * (-l->g[M - 2] + 8.0 * l->g[M - 1] + 5.0 * l->g[M]);
-    for (int i = M - 2; i >= 0; i--)
-        l->I[i] = l->I[i + 2] + h / 3.0 * (l->g[i] + 4.0 * l->g[i + 1] + l->g[i + 2]);
+    for (int i = M - 2; i >= 0; i--) l->I[i] = l->I[i + 2] + h / 3.0 * (l->g[i] + 4.0 * l->g[i + 1] + l->g[i + 2]);
     /* pass 3: K(x) of eq (21) at the grid points and its projection, eq (20) */
     double *K = l->K;
     memset(K, 0, n1 * sizeof *K);
@@ -151,8 +158,8 @@ int lit_hydro(lit_model *l, const double *y, double *Kout, double *Sout)
     double *S = l->S;
     S[0] = T[0] * sc / (PI * R);
     for (int m = 1; m <= N; m++) {
-        S[(size_t)m * n1] = T[m] * sc / (PI * m);   /* S_m0 */
-        S[m] = 2.0 * T[m] * sc / (PI * m);          /* S_0m */
+        S[(size_t)m * n1] = T[m] * sc / (PI * m); /* S_m0 */
+        S[m] = 2.0 * T[m] * sc / (PI * m);        /* S_0m */
         for (int k = m; k <= N; k++) {
             const double v = 2.0 * R / (PI * m * k) * T[(size_t)m * n1 + k] * sc;
             S[(size_t)m * n1 + k] = S[(size_t)k * n1 + m] = v;
@@ -231,8 +238,7 @@ int ref_hydro(const hs_nondim *nd, const double *y, int panels, double *Kout, do
     if (!(c > 0.0 && c < R) || panels < 1) return -1;
     double z[16], w[16];
     hs_gauss_legendre(16, z, w);
-    long double *T = calloc(n1 * n1, sizeof *T), *KA = calloc(n1, sizeof *KA),
-                *KB = calloc(n1, sizeof *KB);
+    long double *T = calloc(n1 * n1, sizeof *T), *KA = calloc(n1, sizeof *KA), *KB = calloc(n1, sizeof *KB);
     double *s = calloc(n1, sizeof *s), *co = calloc(n1, sizeof *co);
     int rc = -1;
     if (!T || !KA || !KB || !s || !co) goto done;
@@ -296,7 +302,11 @@ int ref_hydro(const hs_nondim *nd, const double *y, int panels, double *Kout, do
     }
     rc = 0;
 done:
-    free(T); free(KA); free(KB); free(s); free(co);
+    free(T);
+    free(KA);
+    free(KB);
+    free(s);
+    free(co);
     return rc;
 }
 
@@ -323,8 +333,8 @@ double flops_hydroshell(int N, int Q, double *libm)
     f += 13 * Qd + 6 * Nd * Qd + 3 * Nd;
     f += Qd;
     f += 11 * Qd + Nd * (4 * q + 27);
-    f += 2 * Qd + (2 * q + 7) + (Nd + 1) * (2 * q + 7) + Nd * (5 * q + 7) + Nd * (2 * q + 9) +
-         3 * Nd * (Nd + 1) / 2 + Nd;
+    f += 2 * Qd + (2 * q + 7) + (Nd + 1) * (2 * q + 7) + Nd * (5 * q + 7) + Nd * (2 * q + 9) + 3 * Nd * (Nd + 1) / 2 +
+         Nd;
     f += 7 * n + n * (n + 1) / 2;
     f += n * (n - 1) * (n - 2) / 3 + 3.5 * n * (n - 1) + 6 * n;
     f += 2 * n * (n - 1) + 6 * n;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Static checks of the sources, one PASS or FAIL line each (run by the test suite, suite
-# "lint"): cppcheck finds nothing in src/, tests/ and benchmarks/.
+# "lint"): cppcheck finds nothing in src/, tests/ and benchmarks/, and every C source is laid
+# out as .clang-format says (apply it with `clang-format -i FILE`).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -11,6 +12,16 @@ if out=$(cppcheck --enable=warning,style,performance,portability --std=c11 --inl
 else
   echo "FAIL cppcheck:"
   echo "$out"
+  status=1
+fi
+unformatted=()
+while IFS= read -r f; do
+  clang-format --dry-run -Werror "$f" >/dev/null 2>&1 || unformatted+=("$f")
+done < <(git ls-files '*.c' '*.h' 2>/dev/null || find src include tests benchmarks -name '*.[ch]')
+if [ ${#unformatted[@]} -eq 0 ]; then
+  echo "PASS clang-format: every C source as .clang-format lays it out"
+else
+  echo "FAIL clang-format: ${#unformatted[@]} files differ from .clang-format (clang-format -i FILE): ${unformatted[*]}"
   status=1
 fi
 exit $status

@@ -33,13 +33,11 @@ static inline HT_PRINTF(3, 4) int ht_check(ht *t, int ok, const char *fmt, ...)
 }
 
 /* |got - want| <= tol * max(|want|, floor): relative, with an absolute floor for zeros. */
-static inline int ht_close(ht *t, double got, double want, double tol, double floor,
-                           const char *what)
+static inline int ht_close(ht *t, double got, double want, double tol, double floor, const char *what)
 {
     double scale = fabs(want) > floor ? fabs(want) : floor;
     double err = fabs(got - want) / scale;
-    return ht_check(t, err <= tol, "%s: got %.15g want %.15g (rel err %.3g, tol %.3g)", what, got,
-                    want, err, tol);
+    return ht_check(t, err <= tol, "%s: got %.15g want %.15g (rel err %.3g, tol %.3g)", what, got, want, err, tol);
 }
 
 static inline int ht_finish(const ht *t, const char *name)

@@ -53,7 +53,10 @@ int main(void)
         /* positive definite in fact on a nonempty wetted region: Gram matrix of independent
          * functions; the rhs's Cholesky relies on it */
     }
-    free(y); free(S); free(Sr); free(x);
+    free(y);
+    free(S);
+    free(Sr);
+    free(x);
     hs_model_free(m);
     return ht_finish(&t, "added_mass");
 }

@@ -47,8 +47,7 @@ static hs_run_options resolved(const hs_case *c)
 }
 
 /* The load must fail with a message holding ":line:" and every one of the fragments. */
-static void expect_error(ht *t, const char *what, const char *text, int line, const char *frag1,
-                         const char *frag2)
+static void expect_error(ht *t, const char *what, const char *text, int line, const char *frag1, const char *frag2)
 {
     char msg[1024] = "";
     hs_study *s = load(text, msg, sizeof msg);
@@ -68,27 +67,29 @@ static void units(ht *t)
     static const struct {
         const char *text, *si;
         double want;
-    } ok[] = {{"5.1 mm", "m", 5.1e-3},         {"156mm", "m", 0.156},        {"206 GPa", "Pa", 206e9},
-              {"8067 kg/m3", "kg/m3", 8067.0}, {"1 g/cm3", "kg/m3", 1000.0}, {"3.5 m/s", "m/s", 3.5},
-              {"36 km/h", "m/s", 10.0},        {"10 deg", "rad", PI / 18},   {"0 deg", "rad", 0.0},
-              {"-30 deg", "rad", -PI / 6},     {"0.5", "rad", 0.5},          {"2 ms", "s", 2e-3},
-              {"1e-3", "1", 1e-3},             {"25 um", "m", 25e-6},        {" 7 mm ", "m", 7e-3}};
+    } ok[] = {{"5.1 mm", "m", 5.1e-3},      {"156mm", "m", 0.156},
+              {"206 GPa", "Pa", 206e9},     {"8067 kg/m3", "kg/m3", 8067.0},
+              {"1 g/cm3", "kg/m3", 1000.0}, {"3.5 m/s", "m/s", 3.5},
+              {"36 km/h", "m/s", 10.0},     {"10 deg", "rad", PI / 18},
+              {"0 deg", "rad", 0.0},        {"-30 deg", "rad", -PI / 6},
+              {"0.5", "rad", 0.5},          {"2 ms", "s", 2e-3},
+              {"1e-3", "1", 1e-3},          {"25 um", "m", 25e-6},
+              {" 7 mm ", "m", 7e-3}};
     for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
         double v = (double)NAN;
         const int s = hs_units_parse(u, ok[i].text, ok[i].si, &v, msg, sizeof msg);
         char what[96];
         snprintf(what, sizeof what, "\"%s\" in %s", ok[i].text, ok[i].si);
-        if (s) ht_check(t, 0, "%s parses (%s)", what, msg);
-        else ht_close(t, v, ok[i].want, 1e-14, 1e-300, what);
+        if (s)
+            ht_check(t, 0, "%s parses (%s)", what, msg);
+        else
+            ht_close(t, v, ok[i].want, 1e-14, 1e-300, what);
     }
     static const struct {
         const char *text, *si, *frag;
-    } bad[] = {{"5.1 mm", "Pa", "is not a pressure"},
-               {"5.1", "m", "is not a length"},
-               {"3.5 m", "m/s", "is not a speed"},
-               {"mm", "m", "does not start with a number"},
-               {"5 furlongz", "m", "unknown unit"},
-               {"10 deg", "m", "is not a length"}};
+    } bad[] = {{"5.1 mm", "Pa", "is not a pressure"}, {"5.1", "m", "is not a length"},
+               {"3.5 m", "m/s", "is not a speed"},    {"mm", "m", "does not start with a number"},
+               {"5 furlongz", "m", "unknown unit"},   {"10 deg", "m", "is not a length"}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         double v;
         msg[0] = '\0';
@@ -102,19 +103,20 @@ static void units(ht *t)
 static void layering(ht *t)
 {
     char msg[1024] = "";
-    hs_study *s = load("defaults = {\n"
-                       "  shell = { material = \"gfp\"; thickness = \"2 mm\"; };\n"
-                       "  water = { depth = \"10 mm\"; };\n"
-                       "  impact = { velocity = \"1.5 m/s\"; };\n"
-                       "  solver = { time_step_nd = 5e-4; end_time = \"30 ms\"; };\n"
-                       "  output = { file = \"x.h5\"; probe_angles = [\"0 deg\", \"15 deg\"]; };\n"
-                       "};\n"
-                       "runs = (\n"
-                       "  { name = \"a\"; },\n"
-                       "  { name = \"b\"; shell = { youngs_modulus = \"5 GPa\"; }; solver = { time_step = \"2 us\"; }; },\n"
-                       "  { name = \"c\"; shell = { material = \"steel\"; }; model = { modes = 30; structure = \"rigid\"; }; }\n"
-                       ");\n",
-                       msg, sizeof msg);
+    hs_study *s =
+        load("defaults = {\n"
+             "  shell = { material = \"gfp\"; thickness = \"2 mm\"; };\n"
+             "  water = { depth = \"10 mm\"; };\n"
+             "  impact = { velocity = \"1.5 m/s\"; };\n"
+             "  solver = { time_step_nd = 5e-4; end_time = \"30 ms\"; };\n"
+             "  output = { file = \"x.h5\"; probe_angles = [\"0 deg\", \"15 deg\"]; };\n"
+             "};\n"
+             "runs = (\n"
+             "  { name = \"a\"; },\n"
+             "  { name = \"b\"; shell = { youngs_modulus = \"5 GPa\"; }; solver = { time_step = \"2 us\"; }; },\n"
+             "  { name = \"c\"; shell = { material = \"steel\"; }; model = { modes = 30; structure = \"rigid\"; }; }\n"
+             ");\n",
+             msg, sizeof msg);
     if (!ht_check(t, s != NULL, "layered config loads (%s)", msg)) return;
     ht_check(t, s->n == 3, "three runs (%zu)", s->n);
     ht_check(t, s->output_file && strcmp(s->output_file, "x.h5") == 0, "output.file read from defaults");
@@ -153,10 +155,12 @@ static void layering(ht *t)
     /* the linear solver follows the method unless it is given */
     s = load("defaults = { solver = { method = \"bdf\"; }; };\nruns = ( { name = \"e\"; },\n"
              "  { name = \"r\"; model = { structure = \"rigid\"; }; },\n"
-             "  { name = \"d\"; solver = { linear_solver = \"dense\"; }; } );\n", msg, sizeof msg);
-    ht_check(t, s && resolved(&s->cases[0]).linear_solver == HS_LINSOL_KLU &&
-                    resolved(&s->cases[1]).linear_solver == HS_LINSOL_DENSE &&
-                    resolved(&s->cases[2]).linear_solver == HS_LINSOL_DENSE,
+             "  { name = \"d\"; solver = { linear_solver = \"dense\"; }; } );\n",
+             msg, sizeof msg);
+    ht_check(t,
+             s && resolved(&s->cases[0]).linear_solver == HS_LINSOL_KLU &&
+                 resolved(&s->cases[1]).linear_solver == HS_LINSOL_DENSE &&
+                 resolved(&s->cases[2]).linear_solver == HS_LINSOL_DENSE,
              "BDF without a linear solver: KLU (elastic), dense (rigid); a given one is kept (%s)", s ? "" : msg);
     hs_study_free(s);
 
@@ -178,15 +182,16 @@ static void layering(ht *t)
 static void sweeps(ht *t)
 {
     char msg[1024] = "";
-    hs_study *s = load("sweeps = (\n"
-                       "  { name = \"h0\"; vary = \"shell.thickness\"; values = [\"1 mm\", \"2 mm\", \"3 mm\"];\n"
-                       "    water = { depth = \"50 mm\"; }; },\n"
-                       "  { name = \"map\"; vary = ( { key = \"shell.thickness\"; values = [\"1 mm\", \"2 mm\"]; },\n"
-                       "      { key = \"impact.velocity\"; from = \"0.5 m/s\"; to = \"3.5 m/s\"; steps = 13; } ); },\n"
-                       "  { name = \"n\"; vary = \"model.modes\"; from = 10; to = 40; steps = 4; },\n"
-                       "  { name = \"lg\"; vary = \"water.depth\"; from = \"1 mm\"; to = \"100 mm\"; steps = 3; spacing = \"log\"; }\n"
-                       ");\n",
-                       msg, sizeof msg);
+    hs_study *s = load(
+        "sweeps = (\n"
+        "  { name = \"h0\"; vary = \"shell.thickness\"; values = [\"1 mm\", \"2 mm\", \"3 mm\"];\n"
+        "    water = { depth = \"50 mm\"; }; },\n"
+        "  { name = \"map\"; vary = ( { key = \"shell.thickness\"; values = [\"1 mm\", \"2 mm\"]; },\n"
+        "      { key = \"impact.velocity\"; from = \"0.5 m/s\"; to = \"3.5 m/s\"; steps = 13; } ); },\n"
+        "  { name = \"n\"; vary = \"model.modes\"; from = 10; to = 40; steps = 4; },\n"
+        "  { name = \"lg\"; vary = \"water.depth\"; from = \"1 mm\"; to = \"100 mm\"; steps = 3; spacing = \"log\"; }\n"
+        ");\n",
+        msg, sizeof msg);
     if (!ht_check(t, s != NULL, "sweeps load (%s)", msg)) return;
     ht_check(t, s->n == 3 + 26 + 4 + 3, "3 + 2x13 + 4 + 3 runs (%zu)", s->n);
     ht_check(t, strcmp(s->cases[0].name, "h0_000") == 0 && strcmp(s->cases[2].name, "h0_002") == 0,
@@ -224,8 +229,8 @@ static void errors(ht *t)
                  "shell.thickness", "is not a length");
     expect_error(t, "missing unit", "defaults = {\n  impact = { velocity = \"3.5\"; };\n};\n", 2, "impact.velocity",
                  "is not a speed");
-    expect_error(t, "out of range", "defaults = {\n  shell = { poisson_ratio = 0.7; };\n};\n", 2,
-                 "shell.poisson_ratio", "out of range");
+    expect_error(t, "out of range", "defaults = {\n  shell = { poisson_ratio = 0.7; };\n};\n", 2, "shell.poisson_ratio",
+                 "out of range");
     expect_error(t, "negative thickness", "defaults = {\n  shell = { thickness = \"-1 mm\"; };\n};\n", 2,
                  "shell.thickness", "out of range");
     expect_error(t, "unknown material", "defaults = {\n  shell = { material = \"wood\"; };\n};\n", 2,
@@ -233,28 +238,32 @@ static void errors(ht *t)
     expect_error(t, "bad enum", "defaults = {\n  solver = { method = \"rk45\"; };\n};\n", 2, "solver.method",
                  "bdf, adams");
     expect_error(t, "sweep over an unknown key",
-                 "sweeps = (\n  { name = \"s\";\n    vary = \"shell.thick\"; values = [1, 2]; }\n);\n", 3, "shell.thick",
-                 "shell.thickness");
+                 "sweeps = (\n  { name = \"s\";\n    vary = \"shell.thick\"; values = [1, 2]; }\n);\n", 3,
+                 "shell.thick", "shell.thickness");
     expect_error(t, "duplicate run names", "runs = (\n  { name = \"a\"; },\n  { name = \"a\"; }\n);\n", 3,
                  "duplicate run name 'a'", NULL);
     expect_error(t, "sweep name clashing with a run",
-                 "runs = ( { name = \"s_000\"; } );\nsweeps = (\n  { name = \"s\"; vary = \"model.modes\"; values = [5]; }\n);\n",
+                 "runs = ( { name = \"s_000\"; } );\nsweeps = (\n  { name = \"s\"; vary = \"model.modes\"; values = "
+                 "[5]; }\n);\n",
                  3, "duplicate run name 's_000'", NULL);
     expect_error(t, "both time_step and time_step_nd",
-                 "defaults = {\n  solver = { time_step = \"1 us\";\n    time_step_nd = 1e-5; };\n};\n", 3, "time_step_nd",
-                 "set one");
-    expect_error(t, "batch-only key in a run", "runs = (\n  { name = \"a\";\n    output = { file = \"b.h5\"; }; }\n);\n",
-                 3, "output.file", "whole batch");
-    expect_error(t, "fixed point without adams", "defaults = {\n  solver = { method = \"bdf\";\n    linear_solver = \"fixed_point\"; };\n};\n",
-                 3, "fixed_point", "adams");
+                 "defaults = {\n  solver = { time_step = \"1 us\";\n    time_step_nd = 1e-5; };\n};\n", 3,
+                 "time_step_nd", "set one");
+    expect_error(t, "batch-only key in a run",
+                 "runs = (\n  { name = \"a\";\n    output = { file = \"b.h5\"; }; }\n);\n", 3, "output.file",
+                 "whole batch");
+    expect_error(t, "fixed point without adams",
+                 "defaults = {\n  solver = { method = \"bdf\";\n    linear_solver = \"fixed_point\"; };\n};\n", 3,
+                 "fixed_point", "adams");
     expect_error(t, "run without a name", "runs = (\n  { shell = { }; }\n);\n", 2, "needs a string `name`", NULL);
     expect_error(t, "bad run name", "runs = (\n  { name = \"a/b\"; }\n);\n", 2, "run name \"a/b\"", NULL);
     expect_error(t, "snapshot times not ascending",
                  "defaults = {\n  output = { snapshot_times = [\"2 ms\", \"1 ms\"]; };\n};\n", 2, "strictly ascending",
                  NULL);
-    expect_error(t, "sweep with values and a range",
-                 "sweeps = (\n  { name = \"s\"; vary = \"model.modes\";\n    values = [5]; from = 1; to = 2; steps = 2; }\n);\n",
-                 3, "either `values`", NULL);
+    expect_error(
+        t, "sweep with values and a range",
+        "sweeps = (\n  { name = \"s\"; vary = \"model.modes\";\n    values = [5]; from = 1; to = 2; steps = 2; }\n);\n",
+        3, "either `values`", NULL);
     expect_error(t, "non-integer range of an integer key",
                  "sweeps = (\n  { name = \"s\"; vary = \"model.modes\"; from = 10; to = 11; steps = 3; }\n);\n", 2,
                  "not an integer", NULL);
@@ -265,7 +274,8 @@ static void errors(ht *t)
     write_cfg("bad.inc", "\nshell = { thickness = \"-2 mm\"; };\n");
     char msg[1024] = "";
     hs_study *s = load("defaults = {\n  @include \"bad.inc\"\n};\n", msg, sizeof msg);
-    ht_check(t, s == NULL && strstr(msg, "bad.inc:2:"), "an error inside an @include names that file and line (%s)", msg);
+    ht_check(t, s == NULL && strstr(msg, "bad.inc:2:"), "an error inside an @include names that file and line (%s)",
+             msg);
     hs_study_free(s);
     s = NULL;
     const int st = hs_study_load("/nonexistent/dir/x.cfg", &s, msg, sizeof msg);
@@ -290,11 +300,12 @@ static void hostile(ht *t)
                  "model.capture_angle", "not an angle");
     expect_error(t, "a unit for a pure number", "defaults = {\n  solver = { rtol = \"0.001 rad\"; };\n};\n", 2,
                  "solver.rtol", "takes no unit");
-    expect_error(t, "a number too large", "defaults = {\n  water = { depth = \"1e400 mm\"; };\n};\n", 2,
-                 "water.depth", NULL);
+    expect_error(t, "a number too large", "defaults = {\n  water = { depth = \"1e400 mm\"; };\n};\n", 2, "water.depth",
+                 NULL);
     expect_error(t, "spacing not a string",
                  "sweeps = (\n  { name = \"s\"; vary = \"shell.thickness\"; from = \"3 mm\"; to = \"4 mm\";\n"
-                 "    steps = 3; spacing = 5; }\n);\n", 3, "`spacing`", "not an integer");
+                 "    steps = 3; spacing = 5; }\n);\n",
+                 3, "`spacing`", "not an integer");
     /* ranges that fail only at run time */
     expect_error(t, "a layer deeper than the radius", "defaults = {\n  water = { depth = \"5.1 parsecs\"; };\n};\n", 2,
                  "water.depth", "smaller than the radius");
@@ -302,8 +313,9 @@ static void hostile(ht *t)
                  "solver.end_time", "not after the start");
     expect_error(t, "an end time not finite in h'/V", "defaults = {\n  solver = { end_time = 1e308; };\n};\n", 2,
                  "solver.end_time", "too large");
-    expect_error(t, "a snapshot at the start", "defaults = {\n  output = { snapshot_times = [\"0 ms\", \"1 ms\"]; };\n};\n",
-                 2, "output.snapshot_times", "not after the start");
+    expect_error(t, "a snapshot at the start",
+                 "defaults = {\n  output = { snapshot_times = [\"0 ms\", \"1 ms\"]; };\n};\n", 2,
+                 "output.snapshot_times", "not after the start");
     expect_error(t, "a validity limit inside the start", "defaults = {\n  model = { max_contact_angle = 1e-4; };\n};\n",
                  2, "model.max_contact_angle", "beyond the limit");
     expect_error(t, "output.file empty", "defaults = {\n  output = { file = \"\"; };\n};\n", 2, "output.file",
@@ -314,17 +326,20 @@ static void hostile(ht *t)
     expect_error(t, "too many planned samples", "defaults = {\n  impact = { velocity = \"0.001 m/s\"; };\n};\n", 1,
                  "samples planned", "output.max_samples");
     char msg[1024] = "";
-    hs_study *s = load("defaults = {\n  impact = { velocity = \"0.001 m/s\"; };\n  output = { max_samples = 300000000; };\n};\n",
-                       msg, sizeof msg);
+    hs_study *s =
+        load("defaults = {\n  impact = { velocity = \"0.001 m/s\"; };\n  output = { max_samples = 300000000; };\n};\n",
+             msg, sizeof msg);
     ht_check(t, s != NULL, "output.max_samples raises the cap (%s)", s ? "" : msg);
     hs_study_free(s);
     expect_error(t, "a sweep of 1e6 runs",
                  "sweeps = (\n  { name = \"s\"; vary = \"shell.thickness\"; from = \"3 mm\"; to = \"4 mm\";\n"
-                 "    steps = 1000000; }\n);\n", 3, "`steps`", "100000");
-    expect_error(t, "runs over all sweeps capped",
-                 "sweeps = (\n  { name = \"s\"; vary = \"shell.thickness\"; from = \"3 mm\"; to = \"4 mm\"; steps = 60000; },\n"
-                 "  { name = \"u\"; vary = \"impact.velocity\"; from = \"1 m/s\"; to = \"3 m/s\"; steps = 60000; }\n);\n",
-                 3, "120000 in all", "100000");
+                 "    steps = 1000000; }\n);\n",
+                 3, "`steps`", "100000");
+    expect_error(
+        t, "runs over all sweeps capped",
+        "sweeps = (\n  { name = \"s\"; vary = \"shell.thickness\"; from = \"3 mm\"; to = \"4 mm\"; steps = 60000; },\n"
+        "  { name = \"u\"; vary = \"impact.velocity\"; from = \"1 m/s\"; to = \"3 m/s\"; steps = 60000; }\n);\n",
+        3, "120000 in all", "100000");
     /* includes: nested ones relative to the including file; a directory; a cycle */
     char sub[300];
     snprintf(sub, sizeof sub, "%s/sub", dir);
@@ -332,8 +347,9 @@ static void hostile(ht *t)
     write_cfg("sub/outer.inc", "@include \"inner.inc\"\n");
     write_cfg("sub/inner.inc", "model = { modes = 7; };\n");
     s = load("defaults = {\n  @include \"sub/outer.inc\"\n};\n", msg, sizeof msg);
-    ht_check(t, s && s->cases[0].params.modes == 7 && s->n_includes == 2 && strstr(s->include_paths[1], "sub/inner.inc") &&
-                    strstr(s->include_texts[1], "modes = 7"),
+    ht_check(t,
+             s && s->cases[0].params.modes == 7 && s->n_includes == 2 && strstr(s->include_paths[1], "sub/inner.inc") &&
+                 strstr(s->include_texts[1], "modes = 7"),
              "a nested @include resolves against the including file's folder; both texts kept (%s)", s ? "" : msg);
     hs_study_free(s);
     expect_error(t, "@include of a directory", "defaults = { };\n@include \".\"\n", 2, "@include \".\"", "directory");
@@ -353,8 +369,9 @@ static void hostile(ht *t)
     ht_check(t, s != NULL, "an @include inside a block comment is ignored (%s)", s ? "" : msg);
     hs_study_free(s);
     /* messages */
-    expect_error(t, "a key given twice", "defaults = {\n  shell = { thickness = \"2 mm\";\n    thickness = \"3 mm\"; };\n};\n",
-                 3, "'thickness' is set twice", NULL);
+    expect_error(t, "a key given twice",
+                 "defaults = {\n  shell = { thickness = \"2 mm\";\n    thickness = \"3 mm\"; };\n};\n", 3,
+                 "'thickness' is set twice", NULL);
     s = load("defaults = {\n  model = { modes = 0; };\n};\n", msg, sizeof msg);
     ht_check(t, s == NULL && strstr(msg, "[1, 1000]") && !strstr(msg, "] 1"), "no unit \"1\" in a message: %s", msg);
     hs_study_free(s);

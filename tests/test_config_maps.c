@@ -38,8 +38,8 @@ static void expect_error(ht *t, const char *what, const char *text, int line, co
     char where[32];
     snprintf(where, sizeof where, "m.cfg:%d:", line);
     const int ok = s == NULL && strstr(msg, where) && (!frag1 || strstr(msg, frag1)) && (!frag2 || strstr(msg, frag2));
-    ht_check(t, ok, "%s: error names line %d and '%s'%s%s (got: %s)", what, line, frag1 ? frag1 : "", frag2 ? " and " : "",
-             frag2 ? frag2 : "", msg);
+    ht_check(t, ok, "%s: error names line %d and '%s'%s%s (got: %s)", what, line, frag1 ? frag1 : "",
+             frag2 ? " and " : "", frag2 ? frag2 : "", msg);
     hs_study_free(s);
 }
 
@@ -66,8 +66,9 @@ static void good(ht *t)
     if (!ht_check(t, s != NULL, "a file with a threshold and a map loads (%s)", msg)) return;
     ht_check(t, s->n == 1 && s->n_maps == 2, "one run and two maps (%zu, %zu)", s->n, s->n_maps);
     const hs_map_spec *a = &s->maps[0], *b = &s->maps[1];
-    ht_check(t, a->kind == HS_MAP_THRESHOLD && strcmp(a->axes[0].key, "shell.thickness") == 0 &&
-                    strcmp(a->axes[0].unit, "m") == 0 && a->n_axes == 1,
+    ht_check(t,
+             a->kind == HS_MAP_THRESHOLD && strcmp(a->axes[0].key, "shell.thickness") == 0 &&
+                 strcmp(a->axes[0].unit, "m") == 0 && a->n_axes == 1,
              "the threshold's key and its SI unit");
     ht_close(t, a->axes[0].from, 5e-4, 1e-14, 1, "threshold from 0.5 mm in m");
     ht_close(t, a->axes[0].to, 3e-3, 1e-14, 1, "threshold to 3 mm in m");
@@ -88,8 +89,9 @@ static void good(ht *t)
     hs_case c;
     const double h0 = 1.234e-3;
     hs_map_case(a, &h0, 5, name, &c);
-    ht_check(t, c.params.thickness == h0 && c.params.depth == 0.04 && c.model.motion == HS_MOTION_CONSTANT_VELOCITY &&
-                    strcmp(c.name, name) == 0,
+    ht_check(t,
+             c.params.thickness == h0 && c.params.depth == 0.04 && c.model.motion == HS_MOTION_CONSTANT_VELOCITY &&
+                 strcmp(c.name, name) == 0,
              "the case of line 5 (the last depth, the second motion) at h0 1.234 mm");
     ht_close(t, hs_map_axis_at(&a->axes[0], 0.25), 5e-4 + 0.25 * 2.5e-3, 1e-14, 1, "u = 0.25 of the threshold's range");
 
@@ -132,16 +134,19 @@ static void errors(ht *t)
                  MAP("  { name = \"m\"; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
                      "    level = 2; }"),
                  4, "unknown key 'level'", "levels");
-    expect_error(t, "a threshold over an integer key",
-                 MAP("  { name = \"m\";\n    threshold = { key = \"model.modes\"; from = 5; to = 10; tolerance = 1; }; }"),
-                 4, "model.modes", "not a real-valued key");
+    expect_error(
+        t, "a threshold over an integer key",
+        MAP("  { name = \"m\";\n    threshold = { key = \"model.modes\"; from = 5; to = 10; tolerance = 1; }; }"), 4,
+        "model.modes", "not a real-valued key");
     expect_error(t, "an unknown over key",
-                 MAP("  { name = \"m\"; threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\"; tolerance = \"0.1 mm\"; };\n"
+                 MAP("  { name = \"m\"; threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\"; "
+                     "tolerance = \"0.1 mm\"; };\n"
                      "    over = ( { key = \"water.dept\"; values = [\"1 mm\"]; } ); }"),
                  4, "water.dept", "water.depth");
-    expect_error(t, "no tolerance",
-                 MAP("  { name = \"m\";\n    threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\"; }; }"), 4,
-                 "needs a `tolerance`", NULL);
+    expect_error(
+        t, "no tolerance",
+        MAP("  { name = \"m\";\n    threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\"; }; }"), 4,
+        "needs a `tolerance`", NULL);
     expect_error(t, "a tolerance above the range",
                  MAP("  { name = \"m\"; threshold = { key = \"shell.thickness\"; from = \"1 mm\"; to = \"2 mm\";\n"
                      "    tolerance = \"2 mm\"; }; }"),
@@ -151,67 +156,83 @@ static void errors(ht *t)
                      "    tolerance = \"2 m/s\"; }; }"),
                  4, "is not a length", NULL);
     expect_error(t, "a map axis of one step",
-                 MAP("  { name = \"m\"; levels = 1;\n    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02;\n    steps = 1; } ); }"),
+                 MAP("  { name = \"m\"; levels = 1;\n    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02;\n    "
+                     "steps = 1; } ); }"),
                  5, "`steps` must lie in [2", NULL);
-    expect_error(t, "no levels and no resolution",
-                 MAP("  { name = \"m\";\n    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 3; } ); }"), 4,
-                 "needs a `resolution`", "levels");
-    expect_error(t, "a resolution on a log axis",
-                 MAP("  { name = \"m\"; map = ( { key = \"water.depth\"; from = 0.01; to = 0.1; steps = 3; spacing = \"log\";\n"
-                     "    resolution = 0.001; } ); }"),
-                 4, "linear axis", NULL);
-    expect_error(t, "an unknown regime",
-                 MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
-                     "    regimes = [\"bottom\"]; }"),
-                 4, "not a regime", "bottom_centre");
-    expect_error(t, "failed on a threshold's side",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    regimes = [\"bottom_centre\", \"failed\"]; }"),
-                 4, "tells neither side", NULL);
-    expect_error(t, "method in a map",
-                 MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
-                     "    method = \"secant\"; }"),
-                 4, "`method` belongs to a threshold", NULL);
-    expect_error(t, "an unknown method",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    method = \"newton\"; }"),
-                 4, "bisection, secant", NULL);
-    expect_error(t, "levels in a threshold",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    levels = 3; }"),
-                 4, "`levels` belongs to a `map`", NULL);
-    expect_error(t, "an axis twice",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    over = ( { key = \"water.depth\"; values = [0.01]; } ); }"),
-                 4, "water.depth is an axis twice", NULL);
-    expect_error(t, "duplicate map names",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; },\n"
-                     "  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; }"),
-                 4, "duplicate map name 'm'", NULL);
-    expect_error(t, "a map named like a sweep's runs",
-                 "sweeps = ( { name = \"h0\"; vary = \"model.modes\"; values = [5, 6]; } );\nmaps = (\n"
-                 "  { name = \"h0\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; }\n);\n",
-                 3, "like run 'h0_000'", NULL);
+    expect_error(
+        t, "no levels and no resolution",
+        MAP("  { name = \"m\";\n    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 3; } ); }"), 4,
+        "needs a `resolution`", "levels");
+    expect_error(
+        t, "a resolution on a log axis",
+        MAP("  { name = \"m\"; map = ( { key = \"water.depth\"; from = 0.01; to = 0.1; steps = 3; spacing = \"log\";\n"
+            "    resolution = 0.001; } ); }"),
+        4, "linear axis", NULL);
+    expect_error(
+        t, "an unknown regime",
+        MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
+            "    regimes = [\"bottom\"]; }"),
+        4, "not a regime", "bottom_centre");
+    expect_error(
+        t, "failed on a threshold's side",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    regimes = [\"bottom_centre\", \"failed\"]; }"),
+        4, "tells neither side", NULL);
+    expect_error(
+        t, "method in a map",
+        MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"
+            "    method = \"secant\"; }"),
+        4, "`method` belongs to a threshold", NULL);
+    expect_error(
+        t, "an unknown method",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    method = \"newton\"; }"),
+        4, "bisection, secant", NULL);
+    expect_error(
+        t, "levels in a threshold",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    levels = 3; }"),
+        4, "`levels` belongs to a `map`", NULL);
+    expect_error(
+        t, "an axis twice",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    over = ( { key = \"water.depth\"; values = [0.01]; } ); }"),
+        4, "water.depth is an axis twice", NULL);
+    expect_error(
+        t, "duplicate map names",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; },\n"
+            "  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; }"),
+        4, "duplicate map name 'm'", NULL);
+    expect_error(
+        t, "a map named like a sweep's runs",
+        "sweeps = ( { name = \"h0\"; vary = \"model.modes\"; values = [5, 6]; } );\nmaps = (\n"
+        "  { name = \"h0\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; }; }\n);\n",
+        3, "like run 'h0_000'", NULL);
     expect_error(t, "a corner the owner's check refuses, at the line of `to`",
                  MAP("  { name = \"m\"; shell = { radius = \"10 mm\"; }; water = { depth = \"5 mm\"; };\n"
-                     "    threshold = { key = \"shell.thickness\"; from = \"1 mm\";\n      to = \"20 mm\"; tolerance = \"1 mm\"; }; }"),
+                     "    threshold = { key = \"shell.thickness\"; from = \"1 mm\";\n      to = \"20 mm\"; tolerance = "
+                     "\"1 mm\"; }; }"),
                  5, "run 'm_000_01'", "smaller than the radius");
-    expect_error(t, "an over value the owner refuses",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    over = ( { key = \"shell.poisson_ratio\";\n      values = [0.3, 0.7]; } ); }"),
-                 5, "run 'm_001_00'", "poisson_ratio");
-    expect_error(t, "an unknown enumerated over value",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    over = ( { key = \"impact.motion\"; values = [\"held\"]; } ); }"),
-                 4, "unknown value \"held\"", "constant_velocity");
-    expect_error(t, "a batch-wide key in a map",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    output = { file = \"x.h5\"; }; }"),
-                 4, "whole batch", NULL);
-    expect_error(t, "a non-positive run cap",
-                 MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
-                     "    max_runs = 0; }"),
-                 4, "`max_runs` must be a positive integer", NULL);
+    expect_error(
+        t, "an over value the owner refuses",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    over = ( { key = \"shell.poisson_ratio\";\n      values = [0.3, 0.7]; } ); }"),
+        5, "run 'm_001_00'", "poisson_ratio");
+    expect_error(
+        t, "an unknown enumerated over value",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    over = ( { key = \"impact.motion\"; values = [\"held\"]; } ); }"),
+        4, "unknown value \"held\"", "constant_velocity");
+    expect_error(
+        t, "a batch-wide key in a map",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    output = { file = \"x.h5\"; }; }"),
+        4, "whole batch", NULL);
+    expect_error(
+        t, "a non-positive run cap",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    max_runs = 0; }"),
+        4, "`max_runs` must be a positive integer", NULL);
     expect_error(t, "maps not a list", "maps = { name = \"m\"; };\n", 1, "'maps' must be a list", NULL);
     expect_error(t, "a misspelt top-level key", "map = ( );\n", 1, "did you mean 'maps'", NULL);
 #undef MAP
@@ -229,9 +250,9 @@ static void documented(ht *t, const char *doc)
     fclose(f);
     const char *sec = strstr(text, "\n## Maps");
     if (!ht_check(t, sec != NULL, "docs/config.md has a \"Maps\" section")) return;
-    static const char *const members[] = {"name", "threshold", "map", "over", "method", "regimes", "levels", "max_runs",
-                                          "key", "from", "to", "tolerance", "steps", "spacing", "resolution", "values",
-                                          "bisection", "secant"};
+    static const char *const members[] = {"name",   "threshold", "map",        "over",   "method",    "regimes",
+                                          "levels", "max_runs",  "key",        "from",   "to",        "tolerance",
+                                          "steps",  "spacing",   "resolution", "values", "bisection", "secant"};
     int missing = 0;
     for (size_t i = 0; i < sizeof members / sizeof members[0]; i++) {
         char tick[64];

@@ -66,6 +66,10 @@ int main(void)
     ht_check(&t, eK[2] < 1e-11 && eS[2] < 1e-11, "Q = 32 at round-off (K %.2g, S %.2g)", eK[2], eS[2]);
     ht_check(&t, eK[3] < 1e-12 && eS[3] < 1e-12, "Q = 64 at round-off (K %.2g, S %.2g)", eK[3], eS[3]);
     ht_check(&t, eK[0] > 1e-8, "Q = 8 visibly under-resolved (K %.2g): the test can fail", eK[0]);
-    free(y); free(Kr); free(Sr); free(K); free(S);
+    free(y);
+    free(Kr);
+    free(Sr);
+    free(K);
+    free(S);
     return ht_finish(&t, "convergence");
 }

@@ -43,8 +43,7 @@ typedef struct outcome {
 } outcome;
 
 /* One run; nd_edit may change the nondimensional parameters (the water switched off). */
-static outcome run(const hs_params *p, double gamma_scale, hs_model_options mo, hs_run_options o, double dt,
-                   series *s)
+static outcome run(const hs_params *p, double gamma_scale, hs_model_options mo, hs_run_options o, double dt, series *s)
 {
     outcome out;
     memset(&out, 0, sizeof out);
@@ -108,7 +107,8 @@ static void free_vibration(const hs_nondim *nd, const hs_layout *l, const double
     for (int n = 1; n <= nd->modes; n++) {
         double lam[2], v[2][2];
         hs_shell_mode(nd, n, lam, v);
-        const size_t ia = l->a + (size_t)n, ib = l->b + (size_t)n - 1, iva = l->da + (size_t)n, ivb = l->db + (size_t)n - 1;
+        const size_t ia = l->a + (size_t)n, ib = l->b + (size_t)n - 1, iva = l->da + (size_t)n,
+                     ivb = l->db + (size_t)n - 1;
         double q[2] = {0, 0}, u[2] = {0, 0};
         for (int i = 0; i < 2; i++) {
             const double c = v[i][0] * y0[ia] + v[i][1] * y0[ib], d = v[i][0] * y0[iva] + v[i][1] * y0[ivb];
@@ -213,11 +213,14 @@ static void test_order(ht *t, hs_expo_scheme scheme)
         if (k == 0)
             ht_check(t, rc > 12 && rcen > 12 && rt > 11,
                      "%s order: Richardson ratios %.1f (c), %.1f (centre position), %.1f (end time) from H = %g: "
-                     "at least fourth order (>= 12, end time >= 11), not yet asymptotic", name, rc, rcen, rt, H[k]);
+                     "at least fourth order (>= 12, end time >= 11), not yet asymptotic",
+                     name, rc, rcen, rt, H[k]);
         else
-            ht_check(t, rt > 12 && rt < 20 && rc > 12 && rcen > 12 && rcen < 20,
-                     "%s order: Richardson ratios %.1f (end time), %.1f (centre position) (16 +- 25 %%), %.1f (c, >= 12) "
-                     "from H = %g", name, rt, rcen, rc, H[k]);
+            ht_check(
+                t, rt > 12 && rt < 20 && rc > 12 && rcen > 12 && rcen < 20,
+                "%s order: Richardson ratios %.1f (end time), %.1f (centre position) (16 +- 25 %%), %.1f (c, >= 12) "
+                "from H = %g",
+                name, rt, rcen, rc, H[k]);
     }
 }
 
@@ -229,8 +232,8 @@ static void test_against_cvode(ht *t, const char *name, const hs_params *p, doub
     outcome ref = run(p, 1.0, hs_model_options_default(), cvode_tight(), ds, &sr);
     outcome e = run(p, 1.0, hs_model_options_default(), expo(), ds, &se);
     const double dte = fabs(e.r.end.t - ref.r.end.t) / ref.r.end.t, dpk = fabs(se.peak - sr.peak) / sr.peak;
-    ht_check(t, e.r.end.kind == ref.r.end.kind && e.r.regime == ref.r.regime,
-             "%s: %s (%s) as CVODE rtol 1e-11", name, hs_event_name(e.r.end.kind), hs_regime_name(e.r.regime));
+    ht_check(t, e.r.end.kind == ref.r.end.kind && e.r.regime == ref.r.regime, "%s: %s (%s) as CVODE rtol 1e-11", name,
+             hs_event_name(e.r.end.kind), hs_regime_name(e.r.regime));
     ht_check(t, dte < 1e-5 && dpk < 1e-3,
              "%s: end time %.10g vs %.10g (rel %.1e), peak inner strain %.6e vs %.6e (rel %.1e): within T1; "
              "%ld steps, %ld rhs, %ld basis refreshes, %.3f s (CVODE %ld rhs, %.3f s)",
@@ -248,9 +251,10 @@ static void test_samples_and_events(ht *t)
     static series s;
     outcome a = run(&steel, 1.0, hs_model_options_default(), expo(), 0.0, NULL);
     outcome b = run(&steel, 1.0, hs_model_options_default(), expo(), 1e-3, &s);
-    ht_check(t, a.r.stats.rhs_evals == b.r.stats.rhs_evals && a.r.stats.steps == b.r.stats.steps && a.r.end.t == b.r.end.t,
-             "samples every 1e-3 (%d) cost no steps and no rhs: %ld steps, %ld rhs with and without", s.n, b.r.stats.steps,
-             b.r.stats.rhs_evals);
+    ht_check(t,
+             a.r.stats.rhs_evals == b.r.stats.rhs_evals && a.r.stats.steps == b.r.stats.steps && a.r.end.t == b.r.end.t,
+             "samples every 1e-3 (%d) cost no steps and no rhs: %ld steps, %ld rhs with and without", s.n,
+             b.r.stats.steps, b.r.stats.rhs_evals);
     hs_nondim nd;
     hs_params_nondim(&steel, &nd, NULL, 0);
     hs_model *m = NULL;
@@ -282,8 +286,9 @@ static void test_rigid_and_imposed(ht *t)
     hs_run_options e = expo();
     e.t_end = 0.5;
     outcome r = run(&steel, 1.0, ro, e, 0.0, NULL);
-    ht_check(t, r.r.end.kind == HS_EVENT_END_TIME && fabs(r.y_end[0] - ref.y_end[0]) < 1e-8 * ref.y_end[0] &&
-                    r.r.stats.basis_refreshes == 0,
+    ht_check(t,
+             r.r.end.kind == HS_EVENT_END_TIME && fabs(r.y_end[0] - ref.y_end[0]) < 1e-8 * ref.y_end[0] &&
+                 r.r.stats.basis_refreshes == 0,
              "rigid circle: c(0.5) = %.12g vs CVODE BDF rtol 1e-12 %.12g (rel %.1e), %ld steps, no basis", r.y_end[0],
              ref.y_end[0], fabs(r.y_end[0] - ref.y_end[0]) / ref.y_end[0], r.r.stats.steps);
     c.t_end = e.t_end = 100.0;
@@ -303,8 +308,9 @@ static void test_rigid_and_imposed(ht *t)
      * the centre of mass is held to the integration's accuracy (rtol 1e-9, atol 1e-12, some 2000
      * steps), not to round-off as with CVODE (test `integrate`) */
     ht_check(t, dev < 1e-8, "imposed descent: the centre of mass at -t to %.1e h' at the samples", dev);
-    ht_check(t, r.r.end.kind == ref.r.end.kind && fabs(r.r.end.t - ref.r.end.t) < 1e-5 * ref.r.end.t &&
-                    fabs(se.peak - sr.peak) < 1e-3 * fabs(sr.peak),
+    ht_check(t,
+             r.r.end.kind == ref.r.end.kind && fabs(r.r.end.t - ref.r.end.t) < 1e-5 * ref.r.end.t &&
+                 fabs(se.peak - sr.peak) < 1e-3 * fabs(sr.peak),
              "imposed descent, steel: %s at %.10g vs CVODE rtol 1e-11 %.10g (rel %.1e), peak strain rel %.1e; "
              "%ld steps, %ld rhs",
              hs_event_name(r.r.end.kind), r.r.end.t, ref.r.end.t, fabs(r.r.end.t - ref.r.end.t) / ref.r.end.t,

@@ -42,8 +42,7 @@ static int record(void *ctx, double t, const double *y, hs_model *m)
     return 0;
 }
 
-static hs_run_result run(const hs_params *p, hs_model_options mo, hs_run_options o, double dt, series *s,
-                         double *yout)
+static hs_run_result run(const hs_params *p, hs_model_options mo, hs_run_options o, double dt, series *s, double *yout)
 {
     hs_nondim nd;
     hs_params_nondim(p, &nd, NULL, 0);
@@ -182,8 +181,8 @@ static void cvode_against_rk4(ht *t)
                  "%s vs RK4: event time %.10g vs %.10g (rel %.2g)", cv[i].name, r.end.t, rr.end.t,
                  fabs(r.end.t - rr.end.t) / rr.end.t);
         ht_check(t, r.stats.steps > 0 && r.stats.rhs_evals > 0 && r.stats.root_evals > 0 && r.stats.wall_seconds > 0,
-                 "%s: statistics reported (%ld steps, %ld rhs, %ld jac, %ld setups, %ld g)", cv[i].name,
-                 r.stats.steps, r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.linear_setups, r.stats.root_evals);
+                 "%s: statistics reported (%ld steps, %ld rhs, %ld jac, %ld setups, %ld g)", cv[i].name, r.stats.steps,
+                 r.stats.rhs_evals, r.stats.jacobian_evals, r.stats.linear_setups, r.stats.root_evals);
     }
 }
 
@@ -229,8 +228,8 @@ static void rk4_order(ht *t)
              {"a_2, h = 1e-4 / 5e-5", ea[1] / ea[2]},
              {"inner strain at 0, h = 1e-4 / 5e-5", es[1] / es[2]}};
     for (size_t i = 0; i < sizeof q / sizeof q[0]; i++)
-        ht_check(t, q[i].r > 12.0 && q[i].r < 20.0, "RK4 order: error ratio %.2f for %s (16 +- 25 %%)",
-                 q[i].r, q[i].what);
+        ht_check(t, q[i].r > 12.0 && q[i].r < 20.0, "RK4 order: error ratio %.2f for %s (16 +- 25 %%)", q[i].r,
+                 q[i].what);
 }
 
 /* the start: the default t0 = 1e-6 against 1e-8 changes the solution at t = 0.5 by < 1e-6 */
@@ -345,7 +344,8 @@ static void imposed_speed(ht *t)
     ht_check(t, r.end.kind != HS_EVENT_FAILURE && s_cmp.n > 50, "steel, imposed speed: %s at t = %.6g, %d samples",
              hs_event_name(r.end.kind), r.end.t, s_cmp.n);
     ht_check(t, dev <= 1e-12, "imposed speed: centre of mass at -t to round-off (max deviation %.2g h')", dev);
-    ht_check(t, minhold > 0.0, "imposed speed: the holding force points down throughout (min %.4g rho V^2 h')", minhold);
+    ht_check(t, minhold > 0.0, "imposed speed: the holding force points down throughout (min %.4g rho V^2 h')",
+             minhold);
     hs_params heavy = steel;
     heavy.shell_density *= 1e4;
     o.t_end = 0.2;
@@ -385,15 +385,17 @@ static void rigid_either_reading(ht *t)
     o.linear_solver = HS_LINSOL_DENSE;
     hs_run_result a = run(&steel, ro, o, 0.0, NULL, NULL), b = run(&steel, rc, o, 0.0, NULL, NULL);
     ht_check(t, a.end.kind == b.end.kind && a.end.t == b.end.t && a.stats.rhs_evals == b.stats.rhs_evals,
-             "rigid circle: the same run under both readings (%s at %.12g, %ld rhs)", hs_event_name(a.end.kind), a.end.t,
-             a.stats.rhs_evals);
+             "rigid circle: the same run under both readings (%s at %.12g, %ld rhs)", hs_event_name(a.end.kind),
+             a.end.t, a.stats.rhs_evals);
     o.max_contact_angle = 0.5;
     hs_nondim nd;
     hs_params_nondim(&steel, &nd, NULL, 0);
     a = run(&steel, ro, o, 0.0, NULL, NULL);
-    ht_check(t, a.regime == HS_REGIME_VALIDITY_LIMIT && fabs(a.end.x - 0.5 * nd.R) <= 1e-9 * nd.R &&
-                    fabs(a.end.theta - 0.5) <= 1e-9,
-             "validity limit theta_max = 0.5 rad: ends at c = %.10g R, event theta %.10g rad", a.end.x / nd.R, a.end.theta);
+    ht_check(t,
+             a.regime == HS_REGIME_VALIDITY_LIMIT && fabs(a.end.x - 0.5 * nd.R) <= 1e-9 * nd.R &&
+                 fabs(a.end.theta - 0.5) <= 1e-9,
+             "validity limit theta_max = 0.5 rad: ends at c = %.10g R, event theta %.10g rad", a.end.x / nd.R,
+             a.end.theta);
 }
 
 /* Glass-fibre plastic, h0 2 mm, h' 10 mm, V 1.5 m/s: 50 modes completes in an event;
@@ -413,8 +415,8 @@ static void gfp_50_modes(ht *t)
     ht_check(t, r50.end.kind != HS_EVENT_FAILURE && r50.end.kind != HS_EVENT_END_TIME,
              "gfp 50 modes ends in an event: %s at t = %.6g (%s), %ld steps, %.2f s", hs_event_name(r50.end.kind),
              r50.end.t, hs_regime_name(r50.regime), r50.stats.steps, r50.stats.wall_seconds);
-    ht_check(t, fabs(r50.end.t - r35.end.t) < 0.01 * r50.end.t, "gfp 35 vs 50 modes: end time %.6g vs %.6g",
-             r35.end.t, r50.end.t);
+    ht_check(t, fabs(r50.end.t - r35.end.t) < 0.01 * r50.end.t, "gfp 35 vs 50 modes: end time %.6g vs %.6g", r35.end.t,
+             r50.end.t);
 }
 
 /* Regimes. Steel h0 5.1 mm, h' 25 mm reaches the bottom at the centre (Fig. 6). */

@@ -58,7 +58,12 @@ int main(void)
         ht_check(&t, outside <= 1e-9 * scale, "motion %d: dense Jacobian vanishes outside the pattern (rel %.2g)",
                  motion, outside / scale);
         ht_check(&t, nnz < n * n, "motion %d: pattern is sparse (%zu of %zu)", motion, nnz, n * n);
-        free(y); free(f0); free(fp); free(fm); free(v); free(D);
+        free(y);
+        free(f0);
+        free(fp);
+        free(fm);
+        free(v);
+        free(D);
         hs_jacobian_free(j);
         hs_model_free(m);
     }

@@ -21,7 +21,7 @@ typedef struct step_fn {
     const double *ustar;
     int indicator;
     int rounds, evals;
-    int undecided_at;   /* a u within 1e-3 of this is undecided (-1: never) */
+    int undecided_at;    /* a u within 1e-3 of this is undecided (-1: never) */
     int interrupt_after; /* rounds (0: never) */
     unsigned long long noise;
 } step_fn;
@@ -53,8 +53,7 @@ static int eval_step(void *ctx, size_t n, const hs_search_point *p, hs_search_ou
 
 static int brackets(const hs_search_line *l, double us, double tol)
 {
-    return l->status == HS_SEARCH_CONVERGED && l->lo <= us && us < l->hi && l->hi - l->lo <= tol &&
-           l->side_lo == 0;
+    return l->status == HS_SEARCH_CONVERGED && l->lo <= us && us < l->hi && l->hi - l->lo <= tol && l->side_lo == 0;
 }
 
 static void search_bisection(ht *t)
@@ -80,8 +79,9 @@ static void search_bisection(ht *t)
                  "(got %d evaluations in %d rounds)",
                  tol, want, want - 1, f.evals, f.rounds);
     }
-    ht_check(t, hs_search_bisection_steps(0.01) == 9 && hs_search_bisection_steps(1.0 / 150) == 10 &&
-                    hs_search_bisection_steps(1.0 / 370) == 11,
+    ht_check(t,
+             hs_search_bisection_steps(0.01) == 9 && hs_search_bisection_steps(1.0 / 150) == 10 &&
+                 hs_search_bisection_steps(1.0 / 370) == 11,
              "bisection counts: 9 runs for 1/100 of the range, 10 for 1/150, 11 for 1/370");
 }
 
@@ -109,8 +109,8 @@ static void search_secant(ht *t)
          * estimate on each side: 4; known on one side it may take bisections until two points
          * lie on that side; the safeguard bisects whenever two rounds did not halve the bracket */
         const int bound = ind == 1 ? 4 : ind == 2 ? 8 : 2 * bis + 2;
-        ht_check(t, worst <= bound, "secant with %s: at most %d evaluations per line (worst %d; bisection %d)", what[ind],
-                 bound, worst, bis);
+        ht_check(t, worst <= bound, "secant with %s: at most %d evaluations per line (worst %d; bisection %d)",
+                 what[ind], bound, worst, bis);
     }
 }
 
@@ -125,16 +125,18 @@ static void search_edges(ht *t)
     ht_check(t, s == HS_SUCCESS && brackets(&lines[0], 0.3, 0.01), "a plain line converges beside the others");
     ht_check(t, lines[1].status == HS_SEARCH_NOT_BRACKETED && lines[1].steps == 2,
              "both ends on one side: not bracketed after its 2 runs (%s)", hs_search_status_name(lines[1].status));
-    ht_check(t, lines[2].status == HS_SEARCH_UNDECIDED && lines[2].steps == 3 && lines[2].lo == 0.0 && lines[2].hi == 1.0,
+    ht_check(t,
+             lines[2].status == HS_SEARCH_UNDECIDED && lines[2].steps == 3 && lines[2].lo == 0.0 && lines[2].hi == 1.0,
              "an evaluation that cannot tell its side stops the line, the bracket so far kept (%s, %d steps)",
              hs_search_status_name(lines[2].status), lines[2].steps);
     const hs_search_options capped = {.method = HS_SEARCH_BISECTION, .tolerance = 0.001, .max_steps = 5};
     f = (step_fn){.ustar = us, .undecided_at = -1};
     s = hs_threshold_search(1, &capped, eval_step, &f, lines, msg, sizeof msg);
-    ht_check(t, s == HS_SUCCESS && lines[0].status == HS_SEARCH_CAPPED && lines[0].steps == 5 &&
-                    lines[0].lo < 0.3 && 0.3 <= lines[0].hi && fabs(lines[0].hi - lines[0].lo - 0.125) < 1e-15,
-             "the step cap stops a line with the bracket it reached (%s, width %g)", hs_search_status_name(lines[0].status),
-             lines[0].hi - lines[0].lo);
+    ht_check(t,
+             s == HS_SUCCESS && lines[0].status == HS_SEARCH_CAPPED && lines[0].steps == 5 && lines[0].lo < 0.3 &&
+                 0.3 <= lines[0].hi && fabs(lines[0].hi - lines[0].lo - 0.125) < 1e-15,
+             "the step cap stops a line with the bracket it reached (%s, width %g)",
+             hs_search_status_name(lines[0].status), lines[0].hi - lines[0].lo);
     f = (step_fn){.ustar = us, .undecided_at = -1, .interrupt_after = 3};
     s = hs_threshold_search(1, &o, eval_step, &f, lines, msg, sizeof msg);
     ht_check(t, s == 7 && lines[0].status == HS_SEARCH_ACTIVE && lines[0].steps == 4,
@@ -149,7 +151,7 @@ static void search_edges(ht *t)
 
 typedef struct shape_fn {
     const hs_map_grid *g;
-    int kind;    /* 0: x > x0 (axis 0); 1: inside a circle; 2: inside a sphere; 3: circle per slice */
+    int kind; /* 0: x > x0 (axis 0); 1: inside a circle; 2: inside a sphere; 3: circle per slice */
     double x0, cx, cy, cz, r;
     long evals;
     int rounds;
@@ -168,8 +170,9 @@ static int shape_class(const shape_fn *f, const int *idx)
     switch (f->kind) {
     case 0: return u[0] > f->x0;
     case 1: return hypot(u[0] - f->cx, u[1] - f->cy) < f->r;
-    case 2: return (u[0] - f->cx) * (u[0] - f->cx) + (u[1] - f->cy) * (u[1] - f->cy) + (u[2] - f->cz) * (u[2] - f->cz) <
-                   f->r * f->r;
+    case 2:
+        return (u[0] - f->cx) * (u[0] - f->cx) + (u[1] - f->cy) * (u[1] - f->cy) + (u[2] - f->cz) * (u[2] - f->cz) <
+               f->r * f->r;
     default: return hypot(u[0] - f->cx, u[1] - f->cy) < f->r * (1.0 + 0.5 * idx[2]) ? 1 + idx[2] : 0;
     }
 }
@@ -183,8 +186,10 @@ static int eval_shape(void *ctx, size_t n, hs_map_point *p)
         int cached = 0;
         for (size_t j = 0; j < f->n_cache && !cached; j++)
             cached = memcmp(f->cache[j].idx, p[i].idx, sizeof p[i].idx) == 0;
-        if (cached) f->cache_hits++;
-        else f->evals++;
+        if (cached)
+            f->cache_hits++;
+        else
+            f->evals++;
         p[i].cls = shape_class(f, p[i].idx);
     }
     return 0;
@@ -217,15 +222,18 @@ static int same_cells_as_uniform(const hs_map_grid *g, const shape_fn *f, const 
             memcpy(c, lo, sizeof c);
             for (int j = 0; j < k; j++) c[axes[j]] += (int)(b >> j & 1u);
             const int cls = shape_class(f, c);
-            if (first < 0) first = cls;
-            else mixed |= cls != first;
+            if (first < 0)
+                first = cls;
+            else
+                mixed |= cls != first;
         }
         if (!mixed) continue;
         found++;
         int in_map = 0;
         for (size_t e = 0; e < r->n_cells && !in_map; e++) {
             int eq = 1;
-            for (int i = 0; i < g->d; i++) eq &= r->cells[e].lo[i] == lo[i] && r->cells[e].hi[i] == lo[i] + !g->slice[i];
+            for (int i = 0; i < g->d; i++)
+                eq &= r->cells[e].lo[i] == lo[i] && r->cells[e].hi[i] == lo[i] + !g->slice[i];
             in_map = eq;
         }
         ok &= in_map;
@@ -334,8 +342,9 @@ static void map_cap_and_resume(ht *t)
     shape_fn fc = {.g = &gc, .kind = 1, .cx = 0.45, .cy = 0.52, .r = 0.31};
     hs_map_result capped;
     int s = hs_adaptive_map(&gc, eval_shape, &fc, &capped, msg, sizeof msg);
-    ht_check(t, s == HS_SUCCESS && capped.capped && capped.levels_done == 3 && (long)capped.n_points <= gc.max_evals &&
-                    capped.n_cells > 0,
+    ht_check(t,
+             s == HS_SUCCESS && capped.capped && capped.levels_done == 3 && (long)capped.n_points <= gc.max_evals &&
+                 capped.n_cells > 0,
              "a cap one below the full map's runs stops it after level 3 of 4, with its boundary (%zu runs, %d levels)",
              capped.n_points, capped.levels_done);
     ht_check(t, capped.n_points + capped.next_evals == full.n_points,
@@ -352,13 +361,15 @@ static void map_cap_and_resume(ht *t)
     shape_fn fi = {.g = &g, .kind = 1, .cx = 0.45, .cy = 0.52, .r = 0.31, .interrupt_after = 3};
     hs_map_result part;
     s = hs_adaptive_map(&g, eval_shape, &fi, &part, msg, sizeof msg);
-    shape_fn fr = {.g = &g, .kind = 1, .cx = 0.45, .cy = 0.52, .r = 0.31, .cache = part.points, .n_cache = part.n_points};
+    shape_fn fr = {
+        .g = &g, .kind = 1, .cx = 0.45, .cy = 0.52, .r = 0.31, .cache = part.points, .n_cache = part.n_points};
     hs_map_result again;
     const int s2 = hs_adaptive_map(&g, eval_shape, &fr, &again, msg, sizeof msg);
     int same = s2 == HS_SUCCESS && again.n_points == full.n_points && again.n_cells == full.n_cells;
     for (size_t i = 0; same && i < full.n_points; i++)
         same = memcmp(&again.points[i], &full.points[i], sizeof full.points[i]) == 0;
-    for (size_t i = 0; same && i < full.n_cells; i++) same = memcmp(&again.cells[i], &full.cells[i], sizeof full.cells[i]) == 0;
+    for (size_t i = 0; same && i < full.n_cells; i++)
+        same = memcmp(&again.cells[i], &full.cells[i], sizeof full.cells[i]) == 0;
     ht_check(t, s == 9 && part.n_points > 0 && same,
              "interrupted after 3 rounds (%zu points), the map run again asks for the same points in the same order "
              "and ends as the uninterrupted one",

@@ -56,11 +56,14 @@ static void test_phi(ht *t)
         /* phi_k(z) = z phi_{k+1}(z) + 1/k!: alpha_k = 1/k! - theta^2 beta_{k+1} */
         const double inv_fact[3] = {1.0, 1.0, 0.5};
         for (int k = 0; k < 3; k++)
-            worst_rec = fmax(worst_rec, fabs(al[k] - (inv_fact[k] - th * th * be[k + 1])) / fmax(1.0, th * th * fabs(be[k + 1])));
+            worst_rec = fmax(worst_rec,
+                             fabs(al[k] - (inv_fact[k] - th * th * be[k + 1])) / fmax(1.0, th * th * fabs(be[k + 1])));
     }
     ht_check(t, worst_exp < 1e-15, "phi_0 = exp(i theta) (max err %.2g)", worst_exp);
-    ht_check(t, worst_q < 2e-14, "phi_1..phi_3 agree with their integral definition by quadrature, theta = 0 .. 2000, "
-                                 "both sides of the series threshold (max err %.2g of 1/k!)", worst_q);
+    ht_check(t, worst_q < 2e-14,
+             "phi_1..phi_3 agree with their integral definition by quadrature, theta = 0 .. 2000, "
+             "both sides of the series threshold (max err %.2g of 1/k!)",
+             worst_q);
     ht_check(t, worst_rec < 1e-14, "recurrence phi_k = z phi_{k+1} + 1/k! (max err %.2g)", worst_rec);
     /* the series and the closed form meet at the threshold: no jump */
     double a1[HS_PHI_ORDER], b1[HS_PHI_ORDER], a2[HS_PHI_ORDER], b2[HS_PHI_ORDER];
@@ -164,8 +167,10 @@ static void test_basis(ht *t, const char *name, hs_params p, double gamma_scale,
         /* a symmetric eigensolver is accurate to eps ||K|| in each eigenvalue */
         double worst = 0.0;
         for (size_t k = 0; k < nq; k++) worst = fmax(worst, fabs(w2[k] - lam[k]) / lam[nq - 1]);
-        ht_check(t, worst < 1e-14, "%s, water off: omega_k^2 are the in-vacuo modes of shell.c (max err %.2g of "
-                                   "omega_max^2)", name, worst);
+        ht_check(t, worst < 1e-14,
+                 "%s, water off: omega_k^2 are the in-vacuo modes of shell.c (max err %.2g of "
+                 "omega_max^2)",
+                 name, worst);
         free(lam);
     } else {
         /* the added mass only lowers frequencies (Rayleigh): every omega_k below its in-vacuo value */
@@ -175,8 +180,9 @@ static void test_basis(ht *t, const char *name, hs_params p, double gamma_scale,
         int below = hsi_modal_alloc(&nd, &bv) == 0 && hsi_modal_build(bv, Mv) == 0;
         const double *wv = below ? hsi_modal_omega2(bv) : NULL;
         for (size_t k = 0; below && k < nq; k++) below = w2[k] <= wv[k] + 1e-14 * wv[nq - 1];
-        ht_check(t, below, "%s: the water lowers every frequency (the lowest elastic one: %.4g in water, %.4g in vacuo)",
-                 name, sqrt(w2[1]), wv ? sqrt(wv[1]) : 0.0);
+        ht_check(t, below,
+                 "%s: the water lowers every frequency (the lowest elastic one: %.4g in water, %.4g in vacuo)", name,
+                 sqrt(w2[1]), wv ? sqrt(wv[1]) : 0.0);
         /* a change of the mass shows as drift in the modes it touches: M_00 + eps moves mode k
          * by eps phi_0k^2 */
         memcpy(Mv, M, nm * nm * sizeof *Mv);

@@ -94,7 +94,8 @@ int main(void)
     /* The n = 1 deformation is loaded: from a state without it (a_1 = b_1, as at the start),
      * (a_1 - b_1)'' = gamma p_1, where freezing it would give 0. */
     {
-        double *y1 = calloc(l.size, sizeof *y1), *yd1 = calloc(l.size, sizeof *yd1), *p1 = calloc((size_t)nm, sizeof *p1);
+        double *y1 = calloc(l.size, sizeof *y1), *yd1 = calloc(l.size, sizeof *yd1),
+               *p1 = calloc((size_t)nm, sizeof *p1);
         if (!y1 || !yd1 || !p1) return 2;
         memcpy(y1, y, l.size * sizeof *y);
         y1[l.b] = y1[l.a + 1];
@@ -131,8 +132,8 @@ int main(void)
         for (int j = 0; j < nm; j++) lhs += nd.gamma * S[i * nm + j] * (yc[l.da + j] - yd[l.da + j]);
         res = fmax(res, fabs(lhs + (i == 1 ? F : 0.0)));
     }
-    ht_check(&t, res <= 1e-10 * fabs(F), "the readings differ by the body force alone: (I + gamma S) da'' = -F e_1 (rel %.2g)",
-             res / fabs(F));
+    ht_check(&t, res <= 1e-10 * fabs(F),
+             "the readings differ by the body force alone: (I + gamma S) da'' = -F e_1 (rel %.2g)", res / fabs(F));
     ht_close(&t, yc[l.db] - yd[l.db], -F, 1e-12, 0, "b_1'' differs by -F");
     int same = 1;
     for (size_t i = 0; i < l.size; i++)
@@ -161,7 +162,8 @@ int main(void)
         /* per unit shell mass: the holding force's own unit rho V^2 h' shrinks with the water */
         const double Fw = ndw.gamma * hw / (2.0 * HS_PI * ndw.R);
         ht_check(&t, fabs(Fw) <= 1e-9 * fabs(F),
-                 "water density 1e-9 kg/m3: body force %.2g V^2/h' per unit shell mass (against %.3g with water)", Fw, F);
+                 "water density 1e-9 kg/m3: body force %.2g V^2/h' per unit shell mass (against %.3g with water)", Fw,
+                 F);
         free(y1);
         free(y2);
         hs_model_free(mw);
@@ -206,8 +208,10 @@ int main(void)
         double ydf[3], force = 0.0;
         const int ok = hs_model_rhs(mf, tr, yf, ydf) == 0 && hs_model_force(mf, &force) == 0;
         ht_check(&t, ok && ydf[0] == -1.0, "%s free fall: rhs succeeds, z' = -1", hs_flow_model_name(of.flow));
-        ht_close(&t, 2.0 * HS_PI * nd.R / nd.gamma * ydf[1], force, 1e-12, 0, "free fall: mass z'' = the water's force");
-        if (fl == HS_FLOW_THIN_LAYER) ht_close(&t, ydf[2], ydr, 1e-14, 0, "free fall at unit speed: the rigid circle's c'");
+        ht_close(&t, 2.0 * HS_PI * nd.R / nd.gamma * ydf[1], force, 1e-12, 0,
+                 "free fall: mass z'' = the water's force");
+        if (fl == HS_FLOW_THIN_LAYER)
+            ht_close(&t, ydf[2], ydr, 1e-14, 0, "free fall at unit speed: the rigid circle's c'");
         hs_model_free(mf);
     }
 
@@ -240,7 +244,12 @@ int main(void)
              "Q = 1 rejected: \"%s\"", msg);
     ht_check(&t, bad == NULL, "no model on failure");
 
-    free(y); free(yd); free(yc); free(K); free(S); free(pm);
+    free(y);
+    free(yd);
+    free(yc);
+    free(K);
+    free(S);
+    free(pm);
     hs_model_free(m);
     hs_model_free(mc);
     hs_model_free(mr);

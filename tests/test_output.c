@@ -126,8 +126,8 @@ static int observe(void *ctx, double t, const double *y, hs_model *m)
 static void check_provenance(ht *t, hid_t f)
 {
     char a[4096];
-    static const char *const root_attrs[] = {"program", "version", "git_commit", "created", "hdf5_version",
-                                             "sundials_version"};
+    static const char *const root_attrs[] = {"program", "version",      "git_commit",
+                                             "created", "hdf5_version", "sundials_version"};
     for (size_t i = 0; i < 6; i++) {
         read_attr(f, root_attrs[i], a, sizeof a);
         ht_check(t, a[0] != '\0', "root attribute %s = \"%s\"", root_attrs[i], a);
@@ -150,8 +150,9 @@ static void check_runs(ht *t, hid_t f, hid_t runs)
 {
     order_ctx o = {.n = 0};
     H5Literate(runs, H5_INDEX_CRT_ORDER, H5_ITER_INC, NULL, list_runs, &o);
-    ht_check(t, o.n == 4 && !strcmp(o.names[0], "elastic") && !strcmp(o.names[1], "rigid") &&
-                    !strcmp(o.names[2], "fails") && !strcmp(o.names[3], "after"),
+    ht_check(t,
+             o.n == 4 && !strcmp(o.names[0], "elastic") && !strcmp(o.names[1], "rigid") &&
+                 !strcmp(o.names[2], "fails") && !strcmp(o.names[3], "after"),
              "runs in the config's order (creation order)");
     visit_ctx v = {0, 0};
     H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, visit, &v);
@@ -265,8 +266,8 @@ static void check_holding_force(ht *t, hid_t runs)
         read_attr(d, "units", u, sizeof u);
         H5Dclose(d);
     }
-    ht_check(t, nh > 2 && nh == nf && !strcmp(u, "N/m"), "imposed speed: series/holding_force, %zu samples, units %s", nh,
-             u);
+    ht_check(t, nh > 2 && nh == nf && !strcmp(u, "N/m"), "imposed speed: series/holding_force, %zu samples, units %s",
+             nh, u);
     ht_check(t, H5Lexists(sfree, "holding_force", H5P_DEFAULT) == 0, "free motion: no holding_force series");
     if (nh > 2 && nh == nf) ht_close(t, hold[0], force[0], 1e-4, 0, "holding force at t0 = the pressure's resultant");
     free(hold), free(force);
@@ -284,8 +285,9 @@ static void check_rigid(ht *t, hid_t runs, const hs_params *pr)
     double e = 0;
     for (size_t i = 0; i < n1 && i < n2; i++) e = fmax(e, fabs(rc[i] + pr->velocity * rt[i]));
     ht_check(t, n1 > 10 && n1 == n2 && e < 1e-15, "rigid: centre_position = -V t (max err %.2g m)", e);
-    if (n3 > 2) ht_close(t, rw[1], sqrt(6.0 * pr->radius * pr->velocity * rt[1]), 0.02, 1e-9,
-                         "rigid: c = sqrt(6 R' V t) at 0.05 ms (2 %)");
+    if (n3 > 2)
+        ht_close(t, rw[1], sqrt(6.0 * pr->radius * pr->velocity * rt[1]), 0.02, 1e-9,
+                 "rigid: c = sqrt(6 R' V t) at 0.05 ms (2 %)");
     ht_check(t, H5Lexists(rs, "strain_inner", H5P_DEFAULT) == 0, "rigid: no strain series");
     free(rt), free(rc), free(rw);
     H5Gclose(rs);
@@ -414,15 +416,16 @@ static void interrupt_between_samples(ht *t)
     const char *cfg = path_in("sparse.cfg");
     FILE *f = fopen(cfg, "w");
     fputs("defaults = { model = { modes = 8; }; solver = { end_time = \"2 ms\"; };\n"
-          "             output = { sample_interval = \"2 ms\"; }; };\n", f);
+          "             output = { sample_interval = \"2 ms\"; }; };\n",
+          f);
     fclose(f);
     hs_study *st = NULL;
     char msg[1024] = "";
     if (!ht_check(t, hs_study_load(cfg, &st, msg, sizeof msg) == 0, "sparse config loads (%s)", msg)) return;
     volatile sig_atomic_t flag = 0;
     stopper sp = {"sparse", &flag};
-    hs_batch_options bo = {.output = path_in("sparse.h5"), .progress = stop_after_start, .progress_ctx = &sp,
-                           .interrupt = &flag};
+    hs_batch_options bo = {
+        .output = path_in("sparse.h5"), .progress = stop_after_start, .progress_ctx = &sp, .interrupt = &flag};
     hs_batch_summary sum;
     const int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
     const double end = sum.n ? sum.runs[0].end_time : -1.0;
@@ -438,7 +441,14 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     hs_batch_summary sum;
     /* no silent overwrite */
     copy_file(out, path_in("before.h5"));
-    hs_batch_options bo = {.output = out, .force = 0, .resume = 0, .only = NULL, .n_only = 0, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options bo = {.output = out,
+                           .force = 0,
+                           .resume = 0,
+                           .only = NULL,
+                           .n_only = 0,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     msg[0] = '\0';
     int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
     ht_check(t, s == HS_EINVAL && strstr(msg, "exists") && strstr(msg, "--force"), "existing output refused: %s", msg);
@@ -447,12 +457,26 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     /* --only, then --resume completes the rest, skipping what is done */
     const char *out2 = path_in("resume.h5");
     const char *only[] = {"rigid"};
-    hs_batch_options b1 = {.output = out2, .force = 0, .resume = 0, .only = only, .n_only = 1, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options b1 = {.output = out2,
+                           .force = 0,
+                           .resume = 0,
+                           .only = only,
+                           .n_only = 1,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     msg[0] = '\0';
     s = hs_batch_run(st, &b1, &sum, msg, sizeof msg);
     ht_check(t, s == 0 && sum.completed == 1 && sum.n == 1, "--only rigid runs one run (%s)", msg);
     hs_batch_summary_free(&sum);
-    hs_batch_options b2 = {.output = out2, .force = 0, .resume = 1, .only = NULL, .n_only = 0, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options b2 = {.output = out2,
+                           .force = 0,
+                           .resume = 1,
+                           .only = NULL,
+                           .n_only = 0,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     msg[0] = '\0';
     s = hs_batch_run(st, &b2, &sum, msg, sizeof msg);
     ht_check(t, s == 0 && sum.skipped == 1 && sum.completed == 2 && sum.failed == 1 && exists(out2),
@@ -463,7 +487,14 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     const char *out3 = path_in("interrupt.h5");
     volatile sig_atomic_t flag = 0;
     stopper sp = {"rigid", &flag};
-    hs_batch_options b3 = {.output = out3, .force = 0, .resume = 0, .only = NULL, .n_only = 0, .progress = stop_at, .progress_ctx = &sp, .interrupt = &flag};
+    hs_batch_options b3 = {.output = out3,
+                           .force = 0,
+                           .resume = 0,
+                           .only = NULL,
+                           .n_only = 0,
+                           .progress = stop_at,
+                           .progress_ctx = &sp,
+                           .interrupt = &flag};
     msg[0] = '\0';
     s = hs_batch_run(st, &b3, &sum, msg, sizeof msg);
     char partial[300];
@@ -488,7 +519,14 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     ht_check(t, !strcmp(st1, "completed") && !strcmp(st2, "interrupted") && !strcmp(st3, "pending"),
              "statuses after the interrupt: %s, %s, %s", st1, st2, st3);
     flag = 0;
-    hs_batch_options b4 = {.output = out3, .force = 0, .resume = 1, .only = NULL, .n_only = 0, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options b4 = {.output = out3,
+                           .force = 0,
+                           .resume = 1,
+                           .only = NULL,
+                           .n_only = 0,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     msg[0] = '\0';
     s = hs_batch_run(st, &b4, &sum, msg, sizeof msg);
     ht_check(t, s == 0 && sum.skipped == 1 && sum.completed == 2 && !sum.partial && exists(out3) && !exists(partial),
@@ -508,19 +546,40 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     fputs("defaults = { model = { modes = 5; }; };\n", cf);
     fclose(cf);
     hs_study_load(path_in("other.cfg"), &other, msg, sizeof msg);
-    hs_batch_options b5 = {.output = out3, .force = 0, .resume = 1, .only = NULL, .n_only = 0, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options b5 = {.output = out3,
+                           .force = 0,
+                           .resume = 1,
+                           .only = NULL,
+                           .n_only = 0,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     s = other ? hs_batch_run(other, &b5, &sum, msg, sizeof msg) : -1;
     ht_check(t, s == HS_EINVAL && strstr(msg, "different config"), "--resume with another config refused: %s", msg);
     hs_batch_summary_free(&sum);
     hs_study_free(other);
     /* unknown --only name, unwritable path */
     const char *bad[] = {"rigdi"};
-    hs_batch_options b6 = {.output = path_in("x.h5"), .force = 0, .resume = 0, .only = bad, .n_only = 1, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options b6 = {.output = path_in("x.h5"),
+                           .force = 0,
+                           .resume = 0,
+                           .only = bad,
+                           .n_only = 1,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     msg[0] = '\0';
     s = hs_batch_run(st, &b6, &sum, msg, sizeof msg);
     ht_check(t, s == HS_EINVAL && strstr(msg, "rigdi") && strstr(msg, "did you mean rigid"), "unknown --only: %s", msg);
     hs_batch_summary_free(&sum);
-    hs_batch_options b7 = {.output = "/nonexistent/dir/out.h5", .force = 0, .resume = 0, .only = NULL, .n_only = 0, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options b7 = {.output = "/nonexistent/dir/out.h5",
+                           .force = 0,
+                           .resume = 0,
+                           .only = NULL,
+                           .n_only = 0,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     msg[0] = '\0';
     s = hs_batch_run(st, &b7, &sum, msg, sizeof msg);
     ht_check(t, s == HS_EINVAL && strstr(msg, "/nonexistent/dir/out.h5") && strstr(msg, "No such file"),
@@ -543,7 +602,14 @@ int main(void)
     if (!ht_check(&t, hs_study_load(cfg, &st, msg, sizeof msg) == 0, "config loads (%s)", msg))
         return ht_finish(&t, "output");
     const char *out = path_in("batch.h5");
-    hs_batch_options bo = {.output = out, .force = 0, .resume = 0, .only = NULL, .n_only = 0, .progress = NULL, .progress_ctx = NULL, .interrupt = NULL};
+    hs_batch_options bo = {.output = out,
+                           .force = 0,
+                           .resume = 0,
+                           .only = NULL,
+                           .n_only = 0,
+                           .progress = NULL,
+                           .progress_ctx = NULL,
+                           .interrupt = NULL};
     hs_batch_summary sum;
     const int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
     ht_check(&t, s == 0 && sum.completed == 3 && sum.failed == 1 && !sum.partial,

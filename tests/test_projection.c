@@ -59,8 +59,8 @@ int main(void)
             res = fmax(res, fabs(lhs - nd.gamma * pr[n]));
             big = fmax(big, fabs(k.k_aa * y[l.a + n]) + fabs(nd.gamma * pr[n]));
         }
-        ht_check(&t, res <= 1e-9 * big, "c = %.2f: rhs a'' satisfies eq (23) with the reference p_m (rel %.2g)",
-                 c, res / big);
+        ht_check(&t, res <= 1e-9 * big, "c = %.2f: rhs a'' satisfies eq (23) with the reference p_m (rel %.2g)", c,
+                 res / big);
         /* Pressure p(x) at grid points, modal pressure and force from the same state. */
         ref_pressure_grid(&rs2, GRID, pgrid);
         double perr = 0.0, pscale = 0.0;
@@ -70,8 +70,7 @@ int main(void)
             perr = fmax(perr, fabs(px - pgrid[i]));
             pscale = fmax(pscale, fabs(pgrid[i]));
         }
-        ht_check(&t, perr <= 1e-9 * pscale, "c = %.2f: p(x) matches eq (10) on the grid (rel %.2g)", c,
-                 perr / pscale);
+        ht_check(&t, perr <= 1e-9 * pscale, "c = %.2f: p(x) matches eq (10) on the grid (rel %.2g)", c, perr / pscale);
         double pneg, ppos;
         hs_model_pressure(m, -0.5 * c, &pneg);
         hs_model_pressure(m, 0.5 * c, &ppos);
@@ -99,8 +98,8 @@ int main(void)
         ht_close(&t, yd[l.c], cdot, 1e-12, 0, "c' from eq (15)");
         ht_close(&t, hs_model_flow(m)->p_c, pc, 1e-12, 0, "p_c from eq (15)");
         ht_close(&t, hs_model_shape(m, 0.7 * c), ref_H(&rs2, 0.7 * c) - 1.0, 1e-13, 1.0, "f(x), eq (17)");
-        ht_close(&t, hs_model_velocity(m, 0.7 * c),
-                 ref_U(&rs2, y + l.da, 0.7 * c) / ref_H(&rs2, 0.7 * c), 1e-13, 0, "u(x), eq (18)");
+        ht_close(&t, hs_model_velocity(m, 0.7 * c), ref_U(&rs2, y + l.da, 0.7 * c) / ref_H(&rs2, 0.7 * c), 1e-13, 0,
+                 "u(x), eq (18)");
     }
 
     /* u(x) = U/H (eq 18) over -c <= x <= c against the reference's term-by-term modal series,
@@ -134,7 +133,14 @@ int main(void)
         ht_check(&t, err <= 1e-13 * big, "u(x) over -c..c equals the reference modal series, signs included (rel %.2g)",
                  err / big);
     }
-    free(y); free(yd); free(K); free(S); free(acc); free(pl); free(pr); free(pgrid);
+    free(y);
+    free(yd);
+    free(K);
+    free(S);
+    free(acc);
+    free(pl);
+    free(pr);
+    free(pgrid);
     hs_model_free(m);
     return ht_finish(&t, "projection");
 }

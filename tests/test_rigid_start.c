@@ -51,8 +51,15 @@ int main(void)
     ht t = {0, 0};
     /* Very stiff (alpha, beta large) and very heavy (gamma small): the shell cannot deform
      * or slow down during the start. */
-    hs_nondim nd = {.R = 6.24, .alpha = 1e10, .beta = 1e6, .gamma = 1e-8, .modes = 15,
-                    .length_scale = 1, .time_scale = 1, .velocity_scale = 1, .pressure_scale = 1};
+    hs_nondim nd = {.R = 6.24,
+                    .alpha = 1e10,
+                    .beta = 1e6,
+                    .gamma = 1e-8,
+                    .modes = 15,
+                    .length_scale = 1,
+                    .time_scale = 1,
+                    .velocity_scale = 1,
+                    .pressure_scale = 1};
     check_start(&t, &nd, HS_STRUCTURE_ELASTIC, "stiff heavy shell");
     check_start(&t, &nd, HS_STRUCTURE_RIGID, "rigid circle");
     /* Depth independence in SI: c' = sqrt(6 R' V t') whatever h'. */

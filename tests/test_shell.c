@@ -24,15 +24,15 @@ int main(void)
              * extensible ring differs by O(beta n^4 / alpha). */
             const double ring = be * n2 * (n2 - 1) * (n2 - 1) / (n2 + 1);
             ht_close(&t, lam[0], ring, 2.0 * be * n2 * n2 / al + 1e-12, 0, "bending branch vs ring formula");
-            ht_close(&t, lam[1], al * (1 + n2), 2.0 * be * n2 * n2 / al + 1e-12, 0, "membrane branch ~ alpha (1 + n^2)");
+            ht_close(&t, lam[1], al * (1 + n2), 2.0 * be * n2 * n2 / al + 1e-12, 0,
+                     "membrane branch ~ alpha (1 + n^2)");
         }
         /* eigenvectors: K v = lambda v */
         hs_stiffness k = hs_shell_stiffness(&nd, n);
         for (int i = 0; i < 2; i++) {
             double r0 = k.k_aa * vec[i][0] + k.k_ab * vec[i][1] - lam[i] * vec[i][0];
             double r1 = k.k_ab * vec[i][0] + k.k_bb * vec[i][1] - lam[i] * vec[i][1];
-            ht_check(&t, hypot(r0, r1) <= 1e-12 * lam[1], "n = %d eigenvector %d residual %.2g", n, i,
-                     hypot(r0, r1));
+            ht_check(&t, hypot(r0, r1) <= 1e-12 * lam[1], "n = %d eigenvector %d residual %.2g", n, i, hypot(r0, r1));
         }
     }
     double lam[2], vec[2][2];
@@ -46,10 +46,9 @@ int main(void)
     hs_shell_mode(&nd, 0, lam, vec);
     ht_close(&t, hs_shell_frequency_hz(&nd, lam[0]), 5404.0, 5e-3, 0, "steel breathing mode [Hz]");
     /* Dimensional cross-check of f_2 from the SI inputs alone. */
-    const double D = p.youngs_modulus * p.thickness * p.thickness /
-                     (12 * p.shell_density * pow(p.radius, 4) * (1 - 0.09));
-    ht_close(&t, hs_shell_frequency_hz(&nd, 4.0 * 9.0 / 5.0 * nd.beta),
-             sqrt(D * 36.0 / 5.0) / (2 * HS_PI), 1e-12, 0,
+    const double D =
+        p.youngs_modulus * p.thickness * p.thickness / (12 * p.shell_density * pow(p.radius, 4) * (1 - 0.09));
+    ht_close(&t, hs_shell_frequency_hz(&nd, 4.0 * 9.0 / 5.0 * nd.beta), sqrt(D * 36.0 / 5.0) / (2 * HS_PI), 1e-12, 0,
              "f from nondimensional beta = f from SI bending stiffness");
 
     /* The right-hand side uses exactly these blocks: with the water made negligible
@@ -84,7 +83,8 @@ int main(void)
     for (int N = 1; N <= 60; N += 59) {
         hs_nondim q = nd;
         q.modes = N;
-        const double n2 = (double)N * N, tr = al * (1 + n2) + be * (n2 * n2 + n2), det = al * be * n2 * (n2 - 1) * (n2 - 1);
+        const double n2 = (double)N * N, tr = al * (1 + n2) + be * (n2 * n2 + n2),
+                     det = al * be * n2 * (n2 - 1) * (n2 - 1);
         const double want = sqrt(fmax(al, 0.5 * tr + sqrt(0.25 * tr * tr - det)));
         ht_close(&t, hs_shell_max_frequency(&q), want, 1e-12, 0, "highest in-vacuo frequency");
     }

@@ -81,7 +81,8 @@ static void potential(ht *t, const rule *r)
             big = fmax(big, fabs(ref));
         }
     }
-    ht_check(t, err < 1e-9 * big, "plate potential phi_j(x) = the Green's function's (max abs err %.2g of %.2g)", err, big);
+    ht_check(t, err < 1e-9 * big, "plate potential phi_j(x) = the Green's function's (max abs err %.2g of %.2g)", err,
+             big);
 
     /* d phi/dc at fixed x and d phi/dx against centred differences */
     const double x0 = 1.3, h = 1e-5;
@@ -125,8 +126,9 @@ static void added_mass(ht *t, const rule *r)
                 big = fmax(big, fabs(ref));
             }
         for (size_t i = 0; i < nm * nm; i++) asym = fmax(asym, fabs(G[i] - G[(i % nm) * nm + i / nm]));
-        ht_check(t, err < 1e-9 * big, "c = %g: added mass G = (2/(pi R)) int phi[psi_n] psi_m by quadrature (abs %.2g of %.2g)",
-                 c, err, big);
+        ht_check(t, err < 1e-9 * big,
+                 "c = %g: added mass G = (2/(pi R)) int phi[psi_n] psi_m by quadrature (abs %.2g of %.2g)", c, err,
+                 big);
         /* symmetric, and positive semi-definite: a Gram matrix of the modes under the plate
          * operator, whose numerical rank is the number of Chebyshev terms that matter (modes
          * much shorter than the plate are alike to it), so Cholesky of G + 1e-12 tr(G) I
@@ -203,7 +205,8 @@ static void condition(ht *t, const rule *r)
         }
         ht_close(t, Gt, rt, 1e-13, 1e-12, "Wagner's condition: Gw_t against quadrature");
         ht_close(t, Gc, rc, 1e-12, 1e-12, "Wagner's condition: Gw_c against quadrature");
-        ht_close(t, hsi_wagner_circle_slope(c, R), rcircle, 1e-13, 0, "the circle's part (R/c)(K - E) against quadrature");
+        ht_close(t, hsi_wagner_circle_slope(c, R), rcircle, 1e-13, 0,
+                 "the circle's part (R/c)(K - E) against quadrature");
     }
     hsi_wagner_free(w);
 }

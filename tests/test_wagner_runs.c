@@ -205,7 +205,8 @@ static void depth_free(ht *t)
         es = fmax(es, fabs(sa.strain[i] - sb.strain[i]));
         bs = fmax(bs, fabs(sb.strain[i]));
     }
-    ht_check(t, sa.n == sb.n && sa.n == 32 && et < 1e-15, "depth: 32 samples at the same instants (%d, %d)", sa.n, sb.n);
+    ht_check(t, sa.n == sb.n && sa.n == 32 && et < 1e-15, "depth: 32 samples at the same instants (%d, %d)", sa.n,
+             sb.n);
     ht_check(t, ec < 1e-7, "depth: c in metres the same at h' 25 and 100 mm (rel %.2g)", ec);
     ht_check(t, es < 1e-6 * bs, "depth: inner strain the same at h' 25 and 100 mm (rel %.2g)", es / bs);
 }
@@ -231,8 +232,8 @@ static void modes(ht *t)
     }
     const double d1 = fabs(peak[1] - peak[0]), d2 = fabs(peak[2] - peak[1]), d3 = fabs(peak[3] - peak[2]);
     ht_check(t, d3 < d2 && d2 < d1 && d3 < 0.01 * peak[3],
-             "modes: peak inner strain at 0 deg %.1f, %.1f, %.1f, %.1f microstrain at 10, 15, 20, 30 modes", peak[0] * 1e6,
-             peak[1] * 1e6, peak[2] * 1e6, peak[3] * 1e6);
+             "modes: peak inner strain at 0 deg %.1f, %.1f, %.1f, %.1f microstrain at 10, 15, 20, 30 modes",
+             peak[0] * 1e6, peak[1] * 1e6, peak[2] * 1e6, peak[3] * 1e6);
 }
 
 int main(void)

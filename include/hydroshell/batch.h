@@ -26,7 +26,7 @@ typedef struct hs_batch_run_info {
     hs_run_status status;
     hs_regime regime;
     hs_event_kind end_event;
-    double end_time;     /* [s] */
+    double end_time; /* [s] */
     double wall_seconds;
     char message[256];
 } hs_batch_run_info;
@@ -34,17 +34,17 @@ typedef struct hs_batch_run_info {
 typedef struct hs_progress {
     size_t index, count; /* run index (0-based) among the selected runs */
     const char *name;
-    double time;         /* simulated time [s] */
+    double time;                   /* simulated time [s] */
     const hs_batch_run_info *done; /* non-NULL when the run has just ended */
 } hs_progress;
 
 typedef void (*hs_progress_fn)(void *ctx, const hs_progress *p);
 
 typedef struct hs_batch_options {
-    const char *output;  /* results file; written as output.partial, renamed when the batch ends */
-    int force;           /* start over: an existing output.partial is replaced at once, an
+    const char *output;      /* results file; written as output.partial, renamed when the batch ends */
+    int force;               /* start over: an existing output.partial is replaced at once, an
                             existing output only when the new batch has ended (renamed over it) */
-    int resume;          /* continue output.partial (or output), skipping the completed runs
+    int resume;              /* continue output.partial (or output), skipping the completed runs
                             that verify; damaged runs are computed again. A resume that is
                             refused (another config, an unreadable file) changes nothing */
     const char *const *only; /* run only these (NULL: all) */
@@ -63,8 +63,8 @@ typedef struct hs_batch_summary {
     size_t n;
     hs_batch_run_info *runs; /* the selected runs, in order (those never reached: absent) */
     size_t completed, failed, interrupted, skipped;
-    int partial; /* the batch did not end: results left in output.partial */
-    int kept;    /* with partial: output, an earlier complete file, is still there */
+    int partial;       /* the batch did not end: results left in output.partial */
+    int kept;          /* with partial: output, an earlier complete file, is still there */
     char notice[1024]; /* "" or what the user should know: damaged runs a resume computes
                           again, and where the damaged file was kept */
 } hs_batch_summary;
@@ -73,8 +73,7 @@ typedef struct hs_batch_summary {
  * HS_EINVAL with msg for anything that stops it (existing output, another process on it,
  * unknown --only name, an unwritable or full disk, a resume refused), in which case results
  * already flushed stay intact and nothing else was changed. */
-int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg,
-                 size_t msglen);
+int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen);
 void hs_batch_summary_free(hs_batch_summary *sum);
 
 /* 1 if this process was started by an MPI launcher (mpirun/mpiexec), with or without MPI
@@ -86,8 +85,7 @@ int hs_batch_mpi_supported(void);
  * writes the file (the same file hs_batch_run writes) and fills sum, the other ranks compute.
  * Call between MPI_Init and MPI_Finalize (hs_batch_mpi_init / _finalize); every rank returns
  * the same status. HS_EINVAL without MPI support. */
-int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg,
-                     size_t msglen);
+int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen);
 int hs_batch_mpi_init(int *argc, char ***argv, int *rank, int *size);
 void hs_batch_mpi_finalize(void);
 

@@ -41,8 +41,8 @@ int hs_error(char *buf, size_t len, int status, const char *fmt, ...)
  * hi = HUGE_VAL for none) and any non-finite v, with the message
  *     "NAME = V UNIT is out of range: it must lie in (lo, hi) UNIT"   ("must be positive", ...)
  * (no unit printed for "1"). HS_SUCCESS or HS_EINVAL. */
-int hs_check_range(double v, double lo, double hi, int lo_open, int hi_open, const char *name,
-                   const char *unit, const char **field, char *msg, size_t len);
+int hs_check_range(double v, double lo, double hi, int lo_open, int hi_open, const char *name, const char *unit,
+                   const char **field, char *msg, size_t len);
 /* A refusal of field `name` with a formatted message (sets *field). Returns HS_EINVAL. */
 int hs_check_fail(const char *name, const char **field, char *msg, size_t len, const char *fmt, ...)
 #if defined(__GNUC__)

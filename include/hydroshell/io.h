@@ -6,8 +6,8 @@
 
 #include "hydroshell/batch.h"
 #include "hydroshell/hydroshell.h"
-#include "hydroshell/output.h"
 #include "hydroshell/maps.h"
+#include "hydroshell/output.h"
 #include "hydroshell/study.h"
 
 #endif

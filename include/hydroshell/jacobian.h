@@ -32,8 +32,8 @@ const size_t *hs_jacobian_rowind(const hs_jacobian *j);
 /* Values (nnz) at (t, y) with fy = F(t, y). Counts the right-hand sides it spent in *nrhs.
  * Returns HS_EDOMAIN if no difference could be taken inside the model. The model's current
  * point is left undefined. */
-int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, const double *fy,
-                     double *values, long *nrhs);
+int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, const double *fy, double *values,
+                     long *nrhs);
 
 #ifdef __cplusplus
 }

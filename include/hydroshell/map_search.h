@@ -28,19 +28,19 @@ extern "C" {
 
 /* ---- threshold search ---- */
 
-#define HS_SEARCH_METHOD_LIST(X)                                                                   \
-    X(HS_SEARCH_BISECTION, "bisection")                                                            \
+#define HS_SEARCH_METHOD_LIST(X)        \
+    X(HS_SEARCH_BISECTION, "bisection") \
     X(HS_SEARCH_SECANT, "secant")
 HS_NAMES_DECLARE(hs_search_method, hs_search_method, HS_SEARCH_METHOD_LIST, HS_SEARCH_METHOD_COUNT)
 
 /* How a line ended: its bracket is narrower than the tolerance (converged); its two ends are on
  * the same side, so no change is bracketed (an even number of changes, or none); an evaluation
  * could not say which side it is on (undecided: the bracket so far is kept); the step cap. */
-#define HS_SEARCH_STATUS_LIST(X)                                                                   \
-    X(HS_SEARCH_CONVERGED, "converged")                                                            \
-    X(HS_SEARCH_NOT_BRACKETED, "not_bracketed")                                                    \
-    X(HS_SEARCH_UNDECIDED, "undecided")                                                            \
-    X(HS_SEARCH_CAPPED, "capped")                                                                  \
+#define HS_SEARCH_STATUS_LIST(X)                \
+    X(HS_SEARCH_CONVERGED, "converged")         \
+    X(HS_SEARCH_NOT_BRACKETED, "not_bracketed") \
+    X(HS_SEARCH_UNDECIDED, "undecided")         \
+    X(HS_SEARCH_CAPPED, "capped")               \
     X(HS_SEARCH_ACTIVE, "active")
 HS_NAMES_DECLARE(hs_search_status, hs_search_status, HS_SEARCH_STATUS_LIST, HS_SEARCH_STATUS_COUNT)
 
@@ -71,10 +71,10 @@ typedef struct hs_search_options {
 
 typedef struct hs_search_line {
     hs_search_status status;
-    double lo, hi;       /* the bracket, lo < hi (not_bracketed: 0 and 1) */
+    double lo, hi;        /* the bracket, lo < hi (not_bracketed: 0 and 1) */
     int lo_step, hi_step; /* the steps that evaluated lo and hi */
-    int side_lo;         /* the side at lo (the one at hi is the other, when bracketed) */
-    int steps;           /* evaluations of this line */
+    int side_lo;          /* the side at lo (the one at hi is the other, when bracketed) */
+    int steps;            /* evaluations of this line */
 } hs_search_line;
 
 /* The evaluations a bisection of one line takes to the tolerance: 2 + ceil(log2(1/tol)). */
@@ -117,13 +117,13 @@ typedef struct hs_map_cell {
 typedef struct hs_map_result {
     hs_map_point *points; /* in evaluation order (each round sorted by index) */
     size_t n_points;
-    hs_map_cell *cells;   /* the boundary cells, sorted by lower corner */
+    hs_map_cell *cells; /* the boundary cells, sorted by lower corner */
     size_t n_cells;
-    int levels_done;      /* refinement levels completed */
-    int finest;           /* the deepest level of any axis */
-    int capped;           /* 1: stopped by max_evals before the finest level */
-    size_t next_evals;    /* capped: the evaluations the level not started would have needed */
-    double uniform;       /* points of the uniform grid of the finest resolution */
+    int levels_done;   /* refinement levels completed */
+    int finest;        /* the deepest level of any axis */
+    int capped;        /* 1: stopped by max_evals before the finest level */
+    size_t next_evals; /* capped: the evaluations the level not started would have needed */
+    double uniform;    /* points of the uniform grid of the finest resolution */
 } hs_map_result;
 
 /* Fills p[0..n).cls for one round (p[].idx and .level set); nonzero stops the map, which returns
@@ -135,8 +135,7 @@ long hs_map_extent(const hs_map_grid *g, int i);
 
 /* Runs the map. HS_SUCCESS, HS_EINVAL for a bad grid (msg), HS_ENOMEM or the callback's status.
  * The result is the caller's to free with hs_map_result_free, whatever the status. */
-int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map_result *res, char *msg,
-                    size_t msglen);
+int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map_result *res, char *msg, size_t msglen);
 void hs_map_result_free(hs_map_result *res);
 
 #ifdef __cplusplus

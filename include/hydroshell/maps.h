@@ -15,8 +15,8 @@
 extern "C" {
 #endif
 
-#define HS_MAP_KIND_LIST(X)                                                                        \
-    X(HS_MAP_THRESHOLD, "threshold")                                                               \
+#define HS_MAP_KIND_LIST(X)          \
+    X(HS_MAP_THRESHOLD, "threshold") \
     X(HS_MAP_ADAPTIVE, "map")
 HS_NAMES_DECLARE(hs_map_kind, hs_map_kind, HS_MAP_KIND_LIST, HS_MAP_KIND_COUNT)
 
@@ -27,29 +27,29 @@ HS_NAMES_DECLARE(hs_map_kind, hs_map_kind, HS_MAP_KIND_LIST, HS_MAP_KIND_COUNT)
 /* One axis: the key it sets, a range (from, to, n points, linear or log) or a list of values
  * (over axes only; an enumerated key's values as their index), and for a map axis its levels. */
 typedef struct hs_map_axis {
-    char key[HS_MAP_KEY_MAX];  /* "shell.thickness" */
-    char unit[16];             /* the key's SI unit ("m", "m/s", "1") */
-    int n;                     /* points: of the coarse grid (map axis) or of the over axis */
-    double from, to;           /* SI; a range when n_values is 0 */
-    int log;                   /* log spacing of a range */
-    int n_values;              /* > 0: the axis is values[0..n_values) */
+    char key[HS_MAP_KEY_MAX]; /* "shell.thickness" */
+    char unit[16];            /* the key's SI unit ("m", "m/s", "1") */
+    int n;                    /* points: of the coarse grid (map axis) or of the over axis */
+    double from, to;          /* SI; a range when n_values is 0 */
+    int log;                  /* log spacing of a range */
+    int n_values;             /* > 0: the axis is values[0..n_values) */
     double values[HS_MAP_VALUES_MAX];
-    int levels;                /* map axes: refinement levels */
+    int levels; /* map axes: refinement levels */
 } hs_map_axis;
 
 typedef struct hs_map_spec {
     char name[HS_NAME_MAX];
     hs_map_kind kind;
-    hs_case base;         /* every point's settings but its axes' (defaults and the map's own) */
-    int n_axes;           /* threshold: 1, the searched key (from, to); map: its axes */
+    hs_case base; /* every point's settings but its axes' (defaults and the map's own) */
+    int n_axes;   /* threshold: 1, the searched key (from, to); map: its axes */
     hs_map_axis axes[HS_MAP_AXES_MAX];
-    int n_over;           /* a threshold or map for every point of these */
+    int n_over; /* a threshold or map for every point of these */
     hs_map_axis over[HS_MAP_AXES_MAX];
-    double tolerance;     /* threshold: the bracket's width to reach, in the key's SI unit */
+    double tolerance; /* threshold: the bracket's width to reach, in the key's SI unit */
     hs_search_method method;
-    unsigned regimes;     /* bit r set: regime r on one side (threshold) / in one class (map);
+    unsigned regimes; /* bit r set: regime r on one side (threshold) / in one class (map);
                              0 (maps only): every regime a class of its own */
-    long max_runs;        /* 0: no cap */
+    long max_runs;    /* 0: no cap */
 } hs_map_spec;
 
 /* The value of an axis at point index i (0 <= i < n) of a range or a list, and at a fraction u
@@ -97,7 +97,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
 typedef struct hs_map_threshold {
     double over[HS_MAP_AXES_MAX]; /* the over point (SI; an enumerated key's index) */
     hs_search_status status;
-    double lower, upper;          /* the bracket (SI); NaN when there is none */
+    double lower, upper; /* the bracket (SI); NaN when there is none */
     char lower_run[HS_NAME_MAX], upper_run[HS_NAME_MAX];
     char lower_regime[32], upper_regime[32];
     int runs;
@@ -110,11 +110,11 @@ typedef struct hs_map_info {
     int n_axes, n_over;
     char axes[HS_MAP_AXES_MAX][HS_MAP_KEY_MAX], axis_units[HS_MAP_AXES_MAX][16];
     char over[HS_MAP_AXES_MAX][HS_MAP_KEY_MAX], over_units[HS_MAP_AXES_MAX][16];
-    double tolerance;             /* threshold */
+    double tolerance; /* threshold */
     long runs, max_runs;
-    double uniform_runs;          /* a uniform grid (sweep) of the same resolution (tolerance) */
+    double uniform_runs; /* a uniform grid (sweep) of the same resolution (tolerance) */
     int levels_done, finest_level;
-    long next_level_runs;         /* map stopped by its cap: the runs its next level needs */
+    long next_level_runs; /* map stopped by its cap: the runs its next level needs */
     size_t n_points, n_cells;
     long regime_count[HS_REGIME_COUNT]; /* points by regime */
     size_t n_thresholds;

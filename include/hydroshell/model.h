@@ -87,8 +87,7 @@ typedef struct hs_model hs_model;
 
 /* Allocates a model for nd and opt (NULL: defaults). All memory the right-hand side needs is
  * allocated here; hs_model_rhs allocates nothing. */
-int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
-                   size_t msglen);
+int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg, size_t msglen);
 void hs_model_free(hs_model *m);
 
 hs_layout hs_model_layout(const hs_model *m);

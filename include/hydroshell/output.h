@@ -23,12 +23,12 @@ extern "C" {
 /* A run's status in a results file (its `status` attribute) and in a batch's summary. A run
  * that ended in any event is completed (its regime says how); failed means the solver failed
  * or the run could not start; skipped: completed by an earlier batch (--resume, summary only). */
-#define HS_RUN_STATUS_LIST(X)                                                                      \
-    X(HS_RUN_PENDING, "pending")                                                                   \
-    X(HS_RUN_RUNNING, "running")                                                                   \
-    X(HS_RUN_COMPLETED, "completed")                                                               \
-    X(HS_RUN_FAILED, "failed")                                                                     \
-    X(HS_RUN_INTERRUPTED, "interrupted")                                                           \
+#define HS_RUN_STATUS_LIST(X)            \
+    X(HS_RUN_PENDING, "pending")         \
+    X(HS_RUN_RUNNING, "running")         \
+    X(HS_RUN_COMPLETED, "completed")     \
+    X(HS_RUN_FAILED, "failed")           \
+    X(HS_RUN_INTERRUPTED, "interrupted") \
     X(HS_RUN_SKIPPED, "skipped")
 HS_NAMES_DECLARE(hs_run_status, hs_run_status, HS_RUN_STATUS_LIST, HS_RUN_STATUS_COUNT)
 
@@ -45,12 +45,12 @@ typedef struct hs_output hs_output;
 /* Creates a results file at path (which must not exist) with the provenance attributes, the
  * config text under /config and the batch's run table (the names of its n runs, in order,
  * under /run_table). shard is "i/n" for a shard of a batch (a root attribute), else NULL. */
-int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n,
-                     const char *shard, hs_output **out, char *msg, size_t msglen);
+int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n, const char *shard,
+                     hs_output **out, char *msg, size_t msglen);
 /* Opens an existing results file for appending; HS_EINVAL if it is not a hydroshell file, or
  * its /config differs from study's text, or its run table or shard from names and shard. */
-int hs_output_open(const char *path, const hs_study *study, const char *const *names, size_t n,
-                   const char *shard, hs_output **out, char *msg, size_t msglen);
+int hs_output_open(const char *path, const hs_study *study, const char *const *names, size_t n, const char *shard,
+                   hs_output **out, char *msg, size_t msglen);
 /* Flushes and closes (NULL allowed). */
 int hs_output_close(hs_output *o, char *msg, size_t msglen);
 
@@ -68,23 +68,23 @@ typedef struct hs_sample {
     double time, time_nd;
     double contact_half_width, wetting_speed, contact_pressure, jet_thickness;
     double centre_pressure, centre_position, lowest_position, lowest_x, force;
-    double holding_force; /* N/m, downward; written for the imposed speed only */
+    double holding_force;                                        /* N/m, downward; written for the imposed speed only */
     const double *strain_inner, *strain_outer, *strain_membrane; /* [n_probes] */
-    const double *modal_a; /* [modes + 1] (m) */
-    const double *modal_b; /* [modes] (m) */
+    const double *modal_a;                                       /* [modes + 1] (m) */
+    const double *modal_b;                                       /* [modes] (m) */
 } hs_sample;
 
 typedef struct hs_run_writer hs_run_writer;
 
 /* A writer for one run of case c into the scratch file at path (replaced if it exists). The
  * modal and strain series exist for the elastic structure only. */
-int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd, hs_run_writer **out,
-                        char *msg, size_t msglen);
+int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd, hs_run_writer **out, char *msg,
+                        size_t msglen);
 /* Appends one sample (dropped if its time does not follow the previous one's). */
 int hs_run_writer_sample(hs_run_writer *w, const hs_sample *s);
 /* Appends one snapshot: n points x (m), f (m), u (m/s), p (Pa) at time t (s). */
-int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, const double *f,
-                           const double *u, const double *p);
+int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, const double *f, const double *u,
+                           const double *p);
 /* Records how the run ended (events, solver settings and statistics, the final state) and
  * closes the scratch file. */
 int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const double *y, size_t ny, char *msg,
@@ -95,9 +95,8 @@ void hs_run_writer_free(hs_run_writer *w);
 /* Copies the finished run in the scratch file at `scratch` into /runs/<name>, attaches the
  * dimension scales, sets the run's attributes and flushes. scratch may be NULL (a run that
  * failed before it started: attributes only). */
-int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status,
-                         hs_regime regime, hs_event_kind end_event, double end_time, const char *message, char *msg,
-                         size_t msglen);
+int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status, hs_regime regime,
+                         hs_event_kind end_event, double end_time, const char *message, char *msg, size_t msglen);
 
 /* ---- reading a results file (hydroshell info, merge) ---- */
 
@@ -111,7 +110,7 @@ typedef struct hs_results_run {
     hs_event_kind end_event; /* HS_EVENT_COUNT: none recorded */
     double end_time;         /* [s]; NaN: none recorded */
     char message[256];
-    int n_probes;            /* 0: no strain series (rigid, pending) */
+    int n_probes;                      /* 0: no strain series (rigid, pending) */
     double probe_angle[HS_PROBES_MAX]; /* [degree] */
     double peak_inner[HS_PROBES_MAX];  /* the inner strain of largest magnitude at each probe [1] */
 } hs_results_run;
@@ -142,13 +141,13 @@ int hs_output_merge(const char *out, const char *const *inputs, size_t n, int fo
 /* What hs_output_salvage did with each run of the damaged file. */
 typedef struct hs_salvage_run {
     char name[HS_NAME_MAX];
-    int copied;     /* completed and verified: copied */
-    char why[256];  /* not copied: "not completed", or what is damaged */
+    int copied;    /* completed and verified: copied */
+    char why[256]; /* not copied: "not completed", or what is damaged */
 } hs_salvage_run;
 typedef struct hs_salvage_report {
     hs_salvage_run *runs; /* in the file's order */
     size_t n, copied, damaged;
-    char note[512];       /* "" or what the new file lacks (a config that could not be read) */
+    char note[512]; /* "" or what the new file lacks (a config that could not be read) */
 } hs_salvage_report;
 
 /* Copies every readable completed run of the results file `in` (verified as above) into a new

@@ -51,12 +51,12 @@ hs_params hs_params_steel_default(void);
 
 /* Nondimensional parameters and the scales that convert back to SI. */
 typedef struct hs_nondim {
-    double R;     /* R'/h' */
-    double alpha; /* E / (rho0 R^2 V^2 (1 - nu^2)) */
-    double beta;  /* E h0^2 / (12 rho0 R^4 V^2 h'^2 (1 - nu^2)) */
-    double gamma; /* rho h' / (rho0 h0) */
-    int modes;    /* N */
-    double thickness; /* h0/h', for the strains */
+    double R;              /* R'/h' */
+    double alpha;          /* E / (rho0 R^2 V^2 (1 - nu^2)) */
+    double beta;           /* E h0^2 / (12 rho0 R^4 V^2 h'^2 (1 - nu^2)) */
+    double gamma;          /* rho h' / (rho0 h0) */
+    int modes;             /* N */
+    double thickness;      /* h0/h', for the strains */
     double length_scale;   /* h' [m] */
     double time_scale;     /* h'/V [s] */
     double velocity_scale; /* V [m/s] */

@@ -40,18 +40,18 @@ typedef struct hs_run_options {
     /* Tolerances; 0 (the default): the integrator's own, CVODE's 1e-8 and 1e-12 (a, b), 1e-10
      * (a', b', c), the exponential integrator's HS_EXPO_RTOL and rtol / 1000 for every block. */
     double rtol;
-    double atol_displacement; /* a, b */
-    double atol_velocity;     /* a', b' */
-    double atol_contact;      /* c */
-    int max_order;            /* 0: CVODE's default (5 BDF, 12 Adams); at most 12 */
-    double max_step;          /* 0: unlimited */
+    double atol_displacement;      /* a, b */
+    double atol_velocity;          /* a', b' */
+    double atol_contact;           /* c */
+    int max_order;                 /* 0: CVODE's default (5 BDF, 12 Adams); at most 12 */
+    double max_step;               /* 0: unlimited */
     int stability_limit_detection; /* BDF only; on by default */
-    long max_steps;           /* per run */
-    double rk4_step;          /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max. The
+    long max_steps;                /* per run */
+    double rk4_step;               /* RK4 step (nondimensional); 0: HS_RK4_AUTO / omega_max. The
                                  exponential integrator: a fixed step if > 0, else adaptive
                                  under rtol/atol. Set to 0 for CVODE, which does not use it */
-    double event_tolerance;   /* RK4 and exponential event location, in time (nondimensional) */
-    hs_expo_scheme expo_scheme; /* exponential integrator only */
+    double event_tolerance;        /* RK4 and exponential event location, in time (nondimensional) */
+    hs_expo_scheme expo_scheme;    /* exponential integrator only */
     /* The exponential integrator's modal basis is refreshed when that pays for itself (its cost
      * against the shorter steps of a stale basis, docs/integration.md); instead, if > 0: */
     double basis_drift;       /* when the Rayleigh-quotient drift of a frequency passes this */
@@ -100,8 +100,8 @@ hs_run_options hs_run_options_default(void);
 void hs_run_options_resolve(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo);
 /* Every check of o (resolved first, on a copy) for that model, RK4's stability limit included;
  * HS_EINVAL with the member in *field (error.h) and a message naming it. hs_run calls it. */
-int hs_run_options_check(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo,
-                         const char **field, char *msg, size_t msglen);
+int hs_run_options_check(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo, const char **field,
+                         char *msg, size_t msglen);
 
 typedef struct hs_stats {
     long steps, rhs_evals, rhs_evals_jacobian, jacobian_evals, linear_setups;
@@ -112,32 +112,31 @@ typedef struct hs_stats {
 
 typedef struct hs_event {
     hs_event_kind kind;
-    double t;      /* nondimensional time */
-    double x;      /* where (bottom contact: x* of the minimum gap; others: c) */
-    double theta;  /* x / R: the shell point the model puts over x (eq 17) */
+    double t;     /* nondimensional time */
+    double x;     /* where (bottom contact: x* of the minimum gap; others: c) */
+    double theta; /* x / R: the shell point the model puts over x (eq 17) */
 } hs_event;
 
 typedef struct hs_run_result {
-    hs_event end;       /* the terminal event */
+    hs_event end; /* the terminal event */
     hs_regime regime;
     hs_stats stats;
     hs_run_options options; /* the options as run: resolved (t0, the RK4 step, method, ...) */
-    double min_gap;     /* smallest min over [0, c] of H seen at the steps and at the end
+    double min_gap;         /* smallest min over [0, c] of H seen at the steps and at the end
                            (units of h'; 1 - min_gap is the deepest penetration) */
-    char message[256];  /* solver message when failed, else a short description */
+    char message[256];      /* solver message when failed, else a short description */
 } hs_run_result;
 
 /* Runs one impact. y (size hs_model_layout(m).size) receives the final state. Samples are
  * taken at t0 and at multiples of sample_interval (> 0; 0 disables them), then at the end.
  * Returns HS_SUCCESS when the run was carried out (whatever regime it ended in, `failed`
  * included: see result), HS_EINVAL for bad options, HS_ENOMEM. */
-int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_observer obs,
-           void *obs_ctx, double *y, hs_run_result *result);
+int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_observer obs, void *obs_ctx, double *y,
+           hs_run_result *result);
 
 /* The event functions at (t, y), g[HS_NROOTS]; also sets the model's current point.
  * Returns HS_EDOMAIN if the state is outside the model, HS_EINVAL if any g is NaN. */
-int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const double *y,
-                       double *g);
+int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const double *y, double *g);
 
 #ifdef __cplusplus
 }

@@ -52,17 +52,17 @@ typedef struct hs_case {
 } hs_case;
 
 typedef struct hs_study {
-    char *path;         /* the config file as given */
-    char *text;         /* its bytes, verbatim (NUL-terminated) */
+    char *path; /* the config file as given */
+    char *text; /* its bytes, verbatim (NUL-terminated) */
     size_t text_len;
     /* Every file @include'd, in the order read (nested ones resolved against the folder of the
      * file that includes them): its path and its bytes. With the text above they are the
      * config's identity, which --resume compares (hs_study_digest). */
     size_t n_includes;
     char **include_paths, **include_texts;
-    char *output_file;  /* output.file of `defaults`, or NULL */
+    char *output_file; /* output.file of `defaults`, or NULL */
     size_t n;
-    hs_case *cases;     /* in expansion order: `runs` as written, then each sweep's product */
+    hs_case *cases; /* in expansion order: `runs` as written, then each sweep's product */
     size_t n_maps;
     struct hs_map_spec *maps; /* the `maps`, in order (maps.h): their runs are made as they go */
 } hs_study;
@@ -85,8 +85,8 @@ const hs_case *hs_study_find(const hs_study *s, const char *name);
  * the sample interval and snapshots_nd (room for HS_SNAPSHOTS_MAX) the snapshot times in h'/V,
  * to which ro->snapshot_times points (so it must outlive ro's use). On failure HS_EINVAL with
  * the refused member in *field (error.h; may be NULL) and a message. */
-int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd,
-                  double *snapshots_nd, const char **field, char *msg, size_t msglen);
+int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd, double *snapshots_nd,
+                  const char **field, char *msg, size_t msglen);
 
 /* The default case: the paper's steel shell (hs_params_steel_default) with the solver
  * defaults of hs_run_options_default, probes at 0, 10, 20 and 30 deg. */

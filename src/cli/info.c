@@ -70,7 +70,8 @@ static void print_threshold(const hs_map_info *mi)
         for (int i = 1; i < mi->n_over; i++) printf(" %-20s", hs_map_value_text(mi->over[i], t->over[i], a, sizeof a));
         const int have = !isnan(t->lower);
         printf(" %-13s %-13s %5d  %-13s", have ? hs_map_value_text(mi->axes[0], t->lower, a, sizeof a) : "-",
-               have ? hs_map_value_text(mi->axes[0], t->upper, b, sizeof b) : "-", t->runs, hs_search_status_name(t->status));
+               have ? hs_map_value_text(mi->axes[0], t->upper, b, sizeof b) : "-", t->runs,
+               hs_search_status_name(t->status));
         if (have) printf(" %s (%s), %s (%s)", t->lower_run, t->lower_regime, t->upper_run, t->upper_regime);
         printf("\n");
     }
@@ -97,9 +98,10 @@ int hs_cli_maps(const char *path)
         printf("; %s: %s\n", mi->kind == HS_MAP_THRESHOLD ? "one side" : "classes",
                mi->regimes[0] ? mi->regimes : "every regime its own");
         printf("  %s, %ld runs (a uniform %s: %.0f)", mi->status, mi->runs,
-               mi->kind == HS_MAP_THRESHOLD ? "sweep at the tolerance" : "grid of the finest resolution", mi->uniform_runs);
-        if (mi->kind == HS_MAP_ADAPTIVE) printf(", %d of %d levels, %zu boundary cells", mi->levels_done, mi->finest_level,
-                                                mi->n_cells);
+               mi->kind == HS_MAP_THRESHOLD ? "sweep at the tolerance" : "grid of the finest resolution",
+               mi->uniform_runs);
+        if (mi->kind == HS_MAP_ADAPTIVE)
+            printf(", %d of %d levels, %zu boundary cells", mi->levels_done, mi->finest_level, mi->n_cells);
         if (mi->kind == HS_MAP_ADAPTIVE && mi->next_level_runs > 0)
             printf("; the cap stopped it before level %d, which needs %ld more runs", mi->levels_done + 1,
                    mi->next_level_runs);
@@ -125,19 +127,20 @@ void hs_cli_check_maps(const hs_study *st)
         if (m->kind == HS_MAP_THRESHOLD) {
             const hs_map_axis *x = &m->axes[0];
             char c[64];
-            printf(" threshold of %s from %s to %s to %s by %s", x->key, hs_map_value_text(x->key, x->from, a, sizeof a),
-                   hs_map_value_text(x->key, x->to, b, sizeof b), hs_map_value_text(x->key, m->tolerance, c, sizeof c),
-                   hs_search_method_name(m->method));
+            printf(" threshold of %s from %s to %s to %s by %s", x->key,
+                   hs_map_value_text(x->key, x->from, a, sizeof a), hs_map_value_text(x->key, x->to, b, sizeof b),
+                   hs_map_value_text(x->key, m->tolerance, c, sizeof c), hs_search_method_name(m->method));
         } else {
             printf(" map of");
             for (int j = 0; j < m->n_axes; j++) {
                 const hs_map_axis *x = &m->axes[j];
                 printf("%s %s (%s to %s, %d points, %d levels)", j ? "," : "", x->key,
-                       hs_map_value_text(x->key, x->from, a, sizeof a), hs_map_value_text(x->key, x->to, b, sizeof b), x->n,
-                       x->levels);
+                       hs_map_value_text(x->key, x->from, a, sizeof a), hs_map_value_text(x->key, x->to, b, sizeof b),
+                       x->n, x->levels);
             }
         }
-        for (int j = 0; j < m->n_over; j++) printf("%s%s (%d values)", j ? ", " : ", for every ", m->over[j].key, m->over[j].n);
+        for (int j = 0; j < m->n_over; j++)
+            printf("%s%s (%d values)", j ? ", " : ", for every ", m->over[j].key, m->over[j].n);
         printf("\n");
         if (m->kind == HS_MAP_THRESHOLD) {
             const int per = hs_search_bisection_steps(m->tolerance / fabs(m->axes[0].to - m->axes[0].from));

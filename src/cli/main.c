@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "hydroshell/io.h"
 #include "git_commit.h"
+#include "hydroshell/io.h"
 
 enum { EXIT_OK = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_RUNS_FAILED = 3, EXIT_INTERRUPTED = 130 };
 
@@ -75,11 +75,10 @@ static void command_usage(FILE *f, const struct command_help *c)
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "Usage: hydroshell COMMAND [OPTIONS]\n"
-            "Water impact of an elastic cylindrical shell on a thin layer (Korobkin's model).\n"
-            "\n"
-            "Commands (hydroshell COMMAND --help for one):\n");
+    fprintf(f, "Usage: hydroshell COMMAND [OPTIONS]\n"
+               "Water impact of an elastic cylindrical shell on a thin layer (Korobkin's model).\n"
+               "\n"
+               "Commands (hydroshell COMMAND --help for one):\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         const struct command_help *c = &commands[i];
         fprintf(f, "  %s\n", c->usage);
@@ -90,13 +89,12 @@ static void usage(FILE *f)
             p += n + (nl != NULL);
         }
     }
-    fprintf(f,
-            "  --help        this text;  --version  the version\n"
-            "\n"
-            "Exit status: 0 success; 1 error (bad config, unwritable output, a file in use or\n"
-            "damaged, ...); 2 bad usage; 3 some runs failed (recorded in OUT); 130 interrupted\n"
-            "by SIGINT/SIGTERM (resume with --resume).\n"
-            "Documentation: docs/config.md, docs/output.md, docs/parallel.md.\n");
+    fprintf(f, "  --help        this text;  --version  the version\n"
+               "\n"
+               "Exit status: 0 success; 1 error (bad config, unwritable output, a file in use or\n"
+               "damaged, ...); 2 bad usage; 3 some runs failed (recorded in OUT); 130 interrupted\n"
+               "by SIGINT/SIGTERM (resume with --resume).\n"
+               "Documentation: docs/config.md, docs/output.md, docs/parallel.md.\n");
 }
 
 static int die_usage(const char *fmt, const char *arg)
@@ -131,13 +129,18 @@ static void describe_solver(const hs_case *c, char *integ, size_t ilen, char *to
     hs_run_options_resolve(&ro, &nd, &c->model);
     if (ro.integrator == HS_INTEGRATOR_RK4) {
         snprintf(integ, ilen, "%s", hs_integrator_name(ro.integrator));
-        if (!isnan(c->time_step)) snprintf(tol, tlen, "step %.4g s", c->time_step);
-        else if (c->run.rk4_step > 0) snprintf(tol, tlen, "step %.4g h'/V", c->run.rk4_step);
-        else snprintf(tol, tlen, "step automatic (%.4g h'/V)", ro.rk4_step);
+        if (!isnan(c->time_step))
+            snprintf(tol, tlen, "step %.4g s", c->time_step);
+        else if (c->run.rk4_step > 0)
+            snprintf(tol, tlen, "step %.4g h'/V", c->run.rk4_step);
+        else
+            snprintf(tol, tlen, "step automatic (%.4g h'/V)", ro.rk4_step);
     } else if (ro.integrator == HS_INTEGRATOR_EXPONENTIAL) {
         snprintf(integ, ilen, "exp/%s", hs_expo_scheme_name(ro.expo_scheme));
-        if (ro.rk4_step > 0) snprintf(tol, tlen, "step %.4g h'/V", ro.rk4_step);
-        else snprintf(tol, tlen, "rtol %.3g", ro.rtol);
+        if (ro.rk4_step > 0)
+            snprintf(tol, tlen, "step %.4g h'/V", ro.rk4_step);
+        else
+            snprintf(tol, tlen, "rtol %.3g", ro.rtol);
     } else {
         snprintf(integ, ilen, "%s/%s", hs_method_name(ro.method), hs_linear_solver_name(ro.linear_solver));
         snprintf(tol, tlen, "rtol %.3g", ro.rtol);
@@ -208,8 +211,7 @@ static void progress(void *ctx, const hs_progress *p)
         const hs_batch_run_info *d = p->done;
         if (ps->tty) fprintf(stderr, "\r\033[K");
         fprintf(stderr, "[%zu/%zu] %s: %s, %s at %.4g ms (%.2f s)\n", p->index + 1, p->count, d->name,
-                hs_run_status_name(d->status),
-                hs_regime_name(d->regime), d->end_time * 1e3, d->wall_seconds);
+                hs_run_status_name(d->status), hs_regime_name(d->regime), d->end_time * 1e3, d->wall_seconds);
         return;
     }
     if (!ps->tty || t - ps->last < 0.2) return;
@@ -340,7 +342,8 @@ static int report(const hs_batch_summary *sum, const char *out, int status, cons
     }
     if (sum->partial) {
         fprintf(stderr, "hydroshell: interrupted; results so far in %s.partial (continue with --resume)%s%s%s\n", out,
-                sum->kept ? "; " : "", sum->kept ? out : "", sum->kept ? ", the earlier results, is kept until then" : "");
+                sum->kept ? "; " : "", sum->kept ? out : "",
+                sum->kept ? ", the earlier results, is kept until then" : "");
         return EXIT_INTERRUPTED;
     }
     return sum->failed ? EXIT_RUNS_FAILED : EXIT_OK;
@@ -371,9 +374,16 @@ static int cmd_run(int argc, char **argv, int rank, int size)
     }
     catch_signals();
     progress_state ps = {.tty = isatty(STDERR_FILENO), .quiet = a.quiet, .start = now()};
-    const hs_batch_options bo = {.output = a.out, .force = a.force, .resume = a.resume, .only = a.only,
-                                 .n_only = a.n_only, .shard_index = a.shard_i, .shard_count = a.shard_n,
-                                 .progress = progress, .progress_ctx = &ps, .interrupt = &interrupted};
+    const hs_batch_options bo = {.output = a.out,
+                                 .force = a.force,
+                                 .resume = a.resume,
+                                 .only = a.only,
+                                 .n_only = a.n_only,
+                                 .shard_index = a.shard_i,
+                                 .shard_count = a.shard_n,
+                                 .progress = progress,
+                                 .progress_ctx = &ps,
+                                 .interrupt = &interrupted};
     hs_batch_summary sum;
     /* the runs, then the maps (docs/config.md, "Maps") */
     const int s = hs_study_run(st, &bo, size > 1, &sum, msg, sizeof msg);
@@ -399,12 +409,15 @@ static int cmd_merge(int argc, char **argv)
     size_t n = 0;
     if (in == NULL) return EXIT_ERROR;
     for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--force") == 0) force = 1;
+        if (strcmp(argv[i], "--force") == 0)
+            force = 1;
         else if (argv[i][0] == '-' && argv[i][1] != '\0') {
             free(in);
             return die_usage("merge: unknown option '%s'", argv[i]);
-        } else if (out == NULL) out = argv[i];
-        else in[n++] = argv[i];
+        } else if (out == NULL)
+            out = argv[i];
+        else
+            in[n++] = argv[i];
     }
     if (out == NULL || n == 0) {
         free(in);
@@ -426,11 +439,16 @@ static int cmd_salvage(int argc, char **argv)
     int force = 0;
     const char *in = NULL, *out = NULL;
     for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--force") == 0) force = 1;
-        else if (argv[i][0] == '-' && argv[i][1] != '\0') return die_usage("salvage: unknown option '%s'", argv[i]);
-        else if (in == NULL) in = argv[i];
-        else if (out == NULL) out = argv[i];
-        else return die_usage("salvage: one damaged file and one new file only (extra '%s')", argv[i]);
+        if (strcmp(argv[i], "--force") == 0)
+            force = 1;
+        else if (argv[i][0] == '-' && argv[i][1] != '\0')
+            return die_usage("salvage: unknown option '%s'", argv[i]);
+        else if (in == NULL)
+            in = argv[i];
+        else if (out == NULL)
+            out = argv[i];
+        else
+            return die_usage("salvage: one damaged file and one new file only (extra '%s')", argv[i]);
     }
     if (out == NULL) return die_usage("%s", "salvage needs DAMAGED and OUT");
     char msg[1024];
@@ -444,7 +462,8 @@ static int cmd_salvage(int argc, char **argv)
         printf("%-20s %s%s%s\n", x->name, x->copied ? "copied" : "not copied", x->copied ? "" : ": ", x->why);
     }
     printf("%zu of %zu runs copied into %s; the others are pending (hydroshell run CONFIG -o %s --resume "
-           "computes them)\n", rep.copied, rep.n, out, out);
+           "computes them)\n",
+           rep.copied, rep.n, out, out);
     if (rep.note[0]) fprintf(stderr, "hydroshell: note: %s\n", rep.note);
     hs_salvage_report_free(&rep);
     return EXIT_OK;

@@ -1,7 +1,7 @@
 #include "hydroshell/error.h"
 
-#include <stdarg.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -41,8 +41,8 @@ int hs_check_fail(const char *name, const char **field, char *msg, size_t len, c
     return HS_EINVAL;
 }
 
-int hs_check_range(double v, double lo, double hi, int lo_open, int hi_open, const char *name,
-                   const char *unit, const char **field, char *msg, size_t len)
+int hs_check_range(double v, double lo, double hi, int lo_open, int hi_open, const char *name, const char *unit,
+                   const char **field, char *msg, size_t len)
 {
     const int above = lo_open ? v > lo : v >= lo, below = hi_open ? v < hi : v <= hi;
     if (isfinite(v) && above && below) return HS_SUCCESS;

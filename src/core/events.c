@@ -28,8 +28,7 @@ int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g, do
     return HS_SUCCESS;
 }
 
-int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const double *y,
-                       double *g)
+int hs_event_functions(hs_model *m, const hs_run_options *opt, double t, const double *y, double *g)
 {
     int s = hs_model_kinematics(m, t, y);
     double lowest;

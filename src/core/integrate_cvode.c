@@ -21,7 +21,7 @@
 typedef struct cv_run {
     hsi_run_ctx *ctx;
     hs_jacobian *jac;
-    long jac_rhs;     /* right-hand sides spent in hs_jacobian_eval */
+    long jac_rhs; /* right-hand sides spent in hs_jacobian_eval */
     char message[200];
     SUNContext sctx;
     N_Vector y, atol;
@@ -58,8 +58,7 @@ static int cv_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
     return 0;
 }
 
-static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1, N_Vector t2,
-                  N_Vector t3)
+static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1, N_Vector t2, N_Vector t3)
 {
     (void)t1, (void)t2, (void)t3;
     cv_run *d = ud;

@@ -29,7 +29,7 @@
 
 enum { TAU_HALF = 0, TAU_FULL = 1, TAU_DENSE = 2, NTAU = 3 };
 enum { NU = 0, NA, NB, NC, ND, NEND, NNV }; /* the N vectors of one step */
-enum { RECENT = 4 };                       /* steps in the refresh rule's current cost */
+enum { RECENT = 4 };                        /* steps in the refresh rule's current cost */
 
 /* The work since the last basis refresh (maintain_basis). */
 typedef struct basis_cost {
@@ -44,19 +44,19 @@ typedef struct expo {
     const hs_run_options *o;
     hsi_modal *basis; /* NULL for the rigid circle */
     hs_expo_scheme scheme;
-    size_t n;        /* physical state size */
-    size_t nq;       /* modal coordinates (0 for the rigid circle) */
-    size_t nz;       /* 2 nq + 1 */
+    size_t n;  /* physical state size */
+    size_t nq; /* modal coordinates (0 for the rigid circle) */
+    size_t nz; /* 2 nq + 1 */
     size_t nm;
-    size_t ic;       /* c in the physical state */
+    size_t ic; /* c in the physical state */
     double *al[NTAU][HS_PHI_ORDER], *be[NTAU][HS_PHI_ORDER];
     double tau[NTAU];
     double *z, *z1, *zs[4], *zt; /* modal states: start, end, stages, dense */
     double *N[NNV];              /* forces n_k (nq) and the rate of s (1) */
     double *Nmid;                /* the midpoint value of the quadratic that interpolates N */
     double *y, *y1, *ydot, *ydot1, *ytmp, *ydtmp, *err;
-    double *M;                   /* mass at the end of the last step */
-    double t, h;                 /* the step last taken (dense output) */
+    double *M;   /* mass at the end of the last step */
+    double t, h; /* the step last taken (dense output) */
     long rhs, roots, refreshes, rejected;
     basis_cost cost;
     double refresh_rhs; /* a refresh's cost in right-hand sides (maintain_basis) */
@@ -162,8 +162,7 @@ static int refresh(expo *e)
 
 /* ---- One step ------------------------------------------------------------------------------ */
 
-static void combine_final(const expo *e, const double *Nu, const double *Nmid, const double *Nc, double h,
-                          double *z1)
+static void combine_final(const expo *e, const double *Nu, const double *Nmid, const double *Nc, double h, double *z1)
 {
     /* the exponential quadrature of the quadratic through N(0) = Nu, N(1/2) = Nmid, N(1) = Nc:
      * b1 = phi1 - 3 phi2 + 4 phi3, b_mid = 4 phi2 - 8 phi3, b_end = 4 phi3 - phi2 */

@@ -36,8 +36,7 @@ static int rk4_step(rk4_work *w, double t, const double *y, const double *k1, do
     for (size_t i = 0; i < n; i++) w->tmp[i] = y[i] + h * w->k3[i];
     if ((s = hs_model_rhs(w->m, t + h, w->tmp, w->k4))) return s;
     w->rhs += 3;
-    for (size_t i = 0; i < n; i++)
-        y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * (w->k2[i] + w->k3[i]) + w->k4[i]);
+    for (size_t i = 0; i < n; i++) y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * (w->k2[i] + w->k3[i]) + w->k4[i]);
     return HS_SUCCESS;
 }
 
@@ -60,8 +59,8 @@ static int roots_at(rk4_work *w, const hs_run_options *o, double t, const double
 }
 
 /* Bisection for root r inside [0, h] of the step from (t, y): g_r(0) > 0 >= g_r(h). */
-static int locate(rk4_work *w, const hs_run_options *o, int r, double t, const double *y,
-                  const double *k1, double h, double *s_out, double *ys)
+static int locate(rk4_work *w, const hs_run_options *o, int r, double t, const double *y, const double *k1, double h,
+                  double *s_out, double *ys)
 {
     double lo = 0.0, hi = h, g[HS_NROOTS];
     while (hi - lo > o->event_tolerance * fmax(1.0, t)) {
@@ -105,8 +104,7 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
     while (!s) {
         if (hsi_run_interrupted(ctx)) break;
         if (steps >= o->max_steps) {
-            snprintf(res->message, sizeof res->message, "RK4: max_steps (%ld) reached at t = %.9g",
-                     o->max_steps, t);
+            snprintf(res->message, sizeof res->message, "RK4: max_steps (%ld) reached at t = %.9g", o->max_steps, t);
             break;
         }
         const double h = fmin(fmin(o->rk4_step, kappa * t), o->t_end - t);

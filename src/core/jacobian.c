@@ -113,8 +113,8 @@ size_t hs_jacobian_nnz(const hs_jacobian *j) { return j->nnz; }
 const size_t *hs_jacobian_colptr(const hs_jacobian *j) { return j->colptr; }
 const size_t *hs_jacobian_rowind(const hs_jacobian *j) { return j->rowind; }
 
-int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, const double *fy,
-                     double *values, long *nrhs)
+int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, const double *fy, double *values,
+                     long *nrhs)
 {
     const hs_layout *l = &j->l;
     const hs_nondim *nd = hs_model_nondim(m);

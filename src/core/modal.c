@@ -11,15 +11,15 @@
 struct hsi_modal {
     size_t nm, nq;
     hsi_lapack_int n, lwork, liwork;
-    double *K;        /* Kf, nq x nq (symmetric, so row- and column-major alike) */
-    double *phi;      /* eigenvectors, column-major: phi_k at phi + k nq */
-    double *P;        /* Phi^T Mf0, column-major nq x nq */
-    double *w, *w2;   /* omega_k, omega_k^2 */
-    double *lam;      /* omega_k^2 before the rigid mode's round-off is clipped */
-    double *delta;    /* phi_k^T (M - M0) phi_k of the last drift evaluation */
-    double *M0;       /* M at the build, nm x nm */
-    double *A, *B;    /* LAPACK's copies of Kf and Mf0 */
-    double *dM, *X;   /* drift: M - M0 (nm x nm) and (M - M0) Phi_a (nm x nq) */
+    double *K;      /* Kf, nq x nq (symmetric, so row- and column-major alike) */
+    double *phi;    /* eigenvectors, column-major: phi_k at phi + k nq */
+    double *P;      /* Phi^T Mf0, column-major nq x nq */
+    double *w, *w2; /* omega_k, omega_k^2 */
+    double *lam;    /* omega_k^2 before the rigid mode's round-off is clipped */
+    double *delta;  /* phi_k^T (M - M0) phi_k of the last drift evaluation */
+    double *M0;     /* M at the build, nm x nm */
+    double *A, *B;  /* LAPACK's copies of Kf and Mf0 */
+    double *dM, *X; /* drift: M - M0 (nm x nm) and (M - M0) Phi_a (nm x nq) */
     double *work;
     hsi_lapack_int *iwork;
 };
@@ -49,8 +49,8 @@ int hsi_modal_alloc(const hs_nondim *nd, hsi_modal **out)
     b->X = calloc(nm * nq, sizeof *b->X);
     b->work = calloc((size_t)b->lwork, sizeof *b->work);
     b->iwork = calloc((size_t)b->liwork, sizeof *b->iwork);
-    if (!b->K || !b->phi || !b->P || !b->w || !b->w2 || !b->lam || !b->delta || !b->M0 || !b->A || !b->B || !b->dM || !b->X ||
-        !b->work || !b->iwork) {
+    if (!b->K || !b->phi || !b->P || !b->w || !b->w2 || !b->lam || !b->delta || !b->M0 || !b->A || !b->B || !b->dM ||
+        !b->X || !b->work || !b->iwork) {
         hsi_modal_free(b);
         return HS_ENOMEM;
     }
@@ -101,8 +101,8 @@ int hsi_modal_build(hsi_modal *b, const double *M)
     for (size_t i = nm; i < nq; i++) b->B[i * nq + i] = 1.0;
     const hsi_lapack_int itype = 1;
     hsi_lapack_int info = 0;
-    dsygvd_(&itype, "V", "L", &b->n, b->A, &b->n, b->B, &b->n, b->w2, b->work, &b->lwork, b->iwork,
-            &b->liwork, &info, 1, 1);
+    dsygvd_(&itype, "V", "L", &b->n, b->A, &b->n, b->B, &b->n, b->w2, b->work, &b->lwork, b->iwork, &b->liwork, &info,
+            1, 1);
     if (info != 0) return HS_ESINGULAR;
     memcpy(b->phi, b->A, nq * nq * sizeof *b->phi);
     /* the rigid mode comes out at +-1e-11 or so: as an oscillator it is a free mass */
@@ -126,8 +126,8 @@ static void matvecs(const hsi_modal *b, const double *A, int ncol, const double 
 {
     const hsi_lapack_int n = b->n, inc = 1;
     const double one = 1.0, zero = 0.0;
-    for (int j = 0; j < ncol; j++) dgemv_("N", &n, &n, &one, A, &n, z + (size_t)j * b->nq, &inc, &zero,
-                                          x + (size_t)j * b->nq, &inc, 1);
+    for (int j = 0; j < ncol; j++)
+        dgemv_("N", &n, &n, &one, A, &n, z + (size_t)j * b->nq, &inc, &zero, x + (size_t)j * b->nq, &inc, 1);
 }
 
 void hsi_modal_to_phys(const hsi_modal *b, int ncol, const double *z, double *x) { matvecs(b, b->phi, ncol, z, x); }

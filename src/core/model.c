@@ -20,26 +20,26 @@ struct hs_model {
     hs_model_options opt;
     hs_layout lay;
     int N, Q;
-    size_t nq;  /* Q rounded up to a multiple of 8: the row stride of the tables */
-    size_t nm;  /* N + 1 */
+    size_t nq; /* Q rounded up to a multiple of 8: the row stride of the tables */
+    size_t nm; /* N + 1 */
 
-    double *block; /* the single allocation everything below lives in */
-    double *z, *w; /* Gauss-Legendre rule on [-1, 1] */
-    double *xi, *om; /* nodes and weights on [0, c] */
-    double *ctab, *stab; /* cos(k xi/R), sin(k xi/R) for k = 0..N, row k at k*nq */
-    double *rprev, *rcur; /* rolling rows of the cosine recurrence for k = N+1..2N */
-    double *H, *invH, *ft, *U; /* gap, 1/H, f_t, U(xi; a') at the nodes */
+    double *block;              /* the single allocation everything below lives in */
+    double *z, *w;              /* Gauss-Legendre rule on [-1, 1] */
+    double *xi, *om;            /* nodes and weights on [0, c] */
+    double *ctab, *stab;        /* cos(k xi/R), sin(k xi/R) for k = 0..N, row k at k*nq */
+    double *rprev, *rcur;       /* rolling rows of the cosine recurrence for k = N+1..2N */
+    double *H, *invH, *ft, *U;  /* gap, 1/H, f_t, U(xi; a') at the nodes */
     double *wA, *wB, *wx, *wxx; /* node weights of the K and S moments (wxx = wx xi) */
-    double *moment; /* C_k = int_0^c cos(k xi/R)/H, k = 0..2N */
-    double *kaa, *kab, *kbb; /* stiffness blocks, eqs (23)-(24) */
-    double *K;   /* eq (20) */
-    double *G;   /* diag(1/2, 1, ...) S: symmetric, positive semi-definite */
-    double *L;   /* Cholesky factor of diag(1/2, 1, ...) + gamma G */
-    double *acc; /* a'' */
-    double *a, *da; /* a and a' of the current point */
-    double *bcur;   /* b of the current point, b_n at n (b_0 = 0) */
-    double *rinv;   /* 1/n, n = 1..N (rinv[0] = 0) */
-    double *zunit;  /* a'' answering a unit downward body force alone (imposed speed) */
+    double *moment;             /* C_k = int_0^c cos(k xi/R)/H, k = 0..2N */
+    double *kaa, *kab, *kbb;    /* stiffness blocks, eqs (23)-(24) */
+    double *K;                  /* eq (20) */
+    double *G;                  /* diag(1/2, 1, ...) S: symmetric, positive semi-definite */
+    double *L;                  /* Cholesky factor of diag(1/2, 1, ...) + gamma G */
+    double *acc;                /* a'' */
+    double *a, *da;             /* a and a' of the current point */
+    double *bcur;               /* b of the current point, b_n at n (b_0 = 0) */
+    double *rinv;               /* 1/n, n = 1..N (rinv[0] = 0) */
+    double *zunit;              /* a'' answering a unit downward body force alone (imposed speed) */
 
     /* Wagner's flow: the plate's tables, dG/dc, the potentials of one point */
     hsi_wagner *wagner;
@@ -56,8 +56,8 @@ struct hs_model {
 
 hs_model_options hs_model_options_default(void)
 {
-    return (hs_model_options){.structure = HS_STRUCTURE_ELASTIC, .motion = HS_MOTION_FREE,
-                              .quadrature_nodes = HS_QUADRATURE_DEFAULT};
+    return (hs_model_options){
+        .structure = HS_STRUCTURE_ELASTIC, .motion = HS_MOTION_FREE, .quadrature_nodes = HS_QUADRATURE_DEFAULT};
 }
 
 int hs_model_options_check(const hs_model_options *o, const char **field, char *msg, size_t msglen)
@@ -68,7 +68,8 @@ int hs_model_options_check(const hs_model_options *o, const char **field, char *
         return hs_check_fail("motion", field, msg, msglen, "unknown motion %d", (int)o->motion);
     if ((unsigned)o->flow >= HS_FLOW_COUNT)
         return hs_check_fail("flow", field, msg, msglen, "unknown flow %d", (int)o->flow);
-    if (o->quadrature_nodes != 0 && (o->quadrature_nodes < HS_QUADRATURE_MIN || o->quadrature_nodes > HS_QUADRATURE_MAX))
+    if (o->quadrature_nodes != 0 &&
+        (o->quadrature_nodes < HS_QUADRATURE_MIN || o->quadrature_nodes > HS_QUADRATURE_MAX))
         return hs_check_fail("quadrature_nodes", field, msg, msglen,
                              "quadrature_nodes = %d is out of range: it must lie in [%d, %d] (or 0: %d)",
                              o->quadrature_nodes, HS_QUADRATURE_MIN, HS_QUADRATURE_MAX, HS_QUADRATURE_DEFAULT);
@@ -104,7 +105,8 @@ static hs_layout layout_for(hs_structure structure, size_t N)
     if (structure == HS_STRUCTURE_RIGID) return (hs_layout){.c = 0, .size = 1};
     if (structure == HS_STRUCTURE_RIGID_FREE) return (hs_layout){.a = 0, .da = 1, .c = 2, .size = 3};
     const size_t nm = N + 1;
-    return (hs_layout){.a = 0, .b = nm, .da = nm + N, .db = 2 * nm + N, .c = 2 * nm + 2 * N, .size = 2 * nm + 2 * N + 1};
+    return (hs_layout){
+        .a = 0, .b = nm, .da = nm + N, .db = 2 * nm + N, .c = 2 * nm + 2 * N, .size = 2 * nm + 2 * N + 1};
 }
 
 /* Every array of the model in one block, each padded to 8 doubles (64 bytes) so rows stay
@@ -175,8 +177,7 @@ static int alloc_wagner(hs_model *m, char *msg, size_t msglen)
     return HS_SUCCESS;
 }
 
-int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg,
-                   size_t msglen)
+int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **out, char *msg, size_t msglen)
 {
     if (out == NULL || nd == NULL) return hs_error(msg, msglen, HS_EINVAL, "no parameters given");
     *out = NULL;
@@ -253,10 +254,7 @@ int hs_model_rigid_start(const hs_model *m, double t0, double *y)
 
 /* Circle part of eq (17): R - sqrt(R^2 - x^2), written as x^2 / (R + sqrt(R^2 - x^2)) to keep
  * its relative accuracy at small x, where the start happens. */
-static double circle_sag(double R, double x)
-{
-    return x * x / (R + sqrt((R - x) * (R + x)));
-}
+static double circle_sag(double R, double x) { return x * x / (R + sqrt((R - x) * (R + x))); }
 
 /* H, f_t, U(x; a') and U(x; a'') at one point, for either structure: eqs (17)-(18) with
  * libm's trigonometric functions (used off the quadrature nodes, for output). */
@@ -506,8 +504,7 @@ static void build_added_mass(hs_model *m)
     double *G = m->G;
     G[0] = g00 / (2.0 * HS_PI * R);
     const double *rinv = m->rinv;
-    for (size_t n = 1; n < nm; n++)
-        G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nq) * rinv[n] * (1.0 / HS_PI);
+    for (size_t n = 1; n < nm; n++) G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nq) * rinv[n] * (1.0 / HS_PI);
     const double Rpi = R / HS_PI;
     for (size_t i = 1; i < nm; i++) {
         const double ri = Rpi * rinv[i];
@@ -649,8 +646,10 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
     m->body_force = 0.0;
     if (m->opt.structure == HS_STRUCTURE_RIGID) {
         /* no added mass: the rigid circle's speed is given */
-        if (m->opt.flow == HS_FLOW_WAGNER) wagner_hydro(m);
-        else build_projection(m);
+        if (m->opt.flow == HS_FLOW_WAGNER)
+            wagner_hydro(m);
+        else
+            build_projection(m);
         ydot[l->c] = m->flow.c_dot;
         return HS_SUCCESS;
     }
@@ -674,8 +673,7 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
 
     memcpy(ydot + l->a, y + l->da, nm * sizeof *ydot);
     memcpy(ydot + l->b, y + l->db, (nm - 1) * sizeof *ydot);
-    for (size_t n = 1; n < nm; n++)
-        ydot[l->db + n - 1] = -(m->kab[n] * m->a[n] + m->kbb[n] * m->bcur[n]);
+    for (size_t n = 1; n < nm; n++) ydot[l->db + n - 1] = -(m->kab[n] * m->a[n] + m->kbb[n] * m->bcur[n]);
     if (m->opt.motion == HS_MOTION_CONSTANT_VELOCITY) {
         double *z = m->zunit;
         memset(z, 0, nm * sizeof *z);
@@ -695,10 +693,7 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
 
 const hs_flow *hs_model_flow(const hs_model *m) { return &m->flow; }
 
-double hs_model_shape(const hs_model *m, double x)
-{
-    return kinematics_at(m, fabs(x), 0).H - 1.0;
-}
+double hs_model_shape(const hs_model *m, double x) { return kinematics_at(m, fabs(x), 0).H - 1.0; }
 
 /* u is odd in x: U(-x) = -U(x), H(-x) = H(x). Under Wagner's flow the horizontal velocity
  * phi_x on the plate, sum_j a_j' d(phi_j)/dx, singular at the contact point (NaN there). */
@@ -739,8 +734,7 @@ const double *hs_model_acceleration(const hs_model *m)
 
 static int has_acceleration(const hs_model *m)
 {
-    return m->opt.structure == HS_STRUCTURE_RIGID ? m->point >= POINT_PROJECTED
-                                                  : m->point == POINT_ACCELERATION;
+    return m->opt.structure == HS_STRUCTURE_RIGID ? m->point >= POINT_PROJECTED : m->point == POINT_ACCELERATION;
 }
 
 /* Wagner's pressure at 0 <= x < c (docs/wagner.md, W13): p = -phi_t at fixed x,

@@ -13,10 +13,7 @@ static const hs_material materials[] = {
 
 size_t hs_material_count(void) { return sizeof materials / sizeof materials[0]; }
 
-const hs_material *hs_material_get(size_t i)
-{
-    return i < hs_material_count() ? &materials[i] : NULL;
-}
+const hs_material *hs_material_get(size_t i) { return i < hs_material_count() ? &materials[i] : NULL; }
 
 const hs_material *hs_material_find(const char *name)
 {
@@ -61,8 +58,8 @@ int hs_params_check(const hs_params *p, const char **field, char *msg, size_t le
             return HS_EINVAL;
     if (hs_check_range(p->poisson_ratio, -1.0, 0.5, 1, 1, "poisson_ratio", "1", field, msg, len)) return HS_EINVAL;
     if (!(p->thickness < p->radius))
-        return hs_check_fail("thickness", field, msg, len,
-                             "thickness (%g m) must be smaller than the radius (%g m)", p->thickness, p->radius);
+        return hs_check_fail("thickness", field, msg, len, "thickness (%g m) must be smaller than the radius (%g m)",
+                             p->thickness, p->radius);
     /* the model is one of a thin layer (R = radius / depth large); a layer as deep as the
      * shell is wide leaves nothing of it, and the start state falls outside the geometry */
     if (!(p->depth < p->radius))
@@ -86,8 +83,7 @@ int hs_params_nondim(const hs_params *p, hs_nondim *nd, char *msg, size_t len)
     const double h0_over_hp = p->thickness / p->depth;
     nd->R = R;
     nd->alpha = p->youngs_modulus / (p->shell_density * R * R * V2 * plate);
-    nd->beta = p->youngs_modulus * h0_over_hp * h0_over_hp /
-               (12.0 * p->shell_density * R * R * R * R * V2 * plate);
+    nd->beta = p->youngs_modulus * h0_over_hp * h0_over_hp / (12.0 * p->shell_density * R * R * R * R * V2 * plate);
     nd->gamma = p->water_density * p->depth / (p->shell_density * p->thickness);
     nd->modes = p->modes;
     nd->thickness = h0_over_hp;

@@ -110,8 +110,8 @@ static int check_common(const hs_run_options *o, const hs_model_options *mo, con
         return hs_check_fail("max_steps", f, msg, len, "max_steps = %ld is out of range: it must be at least 1",
                              o->max_steps);
     if (o->max_order < 0 || o->max_order > 12)
-        return hs_check_fail("max_order", f, msg, len, "max_order = %d is out of range: it must lie in [1, 12] (or 0: CVODE's)",
-                             o->max_order);
+        return hs_check_fail("max_order", f, msg, len,
+                             "max_order = %d is out of range: it must lie in [1, 12] (or 0: CVODE's)", o->max_order);
     if (o->n_snapshot_times > 0 && o->snapshot_times == NULL)
         return hs_check_fail("snapshot_times", f, msg, len, "snapshot_times is NULL");
     for (size_t i = 0; i < o->n_snapshot_times; i++)
@@ -120,8 +120,8 @@ static int check_common(const hs_run_options *o, const hs_model_options *mo, con
     return HS_SUCCESS;
 }
 
-int hs_run_options_check(const hs_run_options *opt, const hs_nondim *nd, const hs_model_options *mo,
-                         const char **field, char *msg, size_t msglen)
+int hs_run_options_check(const hs_run_options *opt, const hs_nondim *nd, const hs_model_options *mo, const char **field,
+                         char *msg, size_t msglen)
 {
     hs_run_options o = *opt;
     hs_run_options_resolve(&o, nd, mo);
@@ -132,8 +132,8 @@ int hs_run_options_check(const hs_run_options *opt, const hs_nondim *nd, const h
     if (!s && !(sqrt(6.0 * nd->R * o.t0) < nd->R * o.max_contact_angle))
         s = hs_check_fail("max_contact_angle", field, msg, msglen,
                           "the start's contact half-width sqrt(6 R t0) = %g h' is beyond the limit R max_contact_angle "
-                          "= %g h': raise max_contact_angle or lower t0", sqrt(6.0 * nd->R * o.t0),
-                          nd->R * o.max_contact_angle);
+                          "= %g h': raise max_contact_angle or lower t0",
+                          sqrt(6.0 * nd->R * o.t0), nd->R * o.max_contact_angle);
     if (!s && steppers[o.integrator]->check) s = steppers[o.integrator]->check(&o, nd, mo, field, msg, msglen);
     return s;
 }
@@ -293,8 +293,8 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     hs_run_options *o = &res->options;
     *o = opt ? *opt : hs_run_options_default();
     hs_run_options_resolve(o, hs_model_nondim(m), hs_model_options_get(m));
-    int s = hs_run_options_check(o, hs_model_nondim(m), hs_model_options_get(m), NULL, res->message,
-                                 sizeof res->message);
+    int s =
+        hs_run_options_check(o, hs_model_nondim(m), hs_model_options_get(m), NULL, res->message, sizeof res->message);
     if (s) return s;
     if (!(sample_interval >= 0.0))
         return hs_error(res->message, sizeof res->message, HS_EINVAL, "sample interval must be >= 0");

@@ -16,12 +16,12 @@ typedef struct hsi_run_ctx {
     size_t next_snapshot;    /* index of the next snapshot time */
     double next_out;         /* the next output time: min(next_sample_grid, next snapshot) */
     double last_sample;      /* time of the last sample taken */
-    size_t n;           /* state size */
-    double *work;       /* n doubles of scratch for the sampler */
+    size_t n;                /* state size */
+    double *work;            /* n doubles of scratch for the sampler */
     hs_run_result *res;
     int observer_stopped;
-    int interrupted;    /* opt->interrupt was seen set (hsi_run_interrupted) */
-    double min_gap;     /* smallest min over [0, c] of H noted so far (hsi_run_note_gap) */
+    int interrupted; /* opt->interrupt was seen set (hsi_run_interrupted) */
+    double min_gap;  /* smallest min over [0, c] of H noted so far (hsi_run_note_gap) */
 } hsi_run_ctx;
 
 /* One integrator. resolve (optional) fills the automatic values of the options it owns; check

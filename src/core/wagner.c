@@ -10,8 +10,8 @@
 #include "hydroshell/params.h"
 
 struct hsi_wagner {
-    int N, K;        /* modes 0..N; odd k = 1, 3, ..., up to K (K odd) for any c < R */
-    size_t nk;       /* (K + 1) / 2: the row length of C and dC */
+    int N, K;  /* modes 0..N; odd k = 1, 3, ..., up to K (K odd) for any c < R */
+    size_t nk; /* (K + 1) / 2: the row length of C and dC */
     double R, c;
     int tables;      /* C, dC and len hold the current c */
     size_t *len;     /* coefficients of mode j that count at the current c (<= nk) */

@@ -8,13 +8,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "suggest.h"
+#include "batch_impl.h"
 #include "hydroshell/error.h"
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/output.h"
-#include "batch_impl.h"
 #include "lock.h"
 #include "output_impl.h"
+#include "suggest.h"
 
 /* What the observer needs to turn the model's point into a sample. */
 typedef struct recorder {
@@ -112,9 +112,13 @@ static int regular_or_absent(const char *path, char *msg, size_t msglen)
 {
     struct stat sb;
     if (lstat(path, &sb) != 0 || S_ISREG(sb.st_mode)) return HS_SUCCESS;
-    return hs_error(msg, msglen, HS_EINVAL, "%s is not a regular file (%s): hydroshell writes results only to regular "
-                    "files; nothing was changed", path, S_ISDIR(sb.st_mode) ? "a folder" : S_ISLNK(sb.st_mode) ? "a symbolic link"
-                    : "a device, FIFO or socket");
+    return hs_error(msg, msglen, HS_EINVAL,
+                    "%s is not a regular file (%s): hydroshell writes results only to regular "
+                    "files; nothing was changed",
+                    path,
+                    S_ISDIR(sb.st_mode)   ? "a folder"
+                    : S_ISLNK(sb.st_mode) ? "a symbolic link"
+                                          : "a device, FIFO or socket");
 }
 
 /* A new .partial: made complete (runs declared, flushed) under this process's own name, then
@@ -169,8 +173,10 @@ static int resume_from(const hs_study *st, const hs_batch_options *opt, const hs
     hs_results *r = NULL;
     char why[1024];
     if (hsi_results_open(src, 1, &r, why, sizeof why))
-        return hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s; nothing was changed (`hydroshell salvage %s NEW.h5` "
-                        "copies what can still be read of it; or move it away, or start over with --force)", why, src);
+        return hs_error(msg, msglen, HS_EINVAL,
+                        "cannot resume: %s; nothing was changed (`hydroshell salvage %s NEW.h5` "
+                        "copies what can still be read of it; or move it away, or start over with --force)",
+                        why, src);
     hsi_scan sc = {0};
     int s = hsi_results_scan(r, &sc, msg, msglen);
     const int id = s ? s : hsi_output_identity(r->file, src, st, sel->names, sel->n_table, shard, why, sizeof why);
@@ -179,16 +185,22 @@ static int resume_from(const hs_study *st, const hs_batch_options *opt, const hs
         char good[512];
         hsi_scan_names(&sc, HSI_RUN_GOOD, good, sizeof good);
         if (id == HSI_DAMAGED && sc.good)
-            s = hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s. Its %zu completed run%s that can still be read (%s) "
-                         "can be copied with `hydroshell salvage %s NEW.h5` and resumed from there; nothing was changed",
-                         why, sc.good, sc.good == 1 ? "" : "s", good, src);
+            s = hs_error(
+                msg, msglen, HS_EINVAL,
+                "cannot resume: %s. Its %zu completed run%s that can still be read (%s) "
+                "can be copied with `hydroshell salvage %s NEW.h5` and resumed from there; nothing was changed",
+                why, sc.good, sc.good == 1 ? "" : "s", good, src);
         else if (id == HSI_DAMAGED)
-            s = hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s, and no completed run can be read from it; nothing "
-                         "was changed", why);
+            s = hs_error(msg, msglen, HS_EINVAL,
+                         "cannot resume: %s, and no completed run can be read from it; nothing "
+                         "was changed",
+                         why);
         else
-            s = hs_error(msg, msglen, HS_EINVAL, "cannot resume: %s; nothing was changed (resume with the config it was "
+            s = hs_error(msg, msglen, HS_EINVAL,
+                         "cannot resume: %s; nothing was changed (resume with the config it was "
                          "written from, write elsewhere with -o, or start over with --force, which keeps %s until the "
-                         "new batch has ended)", why, opt->output);
+                         "new batch has ended)",
+                         why, opt->output);
     }
     if (!s && (sc.damaged || !r->listed || !r->table)) {
         /* a new .partial from the sound runs; the damaged file is kept beside it */
@@ -218,8 +230,9 @@ static int resume_from(const hs_study *st, const hs_batch_options *opt, const hs
             for (size_t i = 0; i < sc.n && !first; i++)
                 if (sc.runs[i].state == HSI_RUN_DAMAGED) first = &sc.runs[i];
             if (first)
-                snprintf(notice, nlen, "%s: run%s %s damaged (%s: %s) and computed again; the damaged file is kept as %s",
-                         src, sc.damaged == 1 ? "" : "s", bad, first->name, first->why, keep);
+                snprintf(notice, nlen,
+                         "%s: run%s %s damaged (%s: %s) and computed again; the damaged file is kept as %s", src,
+                         sc.damaged == 1 ? "" : "s", bad, first->name, first->why, keep);
             else
                 snprintf(notice, nlen, "%s: %s; rebuilt from its %zu sound runs, the damaged file kept as %s", src,
                          rwhy, sc.good, keep);
@@ -250,8 +263,10 @@ int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_se
     if (opt->resume && src) {
         s = resume_from(st, opt, sel, src, partial, o, notice, nlen, msg, msglen);
     } else if (src && !opt->force && !opt->resume) {
-        return hs_error(msg, msglen, HS_EINVAL, "%s exists; use --resume to continue it, or --force to start over (an "
-                        "existing %s is replaced only when the new batch has ended)", src, out);
+        return hs_error(msg, msglen, HS_EINVAL,
+                        "%s exists; use --resume to continue it, or --force to start over (an "
+                        "existing %s is replaced only when the new batch has ended)",
+                        src, out);
     } else {
         s = create_partial(st, sel, partial, o, msg, msglen);
     }
@@ -283,7 +298,10 @@ static int recorder_alloc(recorder *r, const hs_case *c, const hs_nondim *nd, co
     const size_t N = (size_t)nd->modes, P = (size_t)c->n_probes, S = (size_t)c->snapshot_points;
     double *buf = calloc(3 * P + 2 * N + 1 + 4 * S, sizeof *buf);
     if (buf == NULL) return HS_ENOMEM;
-    *r = (recorder){.c = c, .nd = nd, .l = hs_model_layout(m), .opt = opt,
+    *r = (recorder){.c = c,
+                    .nd = nd,
+                    .l = hs_model_layout(m),
+                    .opt = opt,
                     .progress = {.index = index, .count = count, .name = c->name}};
     r->ein = buf, r->eout = buf + P, r->emem = buf + 2 * P;
     r->a = buf + 3 * P, r->b = r->a + N + 1;
@@ -295,7 +313,9 @@ static int recorder_alloc(recorder *r, const hs_case *c, const hs_nondim *nd, co
 static void outcome(const hs_case *c, const hs_run_result *res, const recorder *r, double T, hs_batch_run_info *info)
 {
     *info = (hs_batch_run_info){
-        .status = r->interrupted ? HS_RUN_INTERRUPTED : res->regime == HS_REGIME_FAILED ? HS_RUN_FAILED : HS_RUN_COMPLETED,
+        .status = r->interrupted                    ? HS_RUN_INTERRUPTED
+                  : res->regime == HS_REGIME_FAILED ? HS_RUN_FAILED
+                                                    : HS_RUN_COMPLETED,
         .regime = res->regime,
         .end_event = res->end.kind,
         .end_time = res->end.t * T,
@@ -355,7 +375,7 @@ int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_opti
 }
 
 int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
-                    size_t msglen)
+                     size_t msglen)
 {
     /* a run that could not start (bad parameters) is recorded with its attributes only */
     return hs_output_run_commit(o, info->name, has_data ? scratch : NULL, info->status, info->regime, info->end_event,
@@ -365,9 +385,12 @@ int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *sc
 int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info)
 {
     sum->runs[sum->n++] = *info;
-    if (info->status == HS_RUN_COMPLETED) sum->completed++;
-    else if (info->status == HS_RUN_FAILED) sum->failed++;
-    else if (info->status == HS_RUN_SKIPPED) sum->skipped++;
+    if (info->status == HS_RUN_COMPLETED)
+        sum->completed++;
+    else if (info->status == HS_RUN_FAILED)
+        sum->failed++;
+    else if (info->status == HS_RUN_SKIPPED)
+        sum->skipped++;
     else {
         sum->interrupted++;
         sum->partial = 1;
@@ -387,10 +410,13 @@ int hsi_batch_select(const hs_study *st, const hs_batch_options *opt, hsi_select
             const size_t d = hsi_edit_distance(opt->only[j], st->cases[i].name);
             if (d < bd) bd = d, best = st->cases[i].name;
         }
-        if (best) return hs_error(msg, msglen, HS_EINVAL, "--only %s: no such run in %s (did you mean %s?)", opt->only[j], st->path, best);
+        if (best)
+            return hs_error(msg, msglen, HS_EINVAL, "--only %s: no such run in %s (did you mean %s?)", opt->only[j],
+                            st->path, best);
         return hs_error(msg, msglen, HS_EINVAL, "--only %s: no such run in %s", opt->only[j], st->path);
     }
-    if (opt->shard_count < 0 || (opt->shard_count > 0 && (opt->shard_index < 0 || opt->shard_index >= opt->shard_count)))
+    if (opt->shard_count < 0 ||
+        (opt->shard_count > 0 && (opt->shard_index < 0 || opt->shard_index >= opt->shard_count)))
         return hs_error(msg, msglen, HS_EINVAL, "--shard %d/%d: want 0 <= i < n", opt->shard_index, opt->shard_count);
     const size_t cap = st->n ? st->n : 1;
     sel->table = calloc(cap, sizeof *sel->table);
@@ -441,8 +467,10 @@ int hsi_batch_check_output(const char *out, char *msg, size_t msglen)
     const char *base = strrchr(out, '/');
     base = base ? base + 1 : out;
     if (n == 0 || base[0] == '\0' || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
-        return hs_error(msg, msglen, HS_EINVAL, "the output \"%s\" names no file (a results file's name, e.g. "
-                        "study.h5)", out);
+        return hs_error(msg, msglen, HS_EINVAL,
+                        "the output \"%s\" names no file (a results file's name, e.g. "
+                        "study.h5)",
+                        out);
     return HS_SUCCESS;
 }
 
@@ -452,7 +480,8 @@ void hsi_batch_write_hint(char *msg, size_t msglen)
      * read-only checks of a resume do not look); a new file of its sound runs is the way on */
     if (strstr(msg, "(HDF5 error)") == NULL) return;
     const size_t n = strlen(msg);
-    snprintf(msg + n, msglen - n, "; `hydroshell salvage` copies its completed runs into a new file, which --resume "
+    snprintf(msg + n, msglen - n,
+             "; `hydroshell salvage` copies its completed runs into a new file, which --resume "
              "continues");
 }
 

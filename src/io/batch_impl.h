@@ -36,11 +36,11 @@ int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char 
  * *has_data whether the scratch file holds a run (not when it could not start). Nonzero only
  * for a write error (msg), which ends the batch. */
 int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
-                     hs_batch_run_info *info, int *has_data, char *msg, size_t msglen);
+                      hs_batch_run_info *info, int *has_data, char *msg, size_t msglen);
 
 /* Records a computed run in the results file (from scratch if has_data). */
 int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
-                    size_t msglen);
+                     size_t msglen);
 
 /* Adds a finished run to the summary; returns 1 if the batch must stop (interrupted). */
 int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);
@@ -54,6 +54,6 @@ char *hsi_batch_path(const char *path, const char *suffix);
 
 /* Closes the file and renames partial over the output when the batch ended. */
 int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
-                   char *msg, size_t msglen);
+                    char *msg, size_t msglen);
 
 #endif

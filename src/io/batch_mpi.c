@@ -116,7 +116,8 @@ static void record(coordinator *c, size_t k, const hs_batch_run_info *info)
     c->done[k] = 1;
     if (info->status == HS_RUN_INTERRUPTED) c->stop = 1;
     if (c->opt->progress) {
-        const hs_progress p = {.index = k, .count = c->sel->n, .name = info->name, .time = info->end_time, .done = info};
+        const hs_progress p = {
+            .index = k, .count = c->sel->n, .name = info->name, .time = info->end_time, .done = info};
         c->opt->progress(c->opt->progress_ctx, &p);
     }
 }
@@ -148,7 +149,8 @@ static void service(coordinator *c, const wire *w, int src)
             char *scratch = scratch_of(c->opt->output, src, w->pid);
             if (scratch == NULL || hsi_batch_commit(c->o, &info, scratch, w->has_data, c->msg, c->msglen))
                 c->stop = c->fatal = 1;
-            else record(c, k, &info);
+            else
+                record(c, k, &info);
             free(scratch);
         }
     }
@@ -251,8 +253,10 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     free(scratch);
     /* the summary in the order of the runs, whichever finished first */
     for (size_t i = 0; sum->runs && i < sel->n; i++) {
-        if (!c.done[i]) sum->partial = 1;
-        else (void)hsi_batch_tally(sum, &c.info[i]);
+        if (!c.done[i])
+            sum->partial = 1;
+        else
+            (void)hsi_batch_tally(sum, &c.info[i]);
     }
     if (opt->interrupt && *opt->interrupt) sum->partial = 1;
     s = hsi_batch_close(opt, c.o, partial, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
@@ -290,7 +294,7 @@ static int run_worker(const hs_study *st, const hs_batch_options *opt, const hsi
             w.write_error = 1;
             snprintf(w.error, sizeof w.error, "out of memory");
         } else if (hsi_batch_compute(sel->runs[k], scratch, &mine, (size_t)k, sel->n, &info, &w.has_data, w.error,
-                                    sizeof w.error)) {
+                                     sizeof w.error)) {
             w.write_error = 1;
         } else {
             w.status = (int)info.status;

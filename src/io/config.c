@@ -14,9 +14,9 @@
 #include "config_include.h"
 #include "config_keys.h"
 #include "digest.h"
-#include "suggest.h"
 #include "hydroshell/error.h"
 #include "hydroshell/study.h"
+#include "suggest.h"
 #include "units.h"
 
 #define MAX_KEYS 64
@@ -120,8 +120,8 @@ static int parse_real(reader *r, const hsi_key *k, const config_setting_t *s, do
         if (hs_units_parse(r->units, config_setting_get_string(s), k->unit, v, m, sizeof m))
             return fail(r, s, "%s: %s", k->path, m);
     } else {
-        return fail(r, s, "%s must be a number or a string with a unit (e.g. \"5.1 mm\"), not %s",
-                    k->path, type_name(s));
+        return fail(r, s, "%s must be a number or a string with a unit (e.g. \"5.1 mm\"), not %s", k->path,
+                    type_name(s));
     }
     return check_value(r, s, k, *v);
 }
@@ -178,7 +178,8 @@ static int apply_value(reader *r, builder *b, const hsi_key *k, const config_set
         const int found = hs_names_find(k->names, v);
         if (found < 0) {
             char list[256];
-            return fail(r, s, "%s: unknown value \"%s\" (one of: %s)", k->path, v, hs_names_join(k->names, list, sizeof list));
+            return fail(r, s, "%s: unknown value \"%s\" (one of: %s)", k->path, v,
+                        hs_names_join(k->names, list, sizeof list));
         }
         hsi_key_set_int(k, &b->c, found);
         break;
@@ -202,8 +203,8 @@ static int apply_value(reader *r, builder *b, const hsi_key *k, const config_set
         if (strcmp(k->path, "output.snapshot_times") == 0)
             for (int i = 1; i < n; i++)
                 if (!(v[i] > v[i - 1]))
-                    return fail(r, s, "%s must be strictly ascending (value %d: %g s after %g s)", k->path,
-                                i + 1, v[i], v[i - 1]);
+                    return fail(r, s, "%s must be strictly ascending (value %d: %g s after %g s)", k->path, i + 1, v[i],
+                                v[i - 1]);
         k->set_list(&b->c, v, n);
         break;
     }
@@ -219,8 +220,7 @@ static int unknown_key(reader *r, const config_setting_t *s, const char *path)
     return fail(r, s, "unknown key '%s' (docs/config.md lists the keys)", path);
 }
 
-static int apply_section(reader *r, builder *b, const config_setting_t *g, const char *section,
-                         int is_defaults)
+static int apply_section(reader *r, builder *b, const config_setting_t *g, const char *section, int is_defaults)
 {
     const int n = config_setting_length(g);
     for (int i = 0; i < n; i++) {
@@ -231,8 +231,7 @@ static int apply_section(reader *r, builder *b, const config_setting_t *g, const
         if (k == NULL) return unknown_key(r, s, path);
         if (k->batch_only && !is_defaults)
             return fail(r, s, "%s applies to the whole batch: set it in `defaults` (or use -o)", path);
-        if (config_setting_type(s) == CONFIG_TYPE_GROUP)
-            return fail(r, s, "%s is a group; expected a value", path);
+        if (config_setting_type(s) == CONFIG_TYPE_GROUP) return fail(r, s, "%s is a group; expected a value", path);
         if (apply_value(r, b, k, s)) return HS_EINVAL;
     }
     static const char *const pairs[][2] = {{"time_step", "time_step_nd"}, {"end_time", "end_time_nd"}};
@@ -240,8 +239,7 @@ static int apply_section(reader *r, builder *b, const config_setting_t *g, const
         const config_setting_t *x = config_setting_get_member(g, pairs[p][0]);
         const config_setting_t *y = config_setting_get_member(g, pairs[p][1]);
         if (x && y)
-            return fail(r, y, "%s.%s and %s.%s both given; set one", section, pairs[p][0], section,
-                        pairs[p][1]);
+            return fail(r, y, "%s.%s and %s.%s both given; set one", section, pairs[p][0], section, pairs[p][1]);
     }
     return HS_SUCCESS;
 }
@@ -254,8 +252,7 @@ static int is_section(const char *name)
 }
 
 /* A group of sections (`defaults`, a run, a sweep), whose other allowed members are `extra`. */
-static int apply_layer(reader *r, builder *b, const config_setting_t *g, const char *const *extra,
-                       const char *what)
+static int apply_layer(reader *r, builder *b, const config_setting_t *g, const char *const *extra, const char *what)
 {
     const int n = config_setting_length(g);
     for (int i = 0; i < n; i++) {
@@ -426,8 +423,7 @@ static int read_runs(reader *r, table *t, const builder *base, const config_sett
         if (config_setting_type(g) != CONFIG_TYPE_GROUP)
             return fail(r, g, "runs[%d] must be a group { name = \"...\"; ... }, not %s", i, type_name(g));
         const char *name;
-        if (!config_setting_lookup_string(g, "name", &name))
-            return fail(r, g, "runs[%d] needs a string `name`", i);
+        if (!config_setting_lookup_string(g, "name", &name)) return fail(r, g, "runs[%d] needs a string `name`", i);
         if (!valid_name(name))
             return fail(r, config_setting_get_member(g, "name"),
                         "run name \"%s\": use 1 to %d letters, digits, '_', '-' or '.'", name, HS_NAME_MAX - 1);
@@ -449,15 +445,13 @@ typedef struct axis {
 } axis;
 
 /* An axis from a group holding `values` or `from`/`to`/`steps` (and `spacing`). */
-static int read_axis(reader *r, axis *a, const config_setting_t *g, const char *keypath,
-                     const config_setting_t *where)
+static int read_axis(reader *r, axis *a, const config_setting_t *g, const char *keypath, const config_setting_t *where)
 {
     memset(a, 0, sizeof *a);
     a->where = where;
     a->key = hsi_key_find(keypath);
     if (a->key == NULL) return unknown_key(r, where, keypath);
-    if (a->key->type == HSI_KEY_REAL_LIST || a->key->batch_only)
-        return fail(r, where, "%s cannot be swept", keypath);
+    if (a->key->type == HSI_KEY_REAL_LIST || a->key->batch_only) return fail(r, where, "%s cannot be swept", keypath);
     const config_setting_t *values = config_setting_get_member(g, "values");
     const config_setting_t *from = config_setting_get_member(g, "from");
     const config_setting_t *to = config_setting_get_member(g, "to");
@@ -492,7 +486,8 @@ static int read_axis(reader *r, axis *a, const config_setting_t *g, const char *
         return fail(r, sp, "`spacing` is \"linear\" or \"log\", not %s", type_name(sp));
     const char *spacing;
     if (config_setting_lookup_string(g, "spacing", &spacing)) {
-        if (strcmp(spacing, "log") == 0) a->log = 1;
+        if (strcmp(spacing, "log") == 0)
+            a->log = 1;
         else if (strcmp(spacing, "linear") != 0)
             return fail(r, config_setting_get_member(g, "spacing"), "`spacing` is \"linear\" or \"log\"");
         if (a->log && !(a->from > 0.0 && a->to > 0.0))
@@ -571,8 +566,10 @@ static int read_sweep(reader *r, table *t, const builder *base, const config_set
     for (int i = 0; i < na; i++) total *= ax[i].n;
     /* refused before anything is expanded: a product of axes can be astronomical */
     if (total + (double)t->n > HS_RUNS_MAX)
-        return fail(r, g, "sweep '%s' expands to %.0f runs, %.0f in all with the %zu before it: a config may "
-                    "describe at most %d runs", name, total, total + (double)t->n, t->n, HS_RUNS_MAX);
+        return fail(r, g,
+                    "sweep '%s' expands to %.0f runs, %.0f in all with the %zu before it: a config may "
+                    "describe at most %d runs",
+                    name, total, total + (double)t->n, t->n, HS_RUNS_MAX);
     builder sb = *base;
     sb.origin = g;
     if (apply_layer(r, &sb, g, extra, "a sweep")) return HS_EINVAL;
@@ -628,7 +625,8 @@ static int syntax_error(reader *r)
                 if (!*p) break;
                 continue;
             }
-            if (!(isalpha((unsigned char)*p) || *p == '*') || (p > l && (isalnum((unsigned char)p[-1]) || p[-1] == '_')))
+            if (!(isalpha((unsigned char)*p) || *p == '*') ||
+                (p > l && (isalnum((unsigned char)p[-1]) || p[-1] == '_')))
                 continue;
             size_t n = 0;
             while (isalnum((unsigned char)p[n]) || p[n] == '_' || p[n] == '-' || p[n] == '*') n++;
@@ -648,8 +646,8 @@ static int syntax_error(reader *r)
 static int read_output_file(reader *r, hs_study *st, const config_setting_t *defaults)
 {
     const config_setting_t *out = config_setting_get_member(defaults, "output");
-    const config_setting_t *f = out && config_setting_type(out) == CONFIG_TYPE_GROUP ? config_setting_get_member(out, "file")
-                                                                                     : NULL;
+    const config_setting_t *f =
+        out && config_setting_type(out) == CONFIG_TYPE_GROUP ? config_setting_get_member(out, "file") : NULL;
     if (f == NULL || config_setting_type(f) != CONFIG_TYPE_STRING) return HS_SUCCESS;
     const char *file = config_setting_get_string(f);
     const char *base = strrchr(file, '/');
@@ -670,7 +668,8 @@ static int load(reader *r, hs_study *st, table *t)
         const size_t n = r->exp.n_files - 1;
         st->include_paths = calloc(n, sizeof *st->include_paths);
         st->include_texts = calloc(n, sizeof *st->include_texts);
-        if (st->include_paths == NULL || st->include_texts == NULL) return hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
+        if (st->include_paths == NULL || st->include_texts == NULL)
+            return hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
         for (size_t i = 0; i < n; i++) {
             st->include_paths[i] = strdup(r->exp.files[i + 1].path);
             st->include_texts[i] = strdup(r->exp.files[i + 1].text);
@@ -695,7 +694,8 @@ static int load(reader *r, hs_study *st, table *t)
         }
         if (!ok && best) return fail(r, s, "unknown top-level key '%s' (did you mean '%s'?)", name, best);
         if (!ok)
-            return fail(r, s, "unknown top-level key '%s' (the file holds `defaults`, `runs`, `sweeps` and `maps`)", name);
+            return fail(r, s, "unknown top-level key '%s' (the file holds `defaults`, `runs`, `sweeps` and `maps`)",
+                        name);
     }
     builder *base = calloc(1, sizeof *base);
     if (base == NULL) return hs_error(r->msg, r->msglen, HS_ENOMEM, "out of memory");
@@ -706,7 +706,8 @@ static int load(reader *r, hs_study *st, table *t)
         base->origin = defaults;
         if (config_setting_type(defaults) != CONFIG_TYPE_GROUP)
             s = fail(r, defaults, "`defaults` must be a group { ... }");
-        else s = apply_layer(r, base, defaults, NULL, "defaults");
+        else
+            s = apply_layer(r, base, defaults, NULL, "defaults");
         if (!s) s = read_output_file(r, st, defaults);
     }
     const config_setting_t *runs = config_setting_get_member(root, "runs");
@@ -727,7 +728,8 @@ static int load(reader *r, hs_study *st, table *t)
         stem_name(r->path, b.c.name, sizeof b.c.name);
         s = add_case(r, t, &b, defaults);
     }
-    if (!s && t->n == 0 && st->n_maps == 0) s = fail(r, runs ? runs : sweeps ? sweeps : maps, "the file describes no runs");
+    if (!s && t->n == 0 && st->n_maps == 0)
+        s = fail(r, runs ? runs : sweeps ? sweeps : maps, "the file describes no runs");
     free(base);
     return s;
 }
@@ -809,7 +811,8 @@ const hs_case *hs_study_find(const hs_study *s, const char *name)
 
 /* The SI settings of c in the units of the paper, each refused when it is no longer a finite
  * number there (1e308 s over a time scale below 1 s). */
-static int convert_si(const hs_case *c, double T, double L, hs_run_options *ro, const char **field, char *msg, size_t len)
+static int convert_si(const hs_case *c, double T, double L, hs_run_options *ro, const char **field, char *msg,
+                      size_t len)
 {
     const struct {
         double si, scale;
@@ -824,8 +827,8 @@ static int convert_si(const hs_case *c, double T, double L, hs_run_options *ro, 
         if (isnan(v[i].si)) continue; /* not given */
         *v[i].nd = v[i].si / v[i].scale;
         if (!isfinite(*v[i].nd))
-            return hs_check_fail(v[i].name, field, msg, len, "%g %s is too large: %g in the model's units",
-                                 v[i].si, v[i].unit, *v[i].nd);
+            return hs_check_fail(v[i].name, field, msg, len, "%g %s is too large: %g in the model's units", v[i].si,
+                                 v[i].unit, *v[i].nd);
     }
     return HS_SUCCESS;
 }
@@ -841,8 +844,8 @@ static int check_times(const hs_case *c, const hs_nondim *nd, const hs_run_optio
     const double T = nd->time_scale, t0 = ro->t0 > 0.0 ? ro->t0 : HS_T0_DEFAULT;
     if (!isnan(c->end_time) && !(ro->t_end > t0))
         return hs_check_fail("t_end", field, msg, len,
-                             "end time %g s is not after the start of the run (t0 = %g h'/V = %g s)", c->end_time,
-                             t0, t0 * T);
+                             "end time %g s is not after the start of the run (t0 = %g h'/V = %g s)", c->end_time, t0,
+                             t0 * T);
     for (int i = 0; i < c->n_snapshots; i++) {
         const double t = c->snapshot_times[i];
         if (!(t / T > t0))
@@ -857,18 +860,22 @@ static int check_times(const hs_case *c, const hs_nondim *nd, const hs_run_optio
         const double per = 8.0 * (12 + (elastic ? 3 * c->n_probes + 2 * c->params.modes + 1 : 0));
         const double bytes = planned * per;
         char size[32];
-        if (bytes >= 1e9) snprintf(size, sizeof size, "%.3g GB", bytes / 1e9);
-        else snprintf(size, sizeof size, "%.3g MB", bytes / 1e6);
-        return hs_check_fail("sample_interval", field, msg, len,
-                             "%.0f samples planned (end time %g s, output.sample_interval %g s), about %s uncompressed: "
-                             "more than output.max_samples = %ld; raise output.max_samples, lengthen the interval or "
-                             "shorten solver.end_time", planned, ro->t_end * T, c->sample_interval, size, c->max_samples);
+        if (bytes >= 1e9)
+            snprintf(size, sizeof size, "%.3g GB", bytes / 1e9);
+        else
+            snprintf(size, sizeof size, "%.3g MB", bytes / 1e6);
+        return hs_check_fail(
+            "sample_interval", field, msg, len,
+            "%.0f samples planned (end time %g s, output.sample_interval %g s), about %s uncompressed: "
+            "more than output.max_samples = %ld; raise output.max_samples, lengthen the interval or "
+            "shorten solver.end_time",
+            planned, ro->t_end * T, c->sample_interval, size, c->max_samples);
     }
     return HS_SUCCESS;
 }
 
-int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd,
-                  double *snapshots_nd, const char **field, char *msg, size_t msglen)
+int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *sample_interval_nd, double *snapshots_nd,
+                  const char **field, char *msg, size_t msglen)
 {
     if (field) *field = NULL;
     int s = hs_params_check(&c->params, field, msg, msglen);
@@ -905,7 +912,10 @@ const char *hsi_config_type_name(const config_setting_t *s) { return type_name(s
 int hsi_config_valid_name(const char *s) { return valid_name(s); }
 int hsi_config_unknown_key(reader *r, const config_setting_t *s, const char *path) { return unknown_key(r, s, path); }
 
-int hsi_config_real(reader *r, const hsi_key *k, const config_setting_t *s, double *v) { return parse_real(r, k, s, v); }
+int hsi_config_real(reader *r, const hsi_key *k, const config_setting_t *s, double *v)
+{
+    return parse_real(r, k, s, v);
+}
 
 builder *hsi_builder_clone(reader *r, const builder *b, const config_setting_t *origin)
 {
@@ -928,8 +938,10 @@ int hsi_config_layer(reader *r, builder *b, const config_setting_t *g, const cha
 
 void hsi_config_set(reader *r, builder *b, const hsi_key *k, double v, const config_setting_t *where)
 {
-    if (k->type == HSI_KEY_REAL) hsi_key_set_real(k, &b->c, v);
-    else hsi_key_set_int(k, &b->c, (long long)llround(v));
+    if (k->type == HSI_KEY_REAL)
+        hsi_key_set_real(k, &b->c, v);
+    else
+        hsi_key_set_int(k, &b->c, (long long)llround(v));
     note_set(r, b, k, where);
 }
 

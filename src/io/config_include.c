@@ -21,14 +21,13 @@ char *hsi_read_text(const char *path, size_t *len, char *msg, size_t msglen)
     memset(&sb, 0, sizeof sb);
     if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
         close(fd);
-        hs_error(msg, msglen, HS_EINVAL, "%s: not a regular file%s", path,
-                 S_ISDIR(sb.st_mode) ? " (a directory)" : "");
+        hs_error(msg, msglen, HS_EINVAL, "%s: not a regular file%s", path, S_ISDIR(sb.st_mode) ? " (a directory)" : "");
         return NULL;
     }
     if ((size_t)sb.st_size > HSI_CONFIG_MAX_BYTES) {
         close(fd);
-        hs_error(msg, msglen, HS_EINVAL, "%s: %lld bytes; a config file holds at most %zu", path,
-                 (long long)sb.st_size, HSI_CONFIG_MAX_BYTES);
+        hs_error(msg, msglen, HS_EINVAL, "%s: %lld bytes; a config file holds at most %zu", path, (long long)sb.st_size,
+                 HSI_CONFIG_MAX_BYTES);
         return NULL;
     }
     size_t cap = (size_t)sb.st_size + 1, n = 0;
@@ -113,8 +112,10 @@ static int scan_line(const char *s, size_t n, int state)
     for (size_t i = 0; i < n; i++) {
         const char c = s[i], next = i + 1 < n ? s[i + 1] : '\0';
         if (state == STRING) {
-            if (c == '\\') i++;
-            else if (c == '"') state = NORMAL;
+            if (c == '\\')
+                i++;
+            else if (c == '"')
+                state = NORMAL;
         } else if (state == COMMENT) {
             if (c == '*' && next == '/') state = NORMAL, i++;
         } else if (c == '"') {
@@ -205,15 +206,19 @@ static int expand(expander *x, unsigned fi, int depth)
         const char *rest = NULL;
         const int d = state == NORMAL ? directive(s, n, path, sizeof path, &rest) : 0;
         const char *where = e->files[fi].path;
-        if (d < 0) return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include: the file name's closing quote is missing", where, line);
+        if (d < 0)
+            return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include: the file name's closing quote is missing",
+                            where, line);
         if (d > 0) {
             if (!blank_rest(rest, s + n))
-                return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: put nothing but a comment after @include \"%s\" on its line",
-                                where, line, path);
-            if (path[0] == '\0') return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include of an empty file name", where, line);
+                return hs_error(x->msg, x->msglen, HS_EINVAL,
+                                "%s:%u: put nothing but a comment after @include \"%s\" on its line", where, line,
+                                path);
+            if (path[0] == '\0')
+                return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include of an empty file name", where, line);
             if (depth >= HSI_INCLUDE_DEPTH)
-                return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include \"%s\": includes nest deeper than %d", where, line,
-                                path, HSI_INCLUDE_DEPTH);
+                return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include \"%s\": includes nest deeper than %d",
+                                where, line, path, HSI_INCLUDE_DEPTH);
             char *full = resolve(where, path);
             if (full == NULL) return hs_error(x->msg, x->msglen, HS_ENOMEM, "out of memory");
             char why[1024];
@@ -229,8 +234,8 @@ static int expand(expander *x, unsigned fi, int depth)
                 if (x->dev[k] == sb.st_dev && x->ino[k] == sb.st_ino) {
                     free(full);
                     free(text);
-                    return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include \"%s\" includes itself (a cycle)", where,
-                                    line, path);
+                    return hs_error(x->msg, x->msglen, HS_EINVAL, "%s:%u: @include \"%s\" includes itself (a cycle)",
+                                    where, line, path);
                 }
             if (add_file(e, full, text)) {
                 free(full);

@@ -21,11 +21,11 @@ typedef struct hsi_source {
 } hsi_source;
 
 typedef struct hsi_expanded {
-    char *text;             /* the expanded config */
+    char *text; /* the expanded config */
     size_t n_lines;
-    unsigned *line_file;    /* per line of text: index into files */
-    unsigned *line_no;      /* per line of text: its line in that file (1-based) */
-    hsi_source *files;      /* [0]: the main file, then the included ones in the order read */
+    unsigned *line_file; /* per line of text: index into files */
+    unsigned *line_no;   /* per line of text: its line in that file (1-based) */
+    hsi_source *files;   /* [0]: the main file, then the included ones in the order read */
     size_t n_files, cap_files;
 } hsi_expanded;
 

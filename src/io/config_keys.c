@@ -16,7 +16,10 @@ _Static_assert(sizeof(hs_structure) == sizeof(int) && sizeof(hs_motion) == sizeo
 /* Keys that set more than one member. A time step (or end time) in seconds replaces one given
  * in h'/V and vice versa: the later layer (run over defaults) says what it wants. NaN marks an
  * SI value as not given (hs_case_setup). */
-static void set_atol(hs_case *c, double v) { c->run.atol_displacement = c->run.atol_velocity = c->run.atol_contact = v; }
+static void set_atol(hs_case *c, double v)
+{
+    c->run.atol_displacement = c->run.atol_velocity = c->run.atol_contact = v;
+}
 static void set_step(hs_case *c, double v) { c->time_step = v; }
 static void set_step_nd(hs_case *c, double v) { c->run.rk4_step = v, c->time_step = (double)NAN; }
 static void set_end(hs_case *c, double v) { c->end_time = v; }
@@ -35,16 +38,40 @@ static void set_snapshots(hs_case *c, const double *v, int n)
 
 #define MEMBER(m) .offset = offsetof(hs_case, m), .size = sizeof(((hs_case *)0)->m)
 /* a value judged by the check of its member (error.h) */
-#define REAL(p, u, f, m) {.path = p, .type = HSI_KEY_REAL, .unit = u, .field = f, MEMBER(m)}
-#define REAL_SET(p, u, f, fn) {.path = p, .type = HSI_KEY_REAL, .unit = u, .field = f, .set_real = fn}
-#define INT(p, f, m) {.path = p, .type = HSI_KEY_INT, .unit = "1", .field = f, MEMBER(m)}
-#define ENUM(p, set, f, m) {.path = p, .type = HSI_KEY_ENUM, .names = &set, .field = f, MEMBER(m)}
+#define REAL(p, u, f, m)                                                  \
+    {                                                                     \
+        .path = p, .type = HSI_KEY_REAL, .unit = u, .field = f, MEMBER(m) \
+    }
+#define REAL_SET(p, u, f, fn)                                                  \
+    {                                                                          \
+        .path = p, .type = HSI_KEY_REAL, .unit = u, .field = f, .set_real = fn \
+    }
+#define INT(p, f, m)                                                       \
+    {                                                                      \
+        .path = p, .type = HSI_KEY_INT, .unit = "1", .field = f, MEMBER(m) \
+    }
+#define ENUM(p, set, f, m)                                                    \
+    {                                                                         \
+        .path = p, .type = HSI_KEY_ENUM, .names = &set, .field = f, MEMBER(m) \
+    }
 /* a value of the I/O layer, with its range */
-#define IO_REAL(p, u, lo_, hi_, m) {.path = p, .type = HSI_KEY_REAL, .unit = u, .lo = lo_, .hi = hi_, .lo_open = 1, .hi_open = 1, MEMBER(m)}
-#define IO_INT(p, lo_, hi_, m) {.path = p, .type = HSI_KEY_INT, .unit = "1", .lo = lo_, .hi = hi_, MEMBER(m)}
-#define IO_LIST(p, u, lo_, hi_, fn, max) {.path = p, .type = HSI_KEY_REAL_LIST, .unit = u, .lo = lo_, .hi = hi_, .set_list = fn, .list_max = max}
+#define IO_REAL(p, u, lo_, hi_, m)                                                                              \
+    {                                                                                                           \
+        .path = p, .type = HSI_KEY_REAL, .unit = u, .lo = lo_, .hi = hi_, .lo_open = 1, .hi_open = 1, MEMBER(m) \
+    }
+#define IO_INT(p, lo_, hi_, m)                                                       \
+    {                                                                                \
+        .path = p, .type = HSI_KEY_INT, .unit = "1", .lo = lo_, .hi = hi_, MEMBER(m) \
+    }
+#define IO_LIST(p, u, lo_, hi_, fn, max)                                                                       \
+    {                                                                                                          \
+        .path = p, .type = HSI_KEY_REAL_LIST, .unit = u, .lo = lo_, .hi = hi_, .set_list = fn, .list_max = max \
+    }
 /* strings (material, output.file) are read by the reader itself */
-#define STRING(p, batch) {.path = p, .type = HSI_KEY_STRING, .batch_only = batch}
+#define STRING(p, batch)                                       \
+    {                                                          \
+        .path = p, .type = HSI_KEY_STRING, .batch_only = batch \
+    }
 
 static const hsi_key keys[] = {
     STRING("shell.material", 0),
@@ -105,8 +132,10 @@ const hsi_key *hsi_key_find(const char *path)
 
 void hsi_key_set_real(const hsi_key *k, hs_case *c, double v)
 {
-    if (k->set_real) k->set_real(c, v);
-    else memcpy((char *)c + k->offset, &v, sizeof v);
+    if (k->set_real)
+        k->set_real(c, v);
+    else
+        memcpy((char *)c + k->offset, &v, sizeof v);
 }
 
 int hsi_key_set_int(const hsi_key *k, hs_case *c, long long v)

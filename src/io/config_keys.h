@@ -14,22 +14,22 @@
 #include "hydroshell/study.h"
 
 typedef enum hsi_key_type {
-    HSI_KEY_REAL,      /* a number in SI, or a string "number unit" */
+    HSI_KEY_REAL, /* a number in SI, or a string "number unit" */
     HSI_KEY_INT,
-    HSI_KEY_ENUM,      /* one of `names` */
+    HSI_KEY_ENUM, /* one of `names` */
     HSI_KEY_STRING,
-    HSI_KEY_REAL_LIST  /* a list or array of reals as above */
+    HSI_KEY_REAL_LIST /* a list or array of reals as above */
 } hsi_key_type;
 
 typedef struct hsi_key {
-    const char *path;   /* "section.name" */
+    const char *path; /* "section.name" */
     hsi_key_type type;
-    const char *unit;   /* SI unit of reals ("m", "Pa", "kg/m3", "m/s", "s", "rad", "1") */
+    const char *unit; /* SI unit of reals ("m", "Pa", "kg/m3", "m/s", "s", "rad", "1") */
     /* The member(s) whose owner checks the value, space-separated; NULL: the range below. */
     const char *field;
-    double lo, hi;      /* the reader's own range (field NULL; for lists: of each element) */
+    double lo, hi; /* the reader's own range (field NULL; for lists: of each element) */
     int lo_open, hi_open;
-    int batch_only;     /* allowed in `defaults` only (applies to the whole batch) */
+    int batch_only;        /* allowed in `defaults` only (applies to the whole batch) */
     const hs_names *names; /* enum values */
     /* Where a plain value goes: offset into hs_case and, for integers and enums, the member's
      * size. Keys that set more than one member have a setter instead. */

@@ -16,8 +16,8 @@
 #define MAX_CORNER_RUNS 100000
 #define MAX_LEVELS 16
 
-static const char *const map_members[] = {"name", "threshold", "map", "over", "method", "regimes",
-                                          "levels", "max_runs", NULL};
+static const char *const map_members[] = {"name",    "threshold", "map",      "over", "method",
+                                          "regimes", "levels",    "max_runs", NULL};
 
 /* Where each axis was set, for the corner check's messages. */
 typedef struct axis_where {
@@ -78,7 +78,8 @@ static int axis_value(hsi_reader *r, const hsi_key *k, const config_setting_t *s
         *v = (double)config_setting_get_int64(s);
         return HS_SUCCESS;
     }
-    if (t != CONFIG_TYPE_STRING) return hsi_config_fail(r, s, "%s must be a string, not %s", k->path, hsi_config_type_name(s));
+    if (t != CONFIG_TYPE_STRING)
+        return hsi_config_fail(r, s, "%s must be a string, not %s", k->path, hsi_config_type_name(s));
     const int i = hs_names_find(k->names, config_setting_get_string(s));
     if (i < 0) {
         char list[256];
@@ -105,12 +106,12 @@ static int read_range(hsi_reader *r, const hsi_key *k, const config_setting_t *g
         if (config_setting_type(steps) != CONFIG_TYPE_INT)
             return hsi_config_fail(r, steps, "`steps` must be an integer");
         a->n = config_setting_get_int(steps);
-        if (a->n < n_min || a->n > 100000)
-            return hsi_config_fail(r, steps, "`steps` must lie in [%d, 100000]", n_min);
+        if (a->n < n_min || a->n > 100000) return hsi_config_fail(r, steps, "`steps` must lie in [%d, 100000]", n_min);
     }
     const char *spacing;
     if (config_setting_lookup_string(g, "spacing", &spacing)) {
-        if (strcmp(spacing, "log") == 0) a->log = 1;
+        if (strcmp(spacing, "log") == 0)
+            a->log = 1;
         else if (strcmp(spacing, "linear") != 0)
             return hsi_config_fail(r, config_setting_get_member(g, "spacing"), "`spacing` is \"linear\" or \"log\"");
         if (a->log && !(a->from > 0.0 && a->to > 0.0))
@@ -149,11 +150,13 @@ static int read_over_axis(hsi_reader *r, const config_setting_t *g, hs_map_axis 
     if (axis_start(r, g, 1, a, w, &k) || only_members(r, g, allowed, "an `over` axis")) return HS_EINVAL;
     w->values = config_setting_get_member(g, "values");
     if (w->values == NULL) return read_range(r, k, g, 1, a, w);
-    if (config_setting_get_member(g, "from") || config_setting_get_member(g, "to") || config_setting_get_member(g, "steps"))
+    if (config_setting_get_member(g, "from") || config_setting_get_member(g, "to") ||
+        config_setting_get_member(g, "steps"))
         return hsi_config_fail(r, w->values, "give either `values` or `from`/`to`/`steps`, not both");
     const int t = config_setting_type(w->values);
     if (t != CONFIG_TYPE_ARRAY && t != CONFIG_TYPE_LIST)
-        return hsi_config_fail(r, w->values, "`values` must be a list or array, not %s", hsi_config_type_name(w->values));
+        return hsi_config_fail(r, w->values, "`values` must be a list or array, not %s",
+                               hsi_config_type_name(w->values));
     a->n = a->n_values = config_setting_length(w->values);
     if (a->n < 1 || a->n > HS_MAP_VALUES_MAX)
         return hsi_config_fail(r, w->values, "`values` holds 1 to %d values, not %d", HS_MAP_VALUES_MAX, a->n);
@@ -202,7 +205,8 @@ static int read_regimes(hsi_reader *r, const config_setting_t *s, hs_map_kind ki
         hs_regime g;
         if (config_setting_type(e) != CONFIG_TYPE_STRING || hs_regime_parse(config_setting_get_string(e), &g)) {
             char list[256];
-            return hsi_config_fail(r, e, "`regimes`: not a regime (one of: %s)", hs_names_join(&hs_regime_names, list, sizeof list));
+            return hsi_config_fail(r, e, "`regimes`: not a regime (one of: %s)",
+                                   hs_names_join(&hs_regime_names, list, sizeof list));
         }
         if (kind == HS_MAP_THRESHOLD && (g == HS_REGIME_FAILED || g == HS_REGIME_TIME_LIMIT))
             return hsi_config_fail(r, e, "`regimes`: %s tells neither side of a threshold (such a run stops its line)",
@@ -221,8 +225,10 @@ static int check_corners(hsi_reader *r, const config_setting_t *g_map, const hsi
     const size_t lines = hs_map_lines(m);
     const size_t corners = (size_t)1 << m->n_axes;
     if ((double)lines * (double)corners > MAX_CORNER_RUNS)
-        return hsi_config_fail(r, g_map, "map '%s' has %zu points of its over axes and %zu corners: at most %d runs "
-                               "to check", m->name, lines, corners, MAX_CORNER_RUNS);
+        return hsi_config_fail(r, g_map,
+                               "map '%s' has %zu points of its over axes and %zu corners: at most %d runs "
+                               "to check",
+                               m->name, lines, corners, MAX_CORNER_RUNS);
     hs_map_grid g;
     hs_map_grid_of(m, &g);
     for (size_t line = 0; line < lines; line++) {
@@ -234,8 +240,9 @@ static int check_corners(hsi_reader *r, const config_setting_t *g_map, const hsi
             for (int i = m->n_over - 1; i >= 0; i--) {
                 const int j = (int)(rest % (size_t)m->over[i].n);
                 rest /= (size_t)m->over[i].n;
-                const config_setting_t *where =
-                    ow[i].values ? config_setting_get_elem(ow[i].values, (unsigned)j) : j == 0 ? ow[i].from : ow[i].to;
+                const config_setting_t *where = ow[i].values ? config_setting_get_elem(ow[i].values, (unsigned)j)
+                                                : j == 0     ? ow[i].from
+                                                             : ow[i].to;
                 if (!ow[i].values && j > 0 && j < m->over[i].n - 1) where = ow[i].key;
                 hsi_config_set(r, cb, hsi_key_find(m->over[i].key), hs_map_axis_value(&m->over[i], j), where);
                 idx[m->n_axes + i] = j;
@@ -247,8 +254,10 @@ static int check_corners(hsi_reader *r, const config_setting_t *g_map, const hsi
                 idx[i] = up ? (int)hs_map_extent(&g, i) : 0;
             }
             hs_case *c = hsi_builder_case(cb);
-            if (m->kind == HS_MAP_THRESHOLD) hs_map_threshold_name(m, line, (int)b, c->name, sizeof c->name);
-            else hs_map_point_name(m, idx, c->name, sizeof c->name);
+            if (m->kind == HS_MAP_THRESHOLD)
+                hs_map_threshold_name(m, line, (int)b, c->name, sizeof c->name);
+            else
+                hs_map_point_name(m, idx, c->name, sizeof c->name);
             hs_case out;
             const int s = hsi_config_finish(r, cb, &out);
             free(cb);
@@ -274,13 +283,15 @@ static int check_name(hsi_reader *r, const config_setting_t *where, const hs_map
         too_long = hs_map_point_name(m, idx, longest, sizeof longest);
     }
     if (too_long)
-        return hsi_config_fail(r, where, "map name \"%s\" is too long for its runs' names (\"%s\" has more than %d characters)",
+        return hsi_config_fail(r, where,
+                               "map name \"%s\" is too long for its runs' names (\"%s\" has more than %d characters)",
                                m->name, longest, HS_NAME_MAX - 1);
     const size_t len = strlen(m->name);
     for (size_t i = 0; i < n_cases; i++)
-        if (strcmp(cases[i].name, m->name) == 0 || (strncmp(cases[i].name, m->name, len) == 0 && cases[i].name[len] == '_'))
-            return hsi_config_fail(r, where, "map '%s' would name its runs like run '%s': give it another name", m->name,
-                                   cases[i].name);
+        if (strcmp(cases[i].name, m->name) == 0 ||
+            (strncmp(cases[i].name, m->name, len) == 0 && cases[i].name[len] == '_'))
+            return hsi_config_fail(r, where, "map '%s' would name its runs like run '%s': give it another name",
+                                   m->name, cases[i].name);
     for (size_t i = 0; i < st->n_maps; i++) {
         const char *o = st->maps[i].name;
         const size_t lo = strlen(o);
@@ -295,7 +306,8 @@ static int read_threshold(hsi_reader *r, const config_setting_t *t, hs_map_spec 
 {
     static const char *const allowed[] = {"key", "from", "to", "tolerance", NULL};
     if (config_setting_type(t) != CONFIG_TYPE_GROUP)
-        return hsi_config_fail(r, t, "`threshold` is a group { key = \"...\"; from = ...; to = ...; tolerance = ...; }");
+        return hsi_config_fail(r, t,
+                               "`threshold` is a group { key = \"...\"; from = ...; to = ...; tolerance = ...; }");
     const hsi_key *k;
     if (axis_start(r, t, 0, &m->axes[0], &aw[0], &k) || only_members(r, t, allowed, "a threshold") ||
         read_range(r, k, t, 0, &m->axes[0], &aw[0]))
@@ -318,10 +330,12 @@ static int read_map_axes(hsi_reader *r, const config_setting_t *g, const config_
                          axis_where *aw)
 {
     if (config_setting_type(map) != CONFIG_TYPE_LIST || config_setting_length(map) < 1)
-        return hsi_config_fail(r, map, "`map` is a list of axes: ( { key = \"...\"; from = ...; to = ...; steps = ...; }, ... )");
+        return hsi_config_fail(
+            r, map, "`map` is a list of axes: ( { key = \"...\"; from = ...; to = ...; steps = ...; }, ... )");
     const config_setting_t *levels = config_setting_get_member(g, "levels");
     if (levels) {
-        if (config_setting_type(levels) != CONFIG_TYPE_INT) return hsi_config_fail(r, levels, "`levels` must be an integer");
+        if (config_setting_type(levels) != CONFIG_TYPE_INT)
+            return hsi_config_fail(r, levels, "`levels` must be an integer");
         const int l = config_setting_get_int(levels);
         if (l < 0 || l > MAX_LEVELS) return hsi_config_fail(r, levels, "`levels` must lie in [0, %d]", MAX_LEVELS);
     }
@@ -340,7 +354,8 @@ static int read_map(hsi_reader *r, hs_study *st, const hsi_builder *base, const 
     hs_map_spec *m = &st->maps[st->n_maps];
     memset(m, 0, sizeof *m);
     const char *name;
-    if (!config_setting_lookup_string(g, "name", &name)) return hsi_config_fail(r, g, "maps[%d] needs a string `name`", index);
+    if (!config_setting_lookup_string(g, "name", &name))
+        return hsi_config_fail(r, g, "maps[%d] needs a string `name`", index);
     const config_setting_t *name_s = config_setting_get_member(g, "name");
     if (!hsi_config_valid_name(name) || strlen(name) > HS_NAME_MAX - 12)
         return hsi_config_fail(r, name_s, "map name \"%s\": use 1 to %d letters, digits, '_', '-' or '.'", name,
@@ -348,19 +363,23 @@ static int read_map(hsi_reader *r, hs_study *st, const hsi_builder *base, const 
     snprintf(m->name, sizeof m->name, "%s", name);
     if (only_members(r, g, map_members, "a map")) return HS_EINVAL;
     const config_setting_t *thr = config_setting_get_member(g, "threshold"), *map = config_setting_get_member(g, "map");
-    if (!thr == !map) return hsi_config_fail(r, g, "map '%s' needs one of `threshold` (a search) or `map` (axes)", name);
+    if (!thr == !map)
+        return hsi_config_fail(r, g, "map '%s' needs one of `threshold` (a search) or `map` (axes)", name);
     m->kind = thr ? HS_MAP_THRESHOLD : HS_MAP_ADAPTIVE;
     axis_where aw[HS_MAP_AXES_MAX], ow[HS_MAP_AXES_MAX];
     memset(ow, 0, sizeof ow);
     if (thr ? read_threshold(r, thr, m, aw) : read_map_axes(r, g, map, m, aw)) return HS_EINVAL;
     const config_setting_t *s;
     if (thr && config_setting_get_member(g, "levels"))
-        return hsi_config_fail(r, config_setting_get_member(g, "levels"), "`levels` belongs to a `map`, not a threshold");
+        return hsi_config_fail(r, config_setting_get_member(g, "levels"),
+                               "`levels` belongs to a `map`, not a threshold");
     if ((s = config_setting_get_member(g, "method"))) {
         if (!thr) return hsi_config_fail(r, s, "`method` belongs to a threshold (a map refines its cells)");
-        if (config_setting_type(s) != CONFIG_TYPE_STRING || hs_search_method_parse(config_setting_get_string(s), &m->method)) {
+        if (config_setting_type(s) != CONFIG_TYPE_STRING ||
+            hs_search_method_parse(config_setting_get_string(s), &m->method)) {
             char list[64];
-            return hsi_config_fail(r, s, "`method`: one of %s", hs_names_join(&hs_search_method_names, list, sizeof list));
+            return hsi_config_fail(r, s, "`method`: one of %s",
+                                   hs_names_join(&hs_search_method_names, list, sizeof list));
         }
     }
     m->regimes = thr ? (1u << HS_REGIME_BOTTOM_CENTRE | 1u << HS_REGIME_FLUID_CAPTURE) : 0u;

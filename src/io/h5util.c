@@ -93,10 +93,14 @@ unsigned long long hsi_h5_recorded_eof(const char *path)
     static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
     if (n < 48 || memcmp(b, sig, 8) != 0) return 0;
     size_t at;
-    if (b[8] == 0 && b[13] == 8) at = 40;                    /* v0: base, free space, EOF */
-    else if (b[8] == 1 && b[13] == 8) at = 44;               /* v1: 4 bytes more before them */
-    else if ((b[8] == 2 || b[8] == 3) && b[9] == 8) at = 28; /* v2/3: base, extension, EOF */
-    else return 0;
+    if (b[8] == 0 && b[13] == 8)
+        at = 40; /* v0: base, free space, EOF */
+    else if (b[8] == 1 && b[13] == 8)
+        at = 44; /* v1: 4 bytes more before them */
+    else if ((b[8] == 2 || b[8] == 3) && b[9] == 8)
+        at = 28; /* v2/3: base, extension, EOF */
+    else
+        return 0;
     return le64(b + at);
 }
 
@@ -112,8 +116,8 @@ long long hsi_h5_heap_trap(const char *path, int fix)
     const size_t block = (size_t)1 << 20, keep = 3;
     unsigned char *buf = malloc(block + keep);
     long long found = -1;
-    size_t have = 0;       /* bytes in buf */
-    long long base = 0;    /* file offset of buf[0] */
+    size_t have = 0;    /* bytes in buf */
+    long long base = 0; /* file offset of buf[0] */
     for (int more = buf != NULL; more;) {
         const size_t n = fread(buf + have, 1, block, f);
         more = n == block;
@@ -177,8 +181,10 @@ hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen)
         return -1;
     }
     if (busy) {
-        hs_error(msg, msglen, HS_EINVAL, "%s: open for writing by another process (a batch still running?); "
-                 "try again when it has ended", path);
+        hs_error(msg, msglen, HS_EINVAL,
+                 "%s: open for writing by another process (a batch still running?); "
+                 "try again when it has ended",
+                 path);
         return -1;
     }
     if (H5Fis_hdf5(path) <= 0) {
@@ -187,8 +193,10 @@ hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen)
     }
     const long long trap = hsi_h5_heap_trap(path, 0);
     if (trap >= 0) {
-        hs_error(msg, msglen, HS_EINVAL, "%s: its global heap (the store of its strings) is damaged at byte %lld, which "
-                 "HDF5 cannot read safely (hydroshell salvage reads around it)", path, trap);
+        hs_error(msg, msglen, HS_EINVAL,
+                 "%s: its global heap (the store of its strings) is damaged at byte %lld, which "
+                 "HDF5 cannot read safely (hydroshell salvage reads around it)",
+                 path, trap);
         return -1;
     }
     errno = 0;
@@ -198,8 +206,10 @@ hid_t hsi_h5_open(const char *path, int write, char *msg, size_t msglen)
         if (e == ENOSPC || e == EACCES || e == EROFS || e == EIO)
             hs_error(msg, msglen, HS_EINVAL, "%s: cannot open: %s", path, strerror(e));
         else if (hsi_h5_recorded_eof(path) > (unsigned long long)sb.st_size)
-            hs_error(msg, msglen, HS_EINVAL, "%s: the file is cut short (%lld of its %llu bytes), which HDF5 will not "
-                     "open", path, (long long)sb.st_size, hsi_h5_recorded_eof(path));
+            hs_error(msg, msglen, HS_EINVAL,
+                     "%s: the file is cut short (%lld of its %llu bytes), which HDF5 will not "
+                     "open",
+                     path, (long long)sb.st_size, hsi_h5_recorded_eof(path));
         else
             hs_error(msg, msglen, HS_EINVAL, "%s: HDF5 cannot read its superblock or root group (damaged)", path);
     }
@@ -256,8 +266,7 @@ int hsi_h5_read_attr_double(hid_t loc, const char *name, double *v)
     if (a < 0) return -1;
     hid_t sp = H5Aget_space(a), t = H5Aget_type(a);
     int s = sp < 0 || t < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
-            (H5Tget_class(t) != H5T_FLOAT && H5Tget_class(t) != H5T_INTEGER) ||
-            H5Aread(a, H5T_NATIVE_DOUBLE, v) < 0;
+            (H5Tget_class(t) != H5T_FLOAT && H5Tget_class(t) != H5T_INTEGER) || H5Aread(a, H5T_NATIVE_DOUBLE, v) < 0;
     if (t >= 0) H5Tclose(t);
     if (sp >= 0) H5Sclose(sp);
     H5Aclose(a);
@@ -285,8 +294,8 @@ static hid_t dcpl_for(int rank, const hsize_t *dims)
     return pl;
 }
 
-int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims,
-                    const void *data, const char *units)
+int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data,
+                    const char *units)
 {
     hid_t sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
     hid_t pl = dcpl_for(rank, dims);
@@ -373,8 +382,7 @@ char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n)
     /* a 1-D variable-length string dataset whose count the file can hold (each name takes at
      * least a 16-byte heap reference), or nothing */
     const int ok = m >= 0 && sp >= 0 && H5Sget_simple_extent_ndims(sp) == 1 && ft >= 0 &&
-                   H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 &&
-                   (hsize_t)m * 16 <= file_size(loc);
+                   H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 && (hsize_t)m * 16 <= file_size(loc);
     char **raw = ok ? calloc((size_t)m + 1, sizeof *raw) : NULL;
     char **v = ok ? calloc((size_t)m + 1, sizeof *v) : NULL;
     int s = raw == NULL || v == NULL || (m > 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw) < 0);
@@ -429,7 +437,7 @@ int hsi_h5_read_text(hid_t loc, const char *name, char **out)
 /* ---- verification ---- */
 
 typedef struct verify_ctx {
-    hsize_t limit; /* the most bytes a dataset of this file can plausibly hold */
+    hsize_t limit;    /* the most bytes a dataset of this file can plausibly hold */
     char object[512]; /* the object being read (H5Ovisit's name lives only in its callback) */
     char *what;
     size_t wlen;
@@ -484,8 +492,10 @@ static int verify_data(hid_t d, const verify_ctx *c)
     hsize_t total = 1, row = 1;
     for (int i = 0; !s && i < rank; i++) {
         /* beyond what the file can hold, even compressed: a damaged dataspace, not a read */
-        if (dims[i] && total > c->limit / dims[i]) s = 1;
-        else total *= dims[i];
+        if (dims[i] && total > c->limit / dims[i])
+            s = 1;
+        else
+            total *= dims[i];
         if (i > 0) row *= dims[i];
     }
     if (!s && total * size > c->limit) s = 1;
@@ -535,8 +545,10 @@ int hsi_h5_verify(hid_t loc, char *what, size_t wlen)
 {
     what[0] = '\0';
     const hsize_t size = file_size(loc);
-    verify_ctx c = {.limit = size ? 1024 * size + ((hsize_t)1 << 20) : ((hsize_t)1 << 30), .object = ".",
-                    .what = what, .wlen = wlen};
+    verify_ctx c = {.limit = size ? 1024 * size + ((hsize_t)1 << 20) : ((hsize_t)1 << 30),
+                    .object = ".",
+                    .what = what,
+                    .wlen = wlen};
     /* c.object: the last object reached, for a listing that fails past it */
     if (H5Ovisit(loc, H5_INDEX_NAME, H5_ITER_NATIVE, verify_object, &c) < 0) {
         if (what[0] == '\0') snprintf(what, wlen, "the list of its members (after %s)", c.object);

@@ -53,8 +53,8 @@ int hsi_h5_read_attr_double(hid_t loc, const char *name, double *v);
 
 /* Datasets with a `units` attribute: of any numeric type and rank (data NULL: created only;
  * rank 0 compact, else chunked with Fletcher32), a scalar double or long, a vector of doubles. */
-int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims,
-                    const void *data, const char *units);
+int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims, const void *data,
+                    const char *units);
 int hsi_h5_ds_double(hid_t loc, const char *name, double v, const char *units);
 int hsi_h5_ds_long(hid_t loc, const char *name, long v, const char *units);
 int hsi_h5_ds_vector(hid_t loc, const char *name, size_t n, const double *v, const char *units);

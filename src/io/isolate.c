@@ -103,16 +103,19 @@ int hsi_rehearse(const char *path, unsigned char **poison, size_t *n, char *msg,
                 done = 1;
             }
         }
-        if (in) fclose(in);
-        else close(fds[0]);
+        if (in)
+            fclose(in);
+        else
+            close(fds[0]);
         int status = 0;
         while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
         }
         if (done && WIFEXITED(status)) break;
         if (!listed) {
-            return hs_error(msg, msglen, HS_EINVAL, "%s: HDF5 %s opening this file, which is in the format "
-                            "before checksums and damaged; it cannot be read", path,
-                            WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM ? "does not return" : "crashes");
+            return hs_error(msg, msglen, HS_EINVAL,
+                            "%s: HDF5 %s opening this file, which is in the format "
+                            "before checksums and damaged; it cannot be read",
+                            path, WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM ? "does not return" : "crashes");
         }
         /* the run the child did not come back from; the next child goes on after it */
         if (begun < 0) break; /* it died before its first run this time: nothing more to learn */

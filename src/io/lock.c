@@ -42,7 +42,8 @@ int hsi_lock_take(const char *out, hsi_lock **lock, char *msg, size_t msglen)
         if (fd < 0) {
             const int e = errno;
             free(path);
-            return hs_error(msg, msglen, HS_EINVAL, "%s: cannot create the lock file %s.lock: %s", out, out, strerror(e));
+            return hs_error(msg, msglen, HS_EINVAL, "%s: cannot create the lock file %s.lock: %s", out, out,
+                            strerror(e));
         }
         if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
             const int e = errno;
@@ -55,7 +56,8 @@ int hsi_lock_take(const char *out, hsi_lock **lock, char *msg, size_t msglen)
             if (e == EWOULDBLOCK)
                 return hs_error(msg, msglen, HS_EINVAL,
                                 "%s is in use by another hydroshell (process %s, lock %s.lock): wait for it to end or "
-                                "write elsewhere with -o; nothing was changed", out, pid[0] ? pid : "unknown", out);
+                                "write elsewhere with -o; nothing was changed",
+                                out, pid[0] ? pid : "unknown", out);
             return hs_error(msg, msglen, HS_EINVAL, "%s: cannot lock %s.lock: %s", out, out, strerror(e));
         }
         /* the holder before us may have removed the file between our open and our lock */
@@ -114,8 +116,10 @@ void hsi_lock_clean(const char *out)
     const char *slash = strrchr(out, '/');
     const char *base = slash ? slash + 1 : out;
     char dir[4096];
-    if (slash) snprintf(dir, sizeof dir, "%.*s", (int)(slash - out) + 1, out);
-    else snprintf(dir, sizeof dir, "./");
+    if (slash)
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - out) + 1, out);
+    else
+        snprintf(dir, sizeof dir, "./");
     DIR *d = opendir(dir);
     if (d == NULL) return;
     const size_t nb = strlen(base);

@@ -23,7 +23,8 @@ static double scalar(hid_t g, const char *name)
     hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
     if (d < 0) return v;
     hid_t sp = H5Dget_space(d);
-    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 || H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
         v = (double)NAN;
     if (sp >= 0) H5Sclose(sp);
     H5Dclose(d);
@@ -49,8 +50,10 @@ static size_t column(hid_t series, const char *name, hsize_t col, double **out)
         const int bad = v == NULL || ms < 0 || H5Sselect_hyperslab(sp, H5S_SELECT_SET, off, NULL, cnt, NULL) < 0 ||
                         H5Dread(d, H5T_NATIVE_DOUBLE, ms, sp, H5P_DEFAULT, v) < 0;
         if (ms >= 0) H5Sclose(ms);
-        if (bad) free(v);
-        else *out = v, n = dims[0];
+        if (bad)
+            free(v);
+        else
+            *out = v, n = dims[0];
     }
     if (sp >= 0) H5Sclose(sp);
     H5Dclose(d);
@@ -97,8 +100,12 @@ int hsi_map_read_outcomes(const char *path, size_t n, const char *const *names, 
     int s = HS_SUCCESS;
     for (size_t i = 0; !s && i < n; i++) {
         hsi_map_outcome *o = &out[i];
-        *o = (hsi_map_outcome){.status = HS_RUN_STATUS_COUNT, .regime = HS_REGIME_FAILED, .end_time = (double)NAN,
-                               .penetration = (double)NAN, .margin = (double)NAN, .ovalisation = (double)NAN};
+        *o = (hsi_map_outcome){.status = HS_RUN_STATUS_COUNT,
+                               .regime = HS_REGIME_FAILED,
+                               .end_time = (double)NAN,
+                               .penetration = (double)NAN,
+                               .margin = (double)NAN,
+                               .ovalisation = (double)NAN};
         hid_t g = H5Lexists(runs, names[i], H5P_DEFAULT) > 0 ? H5Gopen2(runs, names[i], H5P_DEFAULT) : -1;
         if (g < 0) {
             s = hs_error(msg, msglen, HS_EINVAL, "%s: the map's run %s is missing", path, names[i]);
@@ -109,8 +116,10 @@ int hsi_map_read_outcomes(const char *path, size_t n, const char *const *names, 
         if (!hsi_h5_read_attr_str(g, "regime", text, sizeof text) && hs_regime_parse(text, &o->regime))
             o->regime = HS_REGIME_FAILED;
         hsi_h5_read_attr_double(g, "end_time", &o->end_time);
-        if (o->status != HS_RUN_COMPLETED) o->regime = HS_REGIME_FAILED;
-        else read_series(g, o);
+        if (o->status != HS_RUN_COMPLETED)
+            o->regime = HS_REGIME_FAILED;
+        else
+            read_series(g, o);
         H5Gclose(g);
     }
     H5Gclose(runs);
@@ -261,23 +270,26 @@ static int write_cells(hid_t g, const hsi_map_report *rep)
 static int write_group(hid_t file, const hsi_map_report *rep)
 {
     const hs_map_spec *m = rep->m;
-    hid_t maps = H5Lexists(file, "maps", H5P_DEFAULT) > 0 ? H5Gopen2(file, "maps", H5P_DEFAULT)
-                                                          : H5Gcreate2(file, "maps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t maps = H5Lexists(file, "maps", H5P_DEFAULT) > 0
+                     ? H5Gopen2(file, "maps", H5P_DEFAULT)
+                     : H5Gcreate2(file, "maps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (maps < 0) return -1;
     int s = H5Lexists(maps, m->name, H5P_DEFAULT) > 0 && H5Ldelete(maps, m->name, H5P_DEFAULT) < 0;
     hid_t g = s ? -1 : H5Gcreate2(maps, m->name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     s = g < 0;
     char regimes[256];
     hs_map_regimes_text(m->regimes, regimes, sizeof regimes);
-    const double uniform = m->kind == HS_MAP_THRESHOLD
-                               ? (double)hs_map_lines(m) * (ceil(fabs(m->axes[0].to - m->axes[0].from) / m->tolerance - 1e-9) + 1.0)
-                               : rep->result->uniform;
+    const double uniform =
+        m->kind == HS_MAP_THRESHOLD
+            ? (double)hs_map_lines(m) * (ceil(fabs(m->axes[0].to - m->axes[0].from) / m->tolerance - 1e-9) + 1.0)
+            : rep->result->uniform;
     if (!s)
         s = hsi_h5_attr_str(g, "kind", hs_map_kind_name(m->kind)) ||
             hsi_h5_attr_str(g, "method", m->kind == HS_MAP_THRESHOLD ? hs_search_method_name(m->method) : "adaptive") ||
             hsi_h5_attr_str(g, "status", rep->status) || hsi_h5_attr_str(g, "regimes", regimes) ||
             hsi_h5_ds_long(g, "runs", (long)rep->n_rec, "1") || hsi_h5_ds_long(g, "max_runs", m->max_runs, "1") ||
-            hsi_h5_ds_double(g, "uniform_runs", uniform, "1") || write_axes(g, "axes", "axis_units", m->axes, m->n_axes) ||
+            hsi_h5_ds_double(g, "uniform_runs", uniform, "1") ||
+            write_axes(g, "axes", "axis_units", m->axes, m->n_axes) ||
             write_axes(g, "over", "over_units", m->over, m->n_over) || write_points(g, rep);
     if (!s && m->kind == HS_MAP_THRESHOLD)
         s = hsi_h5_ds_double(g, "tolerance", m->tolerance, m->axes[0].unit) || write_thresholds(g, rep);
@@ -388,11 +400,16 @@ static int read_thresholds(hid_t g, hs_map_info *mi)
         for (size_t k = 0; !s && k < nn; k++) {
             hs_map_threshold *th = &mi->thresholds[k];
             const char *v = str + k * 64;
-            if (j == 0) snprintf(th->lower_run, sizeof th->lower_run, "%s", v);
-            else if (j == 1) snprintf(th->upper_run, sizeof th->upper_run, "%s", v);
-            else if (j == 2) snprintf(th->lower_regime, sizeof th->lower_regime, "%s", v);
-            else if (j == 3) snprintf(th->upper_regime, sizeof th->upper_regime, "%s", v);
-            else if (hs_search_status_parse(v, &th->status)) s = -1;
+            if (j == 0)
+                snprintf(th->lower_run, sizeof th->lower_run, "%s", v);
+            else if (j == 1)
+                snprintf(th->upper_run, sizeof th->upper_run, "%s", v);
+            else if (j == 2)
+                snprintf(th->lower_regime, sizeof th->lower_regime, "%s", v);
+            else if (j == 3)
+                snprintf(th->upper_regime, sizeof th->upper_regime, "%s", v);
+            else if (hs_search_status_parse(v, &th->status))
+                s = -1;
         }
     }
     free(x), free(str);

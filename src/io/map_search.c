@@ -81,8 +81,10 @@ static double secant_estimate(const line_state *s)
             const int beyond = e ? s->u[k] > ue : s->u[k] < ue;
             if (k == end || !beyond || !isfinite(s->ind[k]) || s->ind[k] * fe <= 0.0) continue;
             const double d = fabs(s->u[k] - ue);
-            if (near[0] < 0 || d < fabs(s->u[near[0]] - ue)) near[1] = near[0], near[0] = k;
-            else if (near[1] < 0 || d < fabs(s->u[near[1]] - ue)) near[1] = k;
+            if (near[0] < 0 || d < fabs(s->u[near[0]] - ue))
+                near[1] = near[0], near[0] = k;
+            else if (near[1] < 0 || d < fabs(s->u[near[1]] - ue))
+                near[1] = k;
         }
         if (near[0] < 0) continue;
         double z = zero_of_line(ue, fe, s->u[near[0]], s->ind[near[0]]);
@@ -123,8 +125,13 @@ static double propose(const line_state *s, const hs_search_options *o)
 
 static void line_result(const line_state *s, hs_search_status status, hs_search_line *out)
 {
-    *out = (hs_search_line){.status = status, .lo = s->u[s->lo], .hi = s->u[s->hi], .lo_step = s->lo,
-                            .hi_step = s->hi, .side_lo = s->side[s->lo], .steps = s->n};
+    *out = (hs_search_line){.status = status,
+                            .lo = s->u[s->lo],
+                            .hi = s->u[s->hi],
+                            .lo_step = s->lo,
+                            .hi_step = s->hi,
+                            .side_lo = s->side[s->lo],
+                            .steps = s->n};
 }
 
 /* Records one evaluation of an active line and says how the line stands after it. */
@@ -133,8 +140,10 @@ static hs_search_status line_update(line_state *s, const hs_search_options *o, d
     const int k = s->n++;
     s->u[k] = u, s->side[k] = r->side, s->ind[k] = r->indicator;
     if (r->side != 0 && r->side != 1) return HS_SEARCH_UNDECIDED;
-    if (r->side == s->side[s->lo]) s->lo = k;
-    else s->hi = k;
+    if (r->side == s->side[s->lo])
+        s->lo = k;
+    else
+        s->hi = k;
     s->width[s->rounds++] = s->u[s->hi] - s->u[s->lo];
     if (narrow_enough(s->u[s->hi] - s->u[s->lo], o->tolerance)) return HS_SEARCH_CONVERGED;
     if (s->n >= o->max_steps) return HS_SEARCH_CAPPED;
@@ -145,7 +154,8 @@ int hs_threshold_search(size_t n_lines, const hs_search_options *o, hs_search_ev
                         hs_search_line *lines, char *msg, size_t msglen)
 {
     if (!(o->tolerance > 0.0 && o->tolerance < 1.0))
-        return hs_error(msg, msglen, HS_EINVAL, "search tolerance %g: it must lie in (0, 1) of the range", o->tolerance);
+        return hs_error(msg, msglen, HS_EINVAL, "search tolerance %g: it must lie in (0, 1) of the range",
+                        o->tolerance);
     if (o->max_steps < 2 || o->max_steps > HS_SEARCH_STEPS_MAX)
         return hs_error(msg, msglen, HS_EINVAL, "search steps %d: at most %d, at least 2", o->max_steps,
                         HS_SEARCH_STEPS_MAX);
@@ -170,13 +180,17 @@ int hs_threshold_search(size_t n_lines, const hs_search_options *o, hs_search_ev
     for (size_t l = 0; !s && l < n_lines; l++) {
         line_state *ls = &st[l];
         for (int e = 0; e < 2; e++) {
-            ls->u[e] = (double)e, ls->side[e] = out[2 * l + (size_t)e].side, ls->ind[e] = out[2 * l + (size_t)e].indicator;
+            ls->u[e] = (double)e, ls->side[e] = out[2 * l + (size_t)e].side,
+            ls->ind[e] = out[2 * l + (size_t)e].indicator;
         }
         ls->n = 2, ls->lo = 0, ls->hi = 1;
         hs_search_status status = HS_SEARCH_ACTIVE;
-        if (ls->side[0] < 0 || ls->side[0] > 1 || ls->side[1] < 0 || ls->side[1] > 1) status = HS_SEARCH_UNDECIDED;
-        else if (ls->side[0] == ls->side[1]) status = HS_SEARCH_NOT_BRACKETED;
-        else if (o->max_steps <= 2) status = HS_SEARCH_CAPPED;
+        if (ls->side[0] < 0 || ls->side[0] > 1 || ls->side[1] < 0 || ls->side[1] > 1)
+            status = HS_SEARCH_UNDECIDED;
+        else if (ls->side[0] == ls->side[1])
+            status = HS_SEARCH_NOT_BRACKETED;
+        else if (o->max_steps <= 2)
+            status = HS_SEARCH_CAPPED;
         line_result(ls, status, &lines[l]);
         active += status == HS_SEARCH_ACTIVE;
     }
@@ -205,9 +219,9 @@ int hs_threshold_search(size_t n_lines, const hs_search_options *o, hs_search_ev
 /* A set of lattice keys (d ints each) with their insertion index: open addressing. */
 typedef struct keyset {
     int d;
-    size_t n, cap;   /* keys stored */
-    int *keys;       /* cap x d */
-    size_t *slot;    /* tcap entries: key index + 1, 0 empty */
+    size_t n, cap; /* keys stored */
+    int *keys;     /* cap x d */
+    size_t *slot;  /* tcap entries: key index + 1, 0 empty */
     size_t tcap;
 } keyset;
 
@@ -343,8 +357,10 @@ static int cell_mixed(const mapper *m, const int *lo, int l)
         const size_t e = keyset_find(&m->points, c);
         if (e == (size_t)-1) continue;
         const int cls = m->res->points[e].cls;
-        if (first < 0) first = cls;
-        else if (cls != first) return 1;
+        if (first < 0)
+            first = cls;
+        else if (cls != first)
+            return 1;
     }
     return 0;
 }
@@ -435,13 +451,14 @@ static int check_grid(const hs_map_grid *g, char *msg, size_t msglen)
     int mapped = 0;
     for (int i = 0; i < g->d; i++) {
         if (g->n[i] < (g->slice[i] ? 1 : 2))
-            return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %d points; a map axis needs at least 2", i + 1, g->n[i]);
+            return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %d points; a map axis needs at least 2", i + 1,
+                            g->n[i]);
         if (!g->slice[i] && (g->levels[i] < 0 || g->levels[i] > 20))
             return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %d levels; at most 20", i + 1, g->levels[i]);
         const double extent = g->slice[i] ? g->n[i] - 1.0 : (g->n[i] - 1.0) * ldexp(1.0, g->levels[i]);
         if (extent > 1 << 24)
-            return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %.0f intervals at the finest level; at most %d", i + 1,
-                            extent, 1 << 24);
+            return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %.0f intervals at the finest level; at most %d",
+                            i + 1, extent, 1 << 24);
         mapped += !g->slice[i];
     }
     if (mapped == 0) return hs_error(msg, msglen, HS_EINVAL, "a map needs an axis that is not a slice");
@@ -467,8 +484,7 @@ static int collect_cells(mapper *m, const keyset *cand, int l)
     return HS_SUCCESS;
 }
 
-int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map_result *res, char *msg,
-                    size_t msglen)
+int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map_result *res, char *msg, size_t msglen)
 {
     memset(res, 0, sizeof *res);
     if (check_grid(g, msg, msglen)) return HS_EINVAL;

@@ -40,10 +40,14 @@ const char *hs_map_value_text(const char *key, double v, char *buf, size_t len)
     const char *unit = k && k->unit ? k->unit : "1";
     if (k && k->type == HSI_KEY_ENUM && v >= 0 && v < k->names->count)
         snprintf(buf, len, "%s", k->names->name[(int)v]);
-    else if (strcmp(unit, "m") == 0) snprintf(buf, len, "%.6g mm", v * 1e3);
-    else if (strcmp(unit, "s") == 0) snprintf(buf, len, "%.6g ms", v * 1e3);
-    else if (strcmp(unit, "1") == 0) snprintf(buf, len, "%.6g", v);
-    else snprintf(buf, len, "%.6g %s", v, unit);
+    else if (strcmp(unit, "m") == 0)
+        snprintf(buf, len, "%.6g mm", v * 1e3);
+    else if (strcmp(unit, "s") == 0)
+        snprintf(buf, len, "%.6g ms", v * 1e3);
+    else if (strcmp(unit, "1") == 0)
+        snprintf(buf, len, "%.6g", v);
+    else
+        snprintf(buf, len, "%.6g %s", v, unit);
     return buf;
 }
 
@@ -117,8 +121,10 @@ int hs_map_point_name(const hs_map_spec *m, const int *idx, char *out, size_t le
 static void set_key(hs_case *c, const char *path, double v)
 {
     const hsi_key *k = hsi_key_find(path);
-    if (k->type == HSI_KEY_REAL) hsi_key_set_real(k, c, v);
-    else hsi_key_set_int(k, c, (long long)llround(v));
+    if (k->type == HSI_KEY_REAL)
+        hsi_key_set_real(k, c, v);
+    else
+        hsi_key_set_int(k, c, (long long)llround(v));
 }
 
 void hs_map_case(const hs_map_spec *m, const double *axis_values, size_t line, const char *name, hs_case *out)

@@ -30,8 +30,8 @@ typedef struct driver {
     size_t msglen;
     hsi_map_record *rec; /* every point so far, in evaluation order */
     size_t n_rec, cap_rec;
-    long *line_rec;      /* threshold: the record of (line, step), -1 none */
-    unsigned *ends;      /* threshold: per line, bit e set when end e ended in a wetting reversal */
+    long *line_rec; /* threshold: the record of (line, step), -1 none */
+    unsigned *ends; /* threshold: per line, bit e set when end e ended in a wetting reversal */
 } driver;
 
 /* Rank 0's bytes to every rank (MPI), nothing otherwise. */
@@ -73,8 +73,12 @@ static int tally(hs_batch_summary *sum, const hs_batch_summary *add)
 static int round_run(driver *dv, hs_case *cases, size_t n, hsi_map_outcome *out)
 {
     const hs_study *st = dv->st;
-    const hs_study batch = {.path = st->path, .text = st->text, .text_len = st->text_len,
-                            .output_file = st->output_file, .n = n, .cases = cases};
+    const hs_study batch = {.path = st->path,
+                            .text = st->text,
+                            .text_len = st->text_len,
+                            .output_file = st->output_file,
+                            .n = n,
+                            .cases = cases};
     hs_batch_options bo = *dv->opt;
     bo.force = 0, bo.resume = 1, bo.only = NULL, bo.n_only = 0, bo.shard_index = bo.shard_count = 0;
     hs_batch_summary rs;
@@ -252,8 +256,9 @@ static int run_threshold(driver *dv)
     long steps = HS_SEARCH_STEPS_MAX;
     if (m->max_runs > 0 && m->max_runs / (long)lines < steps) steps = m->max_runs / (long)lines;
     if (!s && steps < 2)
-        s = hs_error(dv->msg, dv->msglen, HS_EINVAL, "map %s: max_runs %ld leaves fewer than 2 runs to each of its %zu lines",
-                     m->name, m->max_runs, lines);
+        s = hs_error(dv->msg, dv->msglen, HS_EINVAL,
+                     "map %s: max_runs %ld leaves fewer than 2 runs to each of its %zu lines", m->name, m->max_runs,
+                     lines);
     const hs_search_options o = {.method = m->method,
                                  .tolerance = m->tolerance / fabs(m->axes[0].to - m->axes[0].from),
                                  .max_steps = (int)steps};
@@ -266,8 +271,8 @@ static int run_threshold(driver *dv)
         capped |= res[l].status == HS_SEARCH_CAPPED;
     }
     if (!s) {
-        const hsi_map_report rep = {.m = m, .rec = dv->rec, .n_rec = dv->n_rec, .lines = rl,
-                                    .status = capped ? "capped" : "complete"};
+        const hsi_map_report rep = {
+            .m = m, .rec = dv->rec, .n_rec = dv->n_rec, .lines = rl, .status = capped ? "capped" : "complete"};
         s = write_report(dv, &rep);
     }
     free(res), free(rl);
@@ -281,8 +286,12 @@ static int run_adaptive(driver *dv)
     hs_map_result res;
     int s = hs_adaptive_map(&g, eval_map, dv, &res, dv->msg, dv->msglen);
     if (!s) {
-        const hsi_map_report rep = {.m = dv->m, .rec = dv->rec, .n_rec = dv->n_rec, .result = &res,
-                                    .status = res.capped ? "capped" : "complete", .next_level_runs = (long)res.next_evals};
+        const hsi_map_report rep = {.m = dv->m,
+                                    .rec = dv->rec,
+                                    .n_rec = dv->n_rec,
+                                    .result = &res,
+                                    .status = res.capped ? "capped" : "complete",
+                                    .next_level_runs = (long)res.next_evals};
         s = write_report(dv, &rep);
     }
     hs_map_result_free(&res);
@@ -292,8 +301,14 @@ static int run_adaptive(driver *dv)
 static int run_one(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, int use_mpi,
                    hs_batch_summary *sum, char *msg, size_t msglen)
 {
-    driver dv = {.st = st, .m = m, .opt = opt, .use_mpi = use_mpi, .rank = rank_of(use_mpi), .sum = sum,
-                 .msg = msg, .msglen = msglen};
+    driver dv = {.st = st,
+                 .m = m,
+                 .opt = opt,
+                 .use_mpi = use_mpi,
+                 .rank = rank_of(use_mpi),
+                 .sum = sum,
+                 .msg = msg,
+                 .msglen = msglen};
     const int s = m->kind == HS_MAP_THRESHOLD ? run_threshold(&dv) : run_adaptive(&dv);
     free(dv.rec), free(dv.line_rec), free(dv.ends);
     return s;
@@ -314,16 +329,19 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
     for (size_t j = 0; j < opt->n_only; j++) {
         size_t k = 0;
         while (k < st->n_maps && strcmp(st->maps[k].name, opt->only[j]) != 0) k++;
-        if (k < st->n_maps) n_chosen += !chosen[k], chosen[k] = 1;
-        else only[n_only++] = opt->only[j];
+        if (k < st->n_maps)
+            n_chosen += !chosen[k], chosen[k] = 1;
+        else
+            only[n_only++] = opt->only[j];
     }
     if (opt->n_only == 0)
         for (size_t k = 0; k < st->n_maps; k++) chosen[k] = 1, n_chosen++;
     int s = HS_SUCCESS;
     if (n_chosen > 0 && opt->shard_count > 0)
-        s = hs_error(msg, msglen, HS_EINVAL,
-                     "--shard: maps cannot be sharded (each level's runs follow from the last's); run them whole (under "
-                     "mpirun to spread them), or leave them out with --only");
+        s = hs_error(
+            msg, msglen, HS_EINVAL,
+            "--shard: maps cannot be sharded (each level's runs follow from the last's); run them whole (under "
+            "mpirun to spread them), or leave them out with --only");
     hs_study runs = *st;
     hs_batch_options ro = *opt;
     ro.only = only, ro.n_only = n_only;

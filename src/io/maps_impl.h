@@ -44,10 +44,10 @@ typedef struct hsi_map_report {
     const hs_map_spec *m;
     const hsi_map_record *rec;
     size_t n_rec;
-    const hsi_map_line *lines;    /* threshold: hs_map_lines(m) of them */
-    const hs_map_result *result;  /* map */
-    const char *status;           /* "complete", "capped" */
-    long next_level_runs;         /* map, capped: what the level not started needs */
+    const hsi_map_line *lines;   /* threshold: hs_map_lines(m) of them */
+    const hs_map_result *result; /* map */
+    const char *status;          /* "complete", "capped" */
+    long next_level_runs;        /* map, capped: what the level not started needs */
 } hsi_map_report;
 
 /* Writes /maps/<name>/ of report into the results file `output` (replacing an earlier one),

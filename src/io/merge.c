@@ -53,8 +53,8 @@ static int find_owners(hs_results *const *in, size_t n, int *owner, char *msg, s
         for (size_t i = 0; i < n; i++) {
             if (H5Lexists(in[i]->runs, t->table[k], H5P_DEFAULT) <= 0) continue;
             if (owner[k] >= 0)
-                return hs_error(msg, msglen, HS_EINVAL, "run %s is in both %s and %s", t->table[k],
-                                in[owner[k]]->path, in[i]->path);
+                return hs_error(msg, msglen, HS_EINVAL, "run %s is in both %s and %s", t->table[k], in[owner[k]]->path,
+                                in[i]->path);
             owner[k] = (int)i;
         }
     }
@@ -73,7 +73,8 @@ static int verify_owned(hs_results *const *in, const int *owner, char *msg, size
             if (strcmp(r->names[i], t->table[k]) != 0) continue;
             if (hs_results_run_verify(r, i, msg, msglen)) {
                 const size_t used = strlen(msg);
-                snprintf(msg + used, msglen - used, "; nothing was merged (hydroshell salvage copies the readable runs "
+                snprintf(msg + used, msglen - used,
+                         "; nothing was merged (hydroshell salvage copies the readable runs "
                          "of that shard, --resume of it computes the damaged one again)");
                 return HS_EINVAL;
             }
@@ -87,8 +88,11 @@ static int verify_owned(hs_results *const *in, const int *owner, char *msg, size
 static int write_merged(const char *path, hs_results *const *in, const int *owner, char *msg, size_t msglen)
 {
     const hs_results *t = in[0];
-    const hs_study st = {.path = t->config_path, .text = t->config, .text_len = strlen(t->config),
-                         .n_includes = t->n_includes, .include_paths = t->include_paths,
+    const hs_study st = {.path = t->config_path,
+                         .text = t->config,
+                         .text_len = strlen(t->config),
+                         .n_includes = t->n_includes,
+                         .include_paths = t->include_paths,
                          .include_texts = t->include_texts};
     hs_output *o = NULL;
     int s = hs_output_create(path, &st, (const char *const *)t->table, t->n_table, NULL, &o, msg, msglen);
@@ -117,12 +121,13 @@ int hs_output_merge(const char *out, const char *const *inputs, size_t n, int fo
      * itself (or, before, deleted when a later input failed) */
     for (size_t i = 0; i < n; i++)
         if (same_file(out, inputs[i]))
-            return hs_error(msg, msglen, HS_EINVAL, "merge: the output %s is also an input (%s); give a new name",
-                            out, inputs[i]);
+            return hs_error(msg, msglen, HS_EINVAL, "merge: the output %s is also an input (%s); give a new name", out,
+                            inputs[i]);
     struct stat sb;
     if (lstat(out, &sb) == 0 && !S_ISREG(sb.st_mode))
         return hs_error(msg, msglen, HS_EINVAL, "%s is not a regular file; merge writes only regular files", out);
-    if (!force && lstat(out, &sb) == 0) return hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it", out);
+    if (!force && lstat(out, &sb) == 0)
+        return hs_error(msg, msglen, HS_EINVAL, "%s exists; use --force to replace it", out);
     hsi_lock *lock;
     if (hsi_lock_take(out, &lock, msg, msglen)) return HS_EINVAL;
     hsi_lock_clean(out);

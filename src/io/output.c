@@ -101,8 +101,8 @@ static int write_config(hid_t f, const hs_study *st)
     return s;
 }
 
-int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n,
-                     const char *shard, hs_output **out, char *msg, size_t msglen)
+int hs_output_create(const char *path, const hs_study *study, const char *const *names, size_t n, const char *shard,
+                     hs_output **out, char *msg, size_t msglen)
 {
     hs_output *o = output_new(path, out);
     if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
@@ -209,7 +209,8 @@ int hsi_output_identity(hid_t f, const char *path, const hs_study *st, const cha
             if (strcmp(c.texts[i], st->include_texts[i]) != 0)
                 s = hs_error(msg, msglen, HS_EINVAL,
                              "the included file %s has changed since %s was written (it differs from the text "
-                             "stored there)", st->include_paths[i], path);
+                             "stored there)",
+                             st->include_paths[i], path);
     }
     stored_free(&c);
     if (s) return s;
@@ -218,15 +219,16 @@ int hsi_output_identity(hid_t f, const char *path, const hs_study *st, const cha
     /* a shard's run table is what merge relies on; a plain batch may be resumed with another
      * --only selection, its table then follows the runs it holds */
     if (shard && names_equal(f, "run_table", names, n) != 1)
-        return hs_error(msg, msglen, HS_EINVAL, "%s holds another selection of runs (--only/--shard) than this batch", path);
+        return hs_error(msg, msglen, HS_EINVAL, "%s holds another selection of runs (--only/--shard) than this batch",
+                        path);
     if (strcmp(have, shard ? shard : "") != 0)
         return hs_error(msg, msglen, HS_EINVAL, "%s is shard \"%s\", this batch is shard \"%s\"", path,
                         have[0] ? have : "none", shard ? shard : "none");
     return HS_SUCCESS;
 }
 
-int hs_output_open(const char *path, const hs_study *study, const char *const *names, size_t n,
-                   const char *shard, hs_output **out, char *msg, size_t msglen)
+int hs_output_open(const char *path, const hs_study *study, const char *const *names, size_t n, const char *shard,
+                   hs_output **out, char *msg, size_t msglen)
 {
     hs_output *o = output_new(path, out);
     if (o == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
@@ -255,7 +257,7 @@ int hsi_output_flush(hs_output *o, char *msg, size_t msglen)
 {
     errno = 0;
     return H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0 ? hsi_h5_fail(msg, msglen, "cannot write the results file", o->path)
-                                                  : HS_SUCCESS;
+                                                   : HS_SUCCESS;
 }
 
 int hsi_output_rename(hs_output *o, const char *to, char *msg, size_t msglen)
@@ -473,9 +475,8 @@ int hsi_output_scales(hid_t run)
     return s;
 }
 
-int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status,
-                         hs_regime regime, hs_event_kind end_event, double end_time, const char *message, char *msg,
-                         size_t msglen)
+int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status, hs_regime regime,
+                         hs_event_kind end_event, double end_time, const char *message, char *msg, size_t msglen)
 {
     errno = 0;
     hid_t run = H5Gopen2(o->runs, name, H5P_DEFAULT);
@@ -489,9 +490,9 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs
         if (!s) s = hsi_output_scales(run);
     }
     if (!s)
-        s = hsi_h5_attr_str(run, "regime", hs_regime_name(regime)) || hsi_h5_attr_str(run, "end_event", hs_event_name(end_event)) ||
-            hsi_h5_attr_str(run, "message", message) || hsi_h5_attr_double(run, "end_time", end_time) ||
-            hsi_h5_attr_str(run, "status", hs_run_status_name(status));
+        s = hsi_h5_attr_str(run, "regime", hs_regime_name(regime)) ||
+            hsi_h5_attr_str(run, "end_event", hs_event_name(end_event)) || hsi_h5_attr_str(run, "message", message) ||
+            hsi_h5_attr_double(run, "end_time", end_time) || hsi_h5_attr_str(run, "status", hs_run_status_name(status));
     /* last: the digest of every string the run holds (the global heap keeps them unchecked) */
     if (!s) {
         char digest[HSI_DIGEST_LEN];

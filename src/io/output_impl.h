@@ -20,22 +20,22 @@ struct hs_output {
 };
 
 struct hs_results {
-    hid_t file, runs;  /* runs -1: /runs cannot be opened (a lenient open) */
+    hid_t file, runs; /* runs -1: /runs cannot be opened (a lenient open) */
     char *path;
-    char *config;      /* /config; NULL: unreadable (a lenient open) */
-    char *config_path; /* its `path` attribute */
+    char *config;                          /* /config; NULL: unreadable (a lenient open) */
+    char *config_path;                     /* its `path` attribute */
     char **include_paths, **include_texts; /* /config_includes */
     size_t n_includes;
-    char shard[64];    /* "i/n" or "" */
-    char **table;      /* /run_table; NULL: unreadable (a lenient open) */
+    char shard[64]; /* "i/n" or "" */
+    char **table;   /* /run_table; NULL: unreadable (a lenient open) */
     size_t n_table;
-    char **names;      /* the groups of /runs, in creation order; a lenient open whose /runs
+    char **names; /* the groups of /runs, in creation order; a lenient open whose /runs
                           cannot be listed takes the table's names instead */
     size_t n;
-    int listed;        /* names are the listing of /runs */
+    int listed;            /* names are the listing of /runs */
     unsigned char *poison; /* per name, 1: a run HDF5 did not come back from in a rehearsal
                               (isolate.c; files in the format before checksums only), never read */
-    char why[256];     /* a lenient open: what could not be read ("" if nothing) */
+    char why[256];         /* a lenient open: what could not be read ("" if nothing) */
 };
 
 /* Opens a results file read-only. Strict (hs_results_open): every part readable. Lenient:

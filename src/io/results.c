@@ -95,15 +95,18 @@ int hsi_results_open_raw(const char *path, int lenient, hs_results **out, char *
     char program[32];
     if (hsi_h5_read_attr_str(r->file, "program", program, sizeof program) || strcmp(program, "hydroshell"))
         missing(r, "it carries no program = \"hydroshell\" attribute");
-    if (hsi_h5_read_text(r->file, "config", &r->config)) missing(r, "its /config cannot be read");
-    else read_includes(r);
+    if (hsi_h5_read_text(r->file, "config", &r->config))
+        missing(r, "its /config cannot be read");
+    else
+        read_includes(r);
     if ((r->table = hsi_h5_read_names(r->file, "run_table", &r->n_table)) == NULL)
         missing(r, "its /run_table cannot be read");
     if (H5Lexists(r->file, "runs", H5P_DEFAULT) <= 0 || (r->runs = H5Gopen2(r->file, "runs", H5P_DEFAULT)) < 0)
         missing(r, "its /runs group cannot be opened");
     else if ((r->names = hsi_output_links(r->runs, H5_INDEX_CRT_ORDER, &r->n)) == NULL)
         missing(r, "its /runs group cannot be listed");
-    else r->listed = 1;
+    else
+        r->listed = 1;
     if (!r->listed && r->table && r->runs >= 0) {
         /* the run table names the runs the listing cannot */
         r->names = calloc(r->n_table + 1, sizeof *r->names);
@@ -188,19 +191,23 @@ static int read_peaks(hid_t run, hs_results_run *info)
 
 static int poisoned(const hs_results *r, size_t i, char *msg, size_t msglen)
 {
-    return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: HDF5 crashes or does not return reading it (a "
-                    "file in the format before checksums)", r->path, r->names[i]);
+    return hs_error(msg, msglen, HS_EINVAL,
+                    "%s: run %s is damaged: HDF5 crashes or does not return reading it (a "
+                    "file in the format before checksums)",
+                    r->path, r->names[i]);
 }
 
 int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, char *msg, size_t msglen)
 {
-    *info = (hs_results_run){.status = HS_RUN_STATUS_COUNT, .regime = HS_REGIME_COUNT, .end_event = HS_EVENT_COUNT,
-                             .end_time = (double)NAN};
+    *info = (hs_results_run){
+        .status = HS_RUN_STATUS_COUNT, .regime = HS_REGIME_COUNT, .end_event = HS_EVENT_COUNT, .end_time = (double)NAN};
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
     snprintf(info->name, sizeof info->name, "%s", r->names[i]);
     if (r->poison && r->poison[i]) return poisoned(r, i, msg, msglen);
     hid_t run = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
-    if (run < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path, info->name);
+    if (run < 0)
+        return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path,
+                        info->name);
     char text[64];
     if (!hsi_h5_read_attr_str(run, "status", text, sizeof text)) hs_run_status_parse(text, &info->status);
     if (!hsi_h5_read_attr_str(run, "regime", text, sizeof text)) hs_regime_parse(text, &info->regime);
@@ -209,7 +216,9 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
     hsi_h5_read_attr_str(run, "message", info->message, sizeof info->message);
     const int s = read_peaks(run, info);
     H5Gclose(run);
-    if (s) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its strain series cannot be read", r->path, info->name);
+    if (s)
+        return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its strain series cannot be read", r->path,
+                        info->name);
     return HS_SUCCESS;
 }
 
@@ -238,8 +247,10 @@ static int verify_group(hid_t g, const char *name, const char *path, char *msg, 
     char want[64], have[HSI_DIGEST_LEN];
     if (H5Aexists(g, "digest") > 0 &&
         (hsi_h5_read_attr_str(g, "digest", want, sizeof want) || hsi_output_run_digest(g, have) || strcmp(want, have)))
-        return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its texts (status, messages, units) do not "
-                        "match their digest", path, name);
+        return hs_error(msg, msglen, HS_EINVAL,
+                        "%s: run %s is damaged: its texts (status, messages, units) do not "
+                        "match their digest",
+                        path, name);
     return HS_SUCCESS;
 }
 
@@ -248,7 +259,9 @@ int hs_results_run_verify(const hs_results *r, size_t i, char *msg, size_t msgle
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
     if (r->poison && r->poison[i]) return poisoned(r, i, msg, msglen);
     hid_t g = r->runs < 0 ? -1 : H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
-    if (g < 0) return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path, r->names[i]);
+    if (g < 0)
+        return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its group cannot be opened", r->path,
+                        r->names[i]);
     const int s = verify_group(g, r->names[i], r->path, msg, msglen);
     H5Gclose(g);
     return s;

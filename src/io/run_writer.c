@@ -47,9 +47,9 @@ struct hs_run_writer {
     char *path;
     hid_t file, series;
     column col[NCOL];
-    int ncol;      /* NSCALAR for the rigid structure (no strains, no modes) */
-    size_t fill;   /* rows buffered */
-    hsize_t rows;  /* rows written */
+    int ncol;     /* NSCALAR for the rigid structure (no strains, no modes) */
+    size_t fill;  /* rows buffered */
+    hsize_t rows; /* rows written */
     double last_t;
     int snaps, snap_points;
     hid_t snap_group, snap_ds[5];
@@ -92,8 +92,10 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
             hsi_h5_ds_double(g, "youngs_modulus", p->youngs_modulus, "Pa") ||
             hsi_h5_ds_double(g, "poisson_ratio", p->poisson_ratio, "1") ||
             hsi_h5_ds_double(g, "shell_density", p->shell_density, "kg/m3") ||
-            hsi_h5_ds_double(g, "water_density", p->water_density, "kg/m3") || hsi_h5_ds_long(g, "modes", p->modes, "1") ||
-            hsi_h5_ds_long(g, "quadrature_nodes", c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : HS_QUADRATURE_DEFAULT, "1") ||
+            hsi_h5_ds_double(g, "water_density", p->water_density, "kg/m3") ||
+            hsi_h5_ds_long(g, "modes", p->modes, "1") ||
+            hsi_h5_ds_long(g, "quadrature_nodes",
+                           c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : HS_QUADRATURE_DEFAULT, "1") ||
             hsi_h5_ds_double(g, "R", nd->R, "1") || hsi_h5_ds_double(g, "alpha", nd->alpha, "1") ||
             hsi_h5_ds_double(g, "beta", nd->beta, "1") || hsi_h5_ds_double(g, "gamma", nd->gamma, "1") ||
             hsi_h5_ds_double(g, "time_scale", nd->time_scale, "s") ||
@@ -106,8 +108,8 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
     return s ? -1 : 0;
 }
 
-int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd, hs_run_writer **out,
-                        char *msg, size_t msglen)
+int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd, hs_run_writer **out, char *msg,
+                        size_t msglen)
 {
     *out = NULL;
     hs_run_writer *w = calloc(1, sizeof *w);
@@ -126,9 +128,10 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
     for (int i = 0; i < NCOL; i++) {
         const char *scale = hsi_series[i].scale;
         w->col[i] = (column){.name = hsi_series[i].name, .units = hsi_series[i].units, .ds = -1};
-        if (scale) w->col[i].width = (hsize_t)(strcmp(scale, "probe_angle") == 0 ? c->n_probes
-                                               : strcmp(scale, "mode_a") == 0    ? c->params.modes + 1
-                                                                                 : c->params.modes);
+        if (scale)
+            w->col[i].width = (hsize_t)(strcmp(scale, "probe_angle") == 0 ? c->n_probes
+                                        : strcmp(scale, "mode_a") == 0    ? c->params.modes + 1
+                                                                          : c->params.modes);
     }
     int s = 0;
     for (int i = 0; i < NCOL && !s; i++) {
@@ -161,7 +164,9 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
         double *k = malloc(((size_t)N + 1) * sizeof *k);
         if (k == NULL) s = 1;
         for (int n = 0; !s && n <= N; n++) k[n] = n;
-        if (!s) s = hsi_h5_ds_vector(w->series, "mode_a", (size_t)N + 1, k, "1") || hsi_h5_ds_vector(w->series, "mode_b", (size_t)N, k + 1, "1");
+        if (!s)
+            s = hsi_h5_ds_vector(w->series, "mode_a", (size_t)N + 1, k, "1") ||
+                hsi_h5_ds_vector(w->series, "mode_b", (size_t)N, k + 1, "1");
         free(k);
     }
     if (s) {
@@ -189,10 +194,10 @@ int hs_run_writer_sample(hs_run_writer *w, const hs_sample *s)
 {
     if (!(s->time > w->last_t)) return HS_SUCCESS;
     w->last_t = s->time;
-    const double scalars[NSCALAR] = {s->time, s->time_nd, s->contact_half_width, s->wetting_speed,
-                                     s->contact_pressure, s->jet_thickness, s->centre_pressure,
-                                     s->centre_position, s->lowest_position, s->lowest_x, s->force,
-                                     s->holding_force};
+    const double scalars[NSCALAR] = {
+        s->time,          s->time_nd,         s->contact_half_width, s->wetting_speed,   s->contact_pressure,
+        s->jet_thickness, s->centre_pressure, s->centre_position,    s->lowest_position, s->lowest_x,
+        s->force,         s->holding_force};
     for (int i = 0; i < NSCALAR; i++) w->col[i].buf[w->fill] = scalars[i];
     if (w->ncol == NCOL) {
         const double *vec[5] = {s->strain_inner, s->strain_outer, s->strain_membrane, s->modal_a, s->modal_b};
@@ -204,8 +209,8 @@ int hs_run_writer_sample(hs_run_writer *w, const hs_sample *s)
     return HS_SUCCESS;
 }
 
-int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, const double *f,
-                           const double *u, const double *p)
+int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, const double *f, const double *u,
+                           const double *p)
 {
     static const char *const names[5] = {"time", "x", "shape", "velocity", "pressure"};
     static const char *const units[5] = {"s", "m", "m", "m/s", "Pa"};
@@ -243,14 +248,18 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
             hsi_h5_attr_str(g, "method", hs_method_name(ro->method)) ||
             hsi_h5_attr_str(g, "linear_solver", hs_linear_solver_name(ro->linear_solver)) ||
             hsi_h5_attr_str(g, "exponential_scheme", hs_expo_scheme_name(ro->expo_scheme)) ||
-            hsi_h5_ds_double(g, "rtol", ro->rtol, "1") || hsi_h5_ds_double(g, "atol_displacement", ro->atol_displacement, "1") ||
-            hsi_h5_ds_double(g, "atol_velocity", ro->atol_velocity, "1") || hsi_h5_ds_double(g, "atol_contact", ro->atol_contact, "1") ||
-            hsi_h5_ds_double(g, "time_step", ro->rk4_step * T, "s") || hsi_h5_ds_double(g, "end_time", ro->t_end * T, "s") ||
-            hsi_h5_ds_double(g, "start_time", ro->t0 * T, "s") ||
+            hsi_h5_ds_double(g, "rtol", ro->rtol, "1") ||
+            hsi_h5_ds_double(g, "atol_displacement", ro->atol_displacement, "1") ||
+            hsi_h5_ds_double(g, "atol_velocity", ro->atol_velocity, "1") ||
+            hsi_h5_ds_double(g, "atol_contact", ro->atol_contact, "1") ||
+            hsi_h5_ds_double(g, "time_step", ro->rk4_step * T, "s") ||
+            hsi_h5_ds_double(g, "end_time", ro->t_end * T, "s") || hsi_h5_ds_double(g, "start_time", ro->t0 * T, "s") ||
             hsi_h5_ds_double(g, "max_contact_angle", ro->max_contact_angle, "rad") ||
             hsi_h5_ds_double(g, "contact_gap", ro->contact_gap * L, "m") ||
-            hsi_h5_ds_double(g, "capture_angle", ro->capture_angle, "rad") || hsi_h5_ds_double(g, "entry_depth", ro->entry_depth * L, "m") ||
-            hsi_h5_ds_long(g, "max_steps", ro->max_steps, "1") || hsi_h5_ds_double(g, "max_step", ro->max_step * T, "s") ||
+            hsi_h5_ds_double(g, "capture_angle", ro->capture_angle, "rad") ||
+            hsi_h5_ds_double(g, "entry_depth", ro->entry_depth * L, "m") ||
+            hsi_h5_ds_long(g, "max_steps", ro->max_steps, "1") ||
+            hsi_h5_ds_double(g, "max_step", ro->max_step * T, "s") ||
             hsi_h5_ds_long(g, "max_order", ro->max_order, "1");
     hid_t st = s ? -1 : H5Gcreate2(g, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (st < 0) s = 1;
@@ -258,10 +267,12 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
     if (!s)
         s = hsi_h5_ds_long(st, "steps", x->steps, "1") || hsi_h5_ds_long(st, "rhs_evals", x->rhs_evals, "1") ||
             hsi_h5_ds_long(st, "rhs_evals_jacobian", x->rhs_evals_jacobian, "1") ||
-            hsi_h5_ds_long(st, "jacobian_evals", x->jacobian_evals, "1") || hsi_h5_ds_long(st, "linear_setups", x->linear_setups, "1") ||
+            hsi_h5_ds_long(st, "jacobian_evals", x->jacobian_evals, "1") ||
+            hsi_h5_ds_long(st, "linear_setups", x->linear_setups, "1") ||
             hsi_h5_ds_long(st, "nonlinear_iters", x->nonlinear_iters, "1") ||
             hsi_h5_ds_long(st, "nonlinear_fails", x->nonlinear_fails, "1") ||
-            hsi_h5_ds_long(st, "error_test_fails", x->error_test_fails, "1") || hsi_h5_ds_long(st, "root_evals", x->root_evals, "1") ||
+            hsi_h5_ds_long(st, "error_test_fails", x->error_test_fails, "1") ||
+            hsi_h5_ds_long(st, "root_evals", x->root_evals, "1") ||
             hsi_h5_ds_long(st, "stability_order_reductions", x->stability_order_reductions, "1") ||
             hsi_h5_ds_long(st, "basis_refreshes", x->basis_refreshes, "1") ||
             hsi_h5_ds_double(st, "wall_time", x->wall_seconds, "s");
@@ -286,8 +297,8 @@ static int write_events(hid_t file, const hs_run_result *res, double T, double L
     H5Tinsert(t, "time", HOFFSET(event_row, time), H5T_NATIVE_DOUBLE);
     H5Tinsert(t, "x", HOFFSET(event_row, x), H5T_NATIVE_DOUBLE);
     H5Tinsert(t, "theta", HOFFSET(event_row, theta), H5T_NATIVE_DOUBLE);
-    const event_row row = {.kind = hs_event_name(res->end.kind), .time = res->end.t * T, .x = res->end.x * L,
-                           .theta = res->end.theta};
+    const event_row row = {
+        .kind = hs_event_name(res->end.kind), .time = res->end.t * T, .x = res->end.x * L, .theta = res->end.theta};
     const hsize_t dims[1] = {1};
     hid_t sp = H5Screate_simple(1, dims, NULL), pl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_layout(pl, H5D_COMPACT);

@@ -39,8 +39,10 @@ int hsi_output_rebuild(const hs_results *r, const hsi_scan *sc, const char *path
      * name a damaged listing made up, outside the table, holds nothing to keep) */
     for (size_t i = 0; !s && i < sc->n; i++) {
         const hsi_scan_run *x = &sc->runs[i];
-        if (x->state == HSI_RUN_GOOD) s = hsi_output_copy_run(o, r->runs, x->name, msg, msglen);
-        else if (run_name(x->name) && in_table(names, n, x->name)) s = hs_output_run_declare(o, x->name, msg, msglen);
+        if (x->state == HSI_RUN_GOOD)
+            s = hsi_output_copy_run(o, r->runs, x->name, msg, msglen);
+        else if (run_name(x->name) && in_table(names, n, x->name))
+            s = hs_output_run_declare(o, x->name, msg, msglen);
     }
     for (size_t i = 0; !s && i < n; i++)
         if (run_name(names[i])) s = hs_output_run_declare(o, names[i], msg, msglen);
@@ -92,10 +94,14 @@ static char *private_copy(const char *path, const char *out, char *note, size_t 
         free(copy);
         return NULL;
     }
-    if (cut) snprintf(note, len, "%s is cut short (%lld of %llu bytes): read from a copy padded to its length", path,
-                      (long long)sb.st_size, eof);
-    else snprintf(note, len, "%s: its global heap is damaged at byte %lld: read from a copy where that part is "
-                  "dropped", path, trap);
+    if (cut)
+        snprintf(note, len, "%s is cut short (%lld of %llu bytes): read from a copy padded to its length", path,
+                 (long long)sb.st_size, eof);
+    else
+        snprintf(note, len,
+                 "%s: its global heap is damaged at byte %lld: read from a copy where that part is "
+                 "dropped",
+                 path, trap);
     return copy;
 }
 
@@ -109,7 +115,8 @@ static int same_file(const char *a, const char *b)
 int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_report *rep, char *msg, size_t msglen)
 {
     memset(rep, 0, sizeof *rep);
-    if (same_file(in, out)) return hs_error(msg, msglen, HS_EINVAL, "salvage: %s is the damaged file itself; give a new name", out);
+    if (same_file(in, out))
+        return hs_error(msg, msglen, HS_EINVAL, "salvage: %s is the damaged file itself; give a new name", out);
     hsi_lock *lock;
     if (hsi_lock_take(out, &lock, msg, msglen)) return HS_EINVAL;
     hsi_lock_clean(out);
@@ -132,12 +139,15 @@ int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_rep
     if (!s) {
         if (r->config == NULL) {
             const size_t used = strlen(rep->note);
-            snprintf(rep->note + used, sizeof rep->note - used, "%s%s: %s; %s holds an empty /config and cannot be resumed",
-                     used ? "; " : "", in, r->why, out);
+            snprintf(rep->note + used, sizeof rep->note - used,
+                     "%s%s: %s; %s holds an empty /config and cannot be resumed", used ? "; " : "", in, r->why, out);
         }
-        const hs_study st = {.path = r->config_path, .text = r->config ? r->config : (char *)"",
-                             .text_len = r->config ? strlen(r->config) : 0, .n_includes = r->config ? r->n_includes : 0,
-                             .include_paths = r->include_paths, .include_texts = r->include_texts};
+        const hs_study st = {.path = r->config_path,
+                             .text = r->config ? r->config : (char *)"",
+                             .text_len = r->config ? strlen(r->config) : 0,
+                             .n_includes = r->config ? r->n_includes : 0,
+                             .include_paths = r->include_paths,
+                             .include_texts = r->include_texts};
         /* the table the file had, or the runs it lists when the table is gone */
         const char **names = r->table ? (const char **)r->table : calloc(sc.n + 1, sizeof *names);
         const size_t n = r->table ? r->n_table : sc.n;
@@ -158,7 +168,9 @@ int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_rep
             snprintf(x->name, sizeof x->name, "%s", sc.runs[i].name);
             x->copied = sc.runs[i].state == HSI_RUN_GOOD;
             snprintf(x->why, sizeof x->why, "%s",
-                     sc.runs[i].state == HSI_RUN_DAMAGED ? sc.runs[i].why : x->copied ? "" : "not completed");
+                     sc.runs[i].state == HSI_RUN_DAMAGED ? sc.runs[i].why
+                     : x->copied                         ? ""
+                                                         : "not completed");
             rep->copied += (size_t)x->copied;
             rep->damaged += sc.runs[i].state == HSI_RUN_DAMAGED;
         }

@@ -50,9 +50,8 @@ static const char *dimension_name(const char *si)
 {
     static const struct {
         const char *si, *name;
-    } names[] = {{"m", "a length"},        {"Pa", "a pressure"}, {"kg/m3", "a density"},
-                 {"m/s", "a speed"},       {"s", "a time"},      {"rad", "an angle"},
-                 {"1", "a pure number"}};
+    } names[] = {{"m", "a length"}, {"Pa", "a pressure"}, {"kg/m3", "a density"}, {"m/s", "a speed"},
+                 {"s", "a time"},   {"rad", "an angle"},  {"1", "a pure number"}};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
         if (strcmp(names[i].si, si) == 0) return names[i].name;
     return si;
@@ -127,16 +126,15 @@ static int plain_unit(const char *u, char *why, size_t len)
  * would convert to one). */
 static int angle_unit(const char *u)
 {
-    static const char *const ok[] = {"rad", "radian", "radians", "mrad", "urad", "\xc2\xb5rad", "deg", "degree",
-                                     "degrees", "\xc2\xb0", "arcmin", "arcminute", "arcminutes", "arcsec",
-                                     "arcsecond", "arcseconds"};
+    static const char *const ok[] = {"rad",        "radian", "radians",   "mrad",      "urad",   "\xc2\xb5rad",
+                                     "deg",        "degree", "degrees",   "\xc2\xb0",  "arcmin", "arcminute",
+                                     "arcminutes", "arcsec", "arcsecond", "arcseconds"};
     for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++)
         if (strcmp(u, ok[i]) == 0) return 1;
     return 0;
 }
 
-int hs_units_parse(hs_units *u, const char *text, const char *si, double *value, char *msg,
-                   size_t msglen)
+int hs_units_parse(hs_units *u, const char *text, const char *si, double *value, char *msg, size_t msglen)
 {
     char buf[256];
     if (strlen(text) >= sizeof buf) return hs_error(msg, msglen, HS_EINVAL, "value too long");
@@ -159,18 +157,17 @@ int hs_units_parse(hs_units *u, const char *text, const char *si, double *value,
     if (*end && strcmp(si, "1") == 0)
         return hs_error(msg, msglen, HS_EINVAL, "\"%s\": a pure number takes no unit (write %s)", text, num);
     if (*end && strcmp(si, "rad") == 0 && !angle_unit(end))
-        return hs_error(msg, msglen, HS_EINVAL, "\"%s\" is not an angle (units: rad, mrad, deg, degree, arcmin, arcsec)",
-                        text);
+        return hs_error(msg, msglen, HS_EINVAL,
+                        "\"%s\" is not an angle (units: rad, mrad, deg, degree, arcmin, arcsec)", text);
     ut_unit *q = *end ? ut_parse(u->sys, end, UT_UTF8) : ut_get_dimensionless_unit_one(u->sys);
-    if (q == NULL)
-        return hs_error(msg, msglen, HS_EINVAL, "cannot read \"%s\": unknown unit \"%s\"", text, end);
+    if (q == NULL) return hs_error(msg, msglen, HS_EINVAL, "cannot read \"%s\": unknown unit \"%s\"", text, end);
     ut_unit *target = ut_parse(u->sys, si, UT_ASCII);
     int status = HS_SUCCESS;
     if (target == NULL) {
         status = hs_error(msg, msglen, HS_EINVAL, "internal: unit %s unknown to UDUNITS-2", si);
     } else if (!ut_are_convertible(q, target)) {
-        status = hs_error(msg, msglen, HS_EINVAL, "\"%s\" is not %s (expected a unit convertible to %s)",
-                          text, dimension_name(si), si);
+        status = hs_error(msg, msglen, HS_EINVAL, "\"%s\" is not %s (expected a unit convertible to %s)", text,
+                          dimension_name(si), si);
     } else {
         cv_converter *cv = ut_get_converter(q, target);
         if (cv == NULL) {

@@ -14,7 +14,6 @@ void hs_units_free(hs_units *u);
  * SI unit `si` ("m", "Pa", "kg/m3", "m/s", "s", "rad", "1"). HS_EINVAL, with a message naming
  * the text, if it does not parse, has no number or a second one, an offset, a unit for a pure
  * number ("1") or a unit other than an angle's for "rad", or is not convertible to `si`. */
-int hs_units_parse(hs_units *u, const char *text, const char *si, double *value, char *msg,
-                   size_t msglen);
+int hs_units_parse(hs_units *u, const char *text, const char *si, double *value, char *msg, size_t msglen);
 
 #endif

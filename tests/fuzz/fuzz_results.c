@@ -54,8 +54,11 @@ static void resume_path(void)
     hsi_scan sc;
     if (hsi_results_scan(r, &sc, msg, sizeof msg) == 0) {
         if (r->config) {
-            const hs_study st = {.path = "fuzz.cfg", .text = r->config, .n_includes = r->n_includes,
-                                 .include_paths = r->include_paths, .include_texts = r->include_texts};
+            const hs_study st = {.path = "fuzz.cfg",
+                                 .text = r->config,
+                                 .n_includes = r->n_includes,
+                                 .include_paths = r->include_paths,
+                                 .include_texts = r->include_texts};
             hsi_output_identity(r->file, in, &st, (const char *const *)r->table, r->table ? r->n_table : 0,
                                 r->shard[0] ? r->shard : NULL, msg, sizeof msg);
         }
