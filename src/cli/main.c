@@ -62,32 +62,34 @@ static const struct command_help {
     {"materials", "materials", "the material presets"},
 };
 
+/* A command's text, each line indented by `indent`. */
+static void print_text(FILE *f, const char *indent, const char *text)
+{
+    for (const char *p = text; *p;) {
+        const char *nl = strchr(p, '\n');
+        const int n = nl ? (int)(nl - p) : (int)strlen(p);
+        fprintf(f, "%s%.*s\n", indent, n, p);
+        p += n + (nl != NULL);
+    }
+}
+
 static void command_usage(FILE *f, const struct command_help *c)
 {
     fprintf(f, "Usage: hydroshell %s\n", c->usage);
-    for (const char *p = c->text; *p;) {
-        const char *nl = strchr(p, '\n');
-        const int n = nl ? (int)(nl - p) : (int)strlen(p);
-        fprintf(f, "  %.*s\n", n, p);
-        p += n + (nl != NULL);
-    }
+    print_text(f, "  ", c->text);
 }
 
 static void usage(FILE *f)
 {
     fprintf(f, "Usage: hydroshell COMMAND [OPTIONS]\n"
-               "Water impact of an elastic cylindrical shell on a thin layer (Korobkin's model).\n"
+               "Water impact of an elastic cylindrical shell on a thin layer (Korobkin's model)\n"
+               "or on deep water (Wagner's).\n"
                "\n"
                "Commands (hydroshell COMMAND --help for one):\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         const struct command_help *c = &commands[i];
         fprintf(f, "  %s\n", c->usage);
-        for (const char *p = c->text; *p;) {
-            const char *nl = strchr(p, '\n');
-            const int n = nl ? (int)(nl - p) : (int)strlen(p);
-            fprintf(f, "        %.*s\n", n, p);
-            p += n + (nl != NULL);
-        }
+        print_text(f, "        ", c->text);
     }
     fprintf(f, "  --help        this text;  --version  the version\n"
                "\n"

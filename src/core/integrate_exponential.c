@@ -176,6 +176,17 @@ static void combine_final(const expo *e, const double *Nu, const double *Nmid, c
     add_phi(e, TAU_FULL, 3, 4.0 * h, Nc, z1);
 }
 
+/* The half-step stage b of Krogstad's scheme, which Hochbruck and Ostermann's shares:
+ * exp(hL/2) z + (h/2) phi1 N_u + h phi2 (N_a - N_u) at tau = h/2, and N there. */
+static int krogstad_b(expo *e, double h, double th, const double *Nu, const double *Na, double *zb, double *Nb)
+{
+    apply_exp(e, TAU_HALF, e->z, zb);
+    add_phi(e, TAU_HALF, 1, 0.5 * h, Nu, zb);
+    add_phi(e, TAU_HALF, 2, h, Na, zb);
+    add_phi(e, TAU_HALF, 2, -h, Nu, zb);
+    return eval_N(e, th, zb, e->ytmp, e->ydtmp, Nb);
+}
+
 /* The stages of one step from (t, z) with N(t, z) in N[NU]; z1 and N[NEND] receive the end,
  * Nmid and the end stage (N[NC] or N[ND]) what the continuous extension needs. */
 static int stages(expo *e, double t, double h)
@@ -206,11 +217,7 @@ static int stages(expo *e, double t, double h)
         for (size_t i = 0; i < nv; i++) e->Nmid[i] = 0.5 * (Na[i] + Nb[i]);
         break;
     case HS_EXPO_KROGSTAD:
-        apply_exp(e, TAU_HALF, e->z, zb);
-        add_phi(e, TAU_HALF, 1, 0.5 * h, Nu, zb);
-        add_phi(e, TAU_HALF, 2, h, Na, zb);
-        add_phi(e, TAU_HALF, 2, -h, Nu, zb);
-        if ((s = eval_N(e, th, zb, e->ytmp, e->ydtmp, Nb))) return s;
+        if ((s = krogstad_b(e, h, th, Nu, Na, zb, Nb))) return s;
         apply_exp(e, TAU_FULL, e->z, zc);
         add_phi(e, TAU_FULL, 1, h, Nu, zc);
         add_phi(e, TAU_FULL, 2, 2.0 * h, Nb, zc);
@@ -221,11 +228,7 @@ static int stages(expo *e, double t, double h)
     case HS_EXPO_HOCHBRUCK_OSTERMANN:
     default:
         /* stage 3 as Krogstad's b */
-        apply_exp(e, TAU_HALF, e->z, zb);
-        add_phi(e, TAU_HALF, 1, 0.5 * h, Nu, zb);
-        add_phi(e, TAU_HALF, 2, h, Na, zb);
-        add_phi(e, TAU_HALF, 2, -h, Nu, zb);
-        if ((s = eval_N(e, th, zb, e->ytmp, e->ydtmp, Nb))) return s;
+        if ((s = krogstad_b(e, h, th, Nu, Na, zb, Nb))) return s;
         /* U4 = exp(hL) u + h (phi1 - 2 phi2) N_u + h phi2 (N_2 + N_3) */
         apply_exp(e, TAU_FULL, e->z, zc);
         add_phi(e, TAU_FULL, 1, h, Nu, zc);
