@@ -305,7 +305,7 @@ static void test_rigid_and_imposed(ht *t)
     double dev = 0.0;
     for (int i = 0; i < se.n; i++) dev = fmax(dev, fabs(se.com[i] + se.t[i]));
     /* the free ring's oscillator does not keep (a_1 + b_1)'' = 0 as the right-hand side does, so
-     * the centre of mass is held to the integration's accuracy (rtol 1e-9, atol 1e-12, some 2000
+     * the centre of mass is held to the integration's accuracy (its automatic rtol and atol, some 2000
      * steps), not to round-off as with CVODE (test `integrate`) */
     ht_check(t, dev < 1e-8, "imposed descent: the centre of mass at -t to %.1e h' at the samples", dev);
     ht_check(t,

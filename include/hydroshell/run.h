@@ -89,9 +89,10 @@ typedef struct hs_run_options {
 /* The automatic RK4 step: h omega_max = 1, 35 % of the limit, where RK4's error in the fastest
  * mode is already small (docs/integration.md, "RK4 convergence"). */
 #define HS_RK4_AUTO 1.0
-/* The exponential integrator's automatic rtol: with atol = rtol / 1000 the smallest that meets
- * the accuracy target T2 on every run of config/paper (benchmarks/bench_paper). */
-#define HS_EXPO_RTOL 1e-9
+/* The exponential integrator's automatic rtol: with atol = rtol / 1000 the loosest measured that
+ * meets the accuracy target T2 on every run of config/paper (benchmarks/bench_paper: 130 of 130;
+ * 1e-9: 129). */
+#define HS_EXPO_RTOL 3e-10
 
 hs_run_options hs_run_options_default(void);
 
