@@ -441,14 +441,7 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     hs_batch_summary sum;
     /* no silent overwrite */
     copy_file(out, path_in("before.h5"));
-    hs_batch_options bo = {.output = out,
-                           .force = 0,
-                           .resume = 0,
-                           .only = NULL,
-                           .n_only = 0,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options bo = {.output = out};
     msg[0] = '\0';
     int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
     ht_check(t, s == HS_EINVAL && strstr(msg, "exists") && strstr(msg, "--force"), "existing output refused: %s", msg);
@@ -457,26 +450,12 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     /* --only, then --resume completes the rest, skipping what is done */
     const char *out2 = path_in("resume.h5");
     const char *only[] = {"rigid"};
-    hs_batch_options b1 = {.output = out2,
-                           .force = 0,
-                           .resume = 0,
-                           .only = only,
-                           .n_only = 1,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options b1 = {.output = out2, .only = only, .n_only = 1};
     msg[0] = '\0';
     s = hs_batch_run(st, &b1, &sum, msg, sizeof msg);
     ht_check(t, s == 0 && sum.completed == 1 && sum.n == 1, "--only rigid runs one run (%s)", msg);
     hs_batch_summary_free(&sum);
-    hs_batch_options b2 = {.output = out2,
-                           .force = 0,
-                           .resume = 1,
-                           .only = NULL,
-                           .n_only = 0,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options b2 = {.output = out2, .resume = 1};
     msg[0] = '\0';
     s = hs_batch_run(st, &b2, &sum, msg, sizeof msg);
     ht_check(t, s == 0 && sum.skipped == 1 && sum.completed == 2 && sum.failed == 1 && exists(out2),
@@ -487,14 +466,7 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     const char *out3 = path_in("interrupt.h5");
     volatile sig_atomic_t flag = 0;
     stopper sp = {"rigid", &flag};
-    hs_batch_options b3 = {.output = out3,
-                           .force = 0,
-                           .resume = 0,
-                           .only = NULL,
-                           .n_only = 0,
-                           .progress = stop_at,
-                           .progress_ctx = &sp,
-                           .interrupt = &flag};
+    hs_batch_options b3 = {.output = out3, .progress = stop_at, .progress_ctx = &sp, .interrupt = &flag};
     msg[0] = '\0';
     s = hs_batch_run(st, &b3, &sum, msg, sizeof msg);
     char partial[300];
@@ -519,14 +491,7 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     ht_check(t, !strcmp(st1, "completed") && !strcmp(st2, "interrupted") && !strcmp(st3, "pending"),
              "statuses after the interrupt: %s, %s, %s", st1, st2, st3);
     flag = 0;
-    hs_batch_options b4 = {.output = out3,
-                           .force = 0,
-                           .resume = 1,
-                           .only = NULL,
-                           .n_only = 0,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options b4 = {.output = out3, .resume = 1};
     msg[0] = '\0';
     s = hs_batch_run(st, &b4, &sum, msg, sizeof msg);
     ht_check(t, s == 0 && sum.skipped == 1 && sum.completed == 2 && !sum.partial && exists(out3) && !exists(partial),
@@ -546,40 +511,19 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     fputs("defaults = { model = { modes = 5; }; };\n", cf);
     fclose(cf);
     hs_study_load(path_in("other.cfg"), &other, msg, sizeof msg);
-    hs_batch_options b5 = {.output = out3,
-                           .force = 0,
-                           .resume = 1,
-                           .only = NULL,
-                           .n_only = 0,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options b5 = {.output = out3, .resume = 1};
     s = other ? hs_batch_run(other, &b5, &sum, msg, sizeof msg) : -1;
     ht_check(t, s == HS_EINVAL && strstr(msg, "different config"), "--resume with another config refused: %s", msg);
     hs_batch_summary_free(&sum);
     hs_study_free(other);
     /* unknown --only name, unwritable path */
     const char *bad[] = {"rigdi"};
-    hs_batch_options b6 = {.output = path_in("x.h5"),
-                           .force = 0,
-                           .resume = 0,
-                           .only = bad,
-                           .n_only = 1,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options b6 = {.output = path_in("x.h5"), .only = bad, .n_only = 1};
     msg[0] = '\0';
     s = hs_batch_run(st, &b6, &sum, msg, sizeof msg);
     ht_check(t, s == HS_EINVAL && strstr(msg, "rigdi") && strstr(msg, "did you mean rigid"), "unknown --only: %s", msg);
     hs_batch_summary_free(&sum);
-    hs_batch_options b7 = {.output = "/nonexistent/dir/out.h5",
-                           .force = 0,
-                           .resume = 0,
-                           .only = NULL,
-                           .n_only = 0,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options b7 = {.output = "/nonexistent/dir/out.h5"};
     msg[0] = '\0';
     s = hs_batch_run(st, &b7, &sum, msg, sizeof msg);
     ht_check(t, s == HS_EINVAL && strstr(msg, "/nonexistent/dir/out.h5") && strstr(msg, "No such file"),
@@ -602,14 +546,7 @@ int main(void)
     if (!ht_check(&t, hs_study_load(cfg, &st, msg, sizeof msg) == 0, "config loads (%s)", msg))
         return ht_finish(&t, "output");
     const char *out = path_in("batch.h5");
-    hs_batch_options bo = {.output = out,
-                           .force = 0,
-                           .resume = 0,
-                           .only = NULL,
-                           .n_only = 0,
-                           .progress = NULL,
-                           .progress_ctx = NULL,
-                           .interrupt = NULL};
+    hs_batch_options bo = {.output = out};
     hs_batch_summary sum;
     const int s = hs_batch_run(st, &bo, &sum, msg, sizeof msg);
     ht_check(&t, s == 0 && sum.completed == 3 && sum.failed == 1 && !sum.partial,
