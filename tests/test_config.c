@@ -6,34 +6,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "config_files.h"
 #include "config_keys.h"
 #include "harness.h"
 #include "hydroshell/io.h"
 #include "units.h"
 
 #define PI HS_PI
-
-static char dir[64];
-
-static const char *write_cfg(const char *name, const char *text)
-{
-    static char path[256];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (f) {
-        fputs(text, f);
-        fclose(f);
-    }
-    return path;
-}
-
-/* Loads text; returns the study (NULL on error, message in msg). */
-static hs_study *load(const char *text, char *msg, size_t len)
-{
-    hs_study *s = NULL;
-    hs_study_load(write_cfg("t.cfg", text), &s, msg, len);
-    return s;
-}
 
 /* The options a run of c will use: converted and resolved as hs_run does. */
 static hs_run_options resolved(const hs_case *c)
@@ -44,19 +23,6 @@ static hs_run_options resolved(const hs_case *c)
     hs_case_setup(c, &nd, &ro, &dt, snaps, NULL, NULL, 0);
     hs_run_options_resolve(&ro, &nd, &c->model);
     return ro;
-}
-
-/* The load must fail with a message holding ":line:" and every one of the fragments. */
-static void expect_error(ht *t, const char *what, const char *text, int line, const char *frag1, const char *frag2)
-{
-    char msg[1024] = "";
-    hs_study *s = load(text, msg, sizeof msg);
-    char where[32];
-    snprintf(where, sizeof where, "t.cfg:%d:", line);
-    const int ok = s == NULL && strstr(msg, where) && (!frag1 || strstr(msg, frag1)) && (!frag2 || strstr(msg, frag2));
-    ht_check(t, ok, "%s: error names line %d and '%s'%s%s (got: %s)", what, line, frag1 ? frag1 : "",
-             frag2 ? " and " : "", frag2 ? frag2 : "", msg);
-    hs_study_free(s);
 }
 
 static void units(ht *t)
@@ -342,7 +308,7 @@ static void hostile(ht *t)
         3, "120000 in all", "100000");
     /* includes: nested ones relative to the including file; a directory; a cycle */
     char sub[300];
-    snprintf(sub, sizeof sub, "%s/sub", dir);
+    snprintf(sub, sizeof sub, "%s/sub", cfg_dir);
     mkdir(sub, 0755);
     write_cfg("sub/outer.inc", "@include \"inner.inc\"\n");
     write_cfg("sub/inner.inc", "model = { modes = 7; };\n");
@@ -404,8 +370,8 @@ static void documented(ht *t, const char *doc)
 int main(int argc, char **argv)
 {
     ht t = {0, 0};
-    snprintf(dir, sizeof dir, "/tmp/hs_config_XXXXXX");
-    if (!mkdtemp(dir)) return 1;
+    snprintf(cfg_dir, sizeof cfg_dir, "/tmp/hs_config_XXXXXX");
+    if (!mkdtemp(cfg_dir)) return 1;
     units(&t);
     layering(&t);
     sweeps(&t);
@@ -413,7 +379,7 @@ int main(int argc, char **argv)
     hostile(&t);
     if (argc > 1) documented(&t, argv[1]);
     char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", cfg_dir);
+    if (system(cmd) != 0) printf("note: could not remove %s\n", cfg_dir);
     return ht_finish(&t, "config");
 }

@@ -7,41 +7,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "config_files.h"
 #include "harness.h"
 #include "hydroshell/io.h"
-
-static char dir[64];
-
-static const char *write_cfg(const char *name, const char *text)
-{
-    static char path[256];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (f) {
-        fputs(text, f);
-        fclose(f);
-    }
-    return path;
-}
-
-static hs_study *load(const char *text, char *msg, size_t len)
-{
-    hs_study *s = NULL;
-    hs_study_load(write_cfg("m.cfg", text), &s, msg, len);
-    return s;
-}
-
-static void expect_error(ht *t, const char *what, const char *text, int line, const char *frag1, const char *frag2)
-{
-    char msg[1024] = "";
-    hs_study *s = load(text, msg, sizeof msg);
-    char where[32];
-    snprintf(where, sizeof where, "m.cfg:%d:", line);
-    const int ok = s == NULL && strstr(msg, where) && (!frag1 || strstr(msg, frag1)) && (!frag2 || strstr(msg, frag2));
-    ht_check(t, ok, "%s: error names line %d and '%s'%s%s (got: %s)", what, line, frag1 ? frag1 : "",
-             frag2 ? " and " : "", frag2 ? frag2 : "", msg);
-    hs_study_free(s);
-}
 
 static const char *const GOOD =
     "defaults = { shell = { material = \"aluminium\"; }; model = { modes = 12; }; };\n"
@@ -268,13 +236,14 @@ static void documented(ht *t, const char *doc)
 int main(int argc, char **argv)
 {
     ht t = {0, 0};
-    snprintf(dir, sizeof dir, "/tmp/hs_maps_XXXXXX");
-    if (!mkdtemp(dir)) return 1;
+    snprintf(cfg_dir, sizeof cfg_dir, "/tmp/hs_maps_XXXXXX");
+    if (!mkdtemp(cfg_dir)) return 1;
+    cfg_name = "m.cfg";
     good(&t);
     errors(&t);
     if (argc > 1) documented(&t, argv[1]);
     char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", cfg_dir);
+    if (system(cmd) != 0) printf("note: could not remove %s\n", cfg_dir);
     return ht_finish(&t, "config_maps");
 }
