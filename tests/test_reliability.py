@@ -153,7 +153,9 @@ def content_of(path):
         for name in f["runs"]:
             g = f["runs"][name]
             for k, v in g.attrs.items():
-                out[f"{name}@{k}"] = v
+                # the digest covers the wall times, which a recomputed run does not share
+                if k != "digest":
+                    out[f"{name}@{k}"] = v
 
             def visit(sub, obj, name=name):
                 if isinstance(obj, h5py.Dataset) and not sub.endswith("wall_time"):

@@ -248,7 +248,7 @@ static int verify_group(hid_t g, const char *name, const char *path, char *msg, 
     if (H5Aexists(g, "digest") > 0 &&
         (hsi_h5_read_attr_str(g, "digest", want, sizeof want) || hsi_output_run_digest(g, have) || strcmp(want, have)))
         return hs_error(msg, msglen, HS_EINVAL,
-                        "%s: run %s is damaged: its texts (status, messages, units) do not "
+                        "%s: run %s is damaged: its values or texts (status, messages, units) do not "
                         "match their digest",
                         path, name);
     return HS_SUCCESS;
