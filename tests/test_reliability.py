@@ -14,7 +14,8 @@ failing machine against the real command and checks what is left on disk:
                and ends with the straight run's data; a .partial too damaged to resume names
                the runs salvage can still copy
   mutants      byte-flipped and truncated results files: info, merge and --resume end without a
-               signal, name a damaged run, never carry damaged data
+               signal, name a damaged run, never carry damaged data; a refused resume names
+               salvage unless nothing can be saved (salvage then copies no run either)
   legacy       the same for a file in the format before checksums (what hydroshell wrote before):
                no signal exit, no hang
   kills        SIGKILL at random moments of a small batch; every trial resumes to the straight
@@ -453,7 +454,8 @@ def mutants(d, n, legacy=False):
     size = os.path.getsize(src)
     rng = random.Random(ARGS.seed)
     tally = {"files": 0, "signal": 0, "info_damaged": 0, "merge_refused": 0, "merge_carried": 0,
-             "resume_ok": 0, "resume_refused": 0, "salvaged_then_resumed": 0, "resume_wrong": 0}
+             "resume_ok": 0, "resume_refused": 0, "salvaged_then_resumed": 0, "unrecoverable": 0,
+             "resume_wrong": 0}
     reasons = []
     for i in range(n):
         m = os.path.join(base, f"m{i}.h5")
@@ -507,7 +509,15 @@ def mutants(d, n, legacy=False):
             tally["resume_refused"] += 1
             reasons.append(r.stderr.strip().splitlines()[-1][:160] if r.stderr.strip() else "(no message)")
             if "salvage" not in r.stderr:
-                bad.append("resume refused without a way out: " + r.stderr.strip())
+                # right only where nothing can be saved: salvage must then copy no run either
+                sal = os.path.join(base, f"res{i}.salvaged.h5")
+                rs = run("salvage", m, sal, timeout=120)
+                if signalled(rs.returncode):
+                    bad.append(f"salvage exit {rs.returncode}")
+                elif rs.returncode == 0 and not rs.stdout.startswith("0 of "):
+                    bad.append("resume refused without naming salvage, which saves runs: " + r.stderr.strip())
+                else:
+                    tally["unrecoverable"] += 1
             else:
                 # the way out it names: salvage what reads, then resume the salvaged file
                 sal = os.path.join(base, f"res{i}.salvaged.h5")

@@ -195,6 +195,15 @@ static int resume_from(const hs_study *st, const hs_batch_options *opt, const hs
                          "cannot resume: %s, and no completed run can be read from it; nothing "
                          "was changed",
                          why);
+        else if (sc.good)
+            /* not this config's file, or one whose root is damaged: which, the reader cannot
+             * tell, so both ways out are named */
+            s = hs_error(msg, msglen, HS_EINVAL,
+                         "cannot resume: %s; nothing was changed (resume with the config it was "
+                         "written from, write elsewhere with -o, or start over with --force, which keeps %s until the "
+                         "new batch has ended; if it is damaged, `hydroshell salvage %s NEW.h5` copies its %zu "
+                         "completed run%s that can still be read: %s)",
+                         why, opt->output, src, sc.good, sc.good == 1 ? "" : "s", good);
         else
             s = hs_error(msg, msglen, HS_EINVAL,
                          "cannot resume: %s; nothing was changed (resume with the config it was "
