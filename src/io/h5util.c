@@ -438,20 +438,48 @@ int hsi_h5_read_text(hid_t loc, const char *name, char **out)
 
 typedef struct verify_ctx {
     hsize_t limit;    /* the most bytes a dataset of this file can plausibly hold */
+    hsi_digest *dg;   /* NULL, or where the values read go (hsi_h5_digest_data) */
     char object[512]; /* the object being read (H5Ovisit's name lives only in its callback) */
     char *what;
     size_t wlen;
 } verify_ctx;
 
+/* 1 for a type whose values in memory hold pointers (variable-length strings or sequences):
+ * their bytes are not the data. */
+static int has_pointers(hid_t t)
+{
+    switch (H5Tget_class(t)) {
+    case H5T_VLEN: return 1;
+    case H5T_STRING: return H5Tis_variable_str(t) != 0;
+    case H5T_COMPOUND:
+        for (int i = 0, n = H5Tget_nmembers(t); i < n; i++) {
+            hid_t m = H5Tget_member_type(t, (unsigned)i);
+            const int p = m < 0 || has_pointers(m);
+            if (m >= 0) H5Tclose(m);
+            if (p) return 1;
+        }
+        return 0;
+    case H5T_ARRAY: {
+        hid_t b = H5Tget_super(t);
+        const int p = b < 0 || has_pointers(b);
+        if (b >= 0) H5Tclose(b);
+        return p;
+    }
+    default: return 0;
+    }
+}
+
 /* Reads n elements of memory type mt from attribute a or from the selection fs of dataset d
- * into a buffer of the memory space `space` (whose variable-length parts are then freed). */
-static int read_values(hid_t a, hid_t d, hid_t mt, hid_t ms, hid_t fs, hid_t space, size_t n)
+ * into a buffer of the memory space `space` (whose variable-length parts are then freed); with
+ * dg, the bytes read go into that digest (types without pointers only). */
+static int read_values(hid_t a, hid_t d, hid_t mt, hid_t ms, hid_t fs, hid_t space, size_t n, hsi_digest *dg)
 {
     const size_t size = H5Tget_size(mt);
     if (size == 0) return -1;
     void *buf = calloc(n ? n : 1, size);
     if (buf == NULL) return -1;
     const herr_t r = a >= 0 ? H5Aread(a, mt, buf) : H5Dread(d, mt, ms, fs, H5P_DEFAULT, buf);
+    if (r >= 0 && dg && !has_pointers(mt)) hsi_digest_bytes(dg, buf, n * size);
     /* strings and other variable-length values were allocated by HDF5 */
     if (r >= 0 && (H5Tdetect_class(mt, H5T_VLEN) > 0 || H5Tdetect_class(mt, H5T_STRING) > 0))
         H5Dvlen_reclaim(mt, space, H5P_DEFAULT, buf);
@@ -471,7 +499,7 @@ static herr_t verify_attr(hid_t loc, const char *name, const H5A_info_t *info, v
     /* hydroshell's attributes hold one value, a dimension list a few: a dataspace of more than
      * 4096 values, or beyond 16 MiB, is damaged (HDF5 would convert each of them) */
     int s = n < 0 || n > 4096 || size == 0 || (hsize_t)n * size > ((hsize_t)16 << 20) ||
-            read_values(a, -1, mt, sp, sp, sp, (size_t)n);
+            read_values(a, -1, mt, sp, sp, sp, (size_t)n, NULL);
     if (mt >= 0) H5Tclose(mt);
     if (ft >= 0) H5Tclose(ft);
     if (sp >= 0) H5Sclose(sp);
@@ -489,6 +517,10 @@ static int verify_data(hid_t d, const verify_ctx *c)
     hsize_t dims[H5S_MAX_RANK];
     const size_t size = mt < 0 ? 0 : H5Tget_size(mt);
     int s = rank < 0 || size == 0 || H5Sget_simple_extent_dims(fs, dims, NULL) < 0;
+    if (!s && c->dg) {
+        hsi_digest_bytes(c->dg, &rank, sizeof rank);
+        hsi_digest_bytes(c->dg, dims, (size_t)rank * sizeof *dims);
+    }
     hsize_t total = 1, row = 1;
     for (int i = 0; !s && i < rank; i++) {
         /* beyond what the file can hold, even compressed: a damaged dataspace, not a read */
@@ -500,7 +532,7 @@ static int verify_data(hid_t d, const verify_ctx *c)
     }
     if (!s && total * size > c->limit) s = 1;
     if (!s && (rank == 0 || total == 0)) {
-        if (total > 0) s = read_values(-1, d, mt, H5S_ALL, H5S_ALL, fs, 1);
+        if (total > 0) s = read_values(-1, d, mt, H5S_ALL, H5S_ALL, fs, 1, c->dg);
     } else if (!s) {
         const size_t row_bytes = (size_t)row * size;
         hsize_t step = row_bytes >= PIECE ? 1 : (hsize_t)(PIECE / row_bytes);
@@ -511,7 +543,7 @@ static int verify_data(hid_t d, const verify_ctx *c)
             count[0] = dims[0] - first < step ? dims[0] - first : step;
             hid_t ms = H5Screate_simple(rank, count, NULL);
             s = ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, off, NULL, count, NULL) < 0 ||
-                read_values(-1, d, mt, ms, fs, ms, (size_t)(count[0] * row));
+                read_values(-1, d, mt, ms, fs, ms, (size_t)(count[0] * row), c->dg);
             if (ms >= 0) H5Sclose(ms);
         }
     }
@@ -541,14 +573,23 @@ static herr_t verify_object(hid_t g, const char *name, const H5O_info_t *info, v
     return s ? -1 : 0;
 }
 
+/* The most bytes a dataset of loc's file can plausibly hold, even compressed. */
+static hsize_t plausible_bytes(hid_t loc)
+{
+    const hsize_t size = file_size(loc);
+    return size ? 1024 * size + ((hsize_t)1 << 20) : ((hsize_t)1 << 30);
+}
+
+int hsi_h5_digest_data(hid_t d, hsi_digest *dg)
+{
+    verify_ctx c = {.limit = plausible_bytes(d), .dg = dg, .object = "."};
+    return verify_data(d, &c);
+}
+
 int hsi_h5_verify(hid_t loc, char *what, size_t wlen)
 {
     what[0] = '\0';
-    const hsize_t size = file_size(loc);
-    verify_ctx c = {.limit = size ? 1024 * size + ((hsize_t)1 << 20) : ((hsize_t)1 << 30),
-                    .object = ".",
-                    .what = what,
-                    .wlen = wlen};
+    verify_ctx c = {.limit = plausible_bytes(loc), .object = ".", .what = what, .wlen = wlen};
     /* c.object: the last object reached, for a listing that fails past it */
     if (H5Ovisit(loc, H5_INDEX_NAME, H5_ITER_NATIVE, verify_object, &c) < 0) {
         if (what[0] == '\0') snprintf(what, wlen, "the list of its members (after %s)", c.object);

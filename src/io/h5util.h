@@ -14,6 +14,8 @@
 #include <hdf5.h>
 #include <stddef.h>
 
+#include "digest.h"
+
 /* Variable-length UTF-8 strings, the type of every string hydroshell writes. */
 hid_t hsi_h5_str_type(void);
 
@@ -74,6 +76,10 @@ int hsi_h5_read_text(hid_t loc, const char *name, char **out);
  * `loc` and everything below it: HDF5 verifies each checksum on the way. 0, or -1 with the
  * path of the first object that cannot be read in what (relative to loc). */
 int hsi_h5_verify(hid_t loc, char *what, size_t wlen);
+/* Dataset d's shape and values into dg, read in pieces as hsi_h5_verify reads them (a shape
+ * beyond what the file can hold is refused, -1); values that hold pointers (variable-length
+ * strings) leave only the shape. */
+int hsi_h5_digest_data(hid_t d, hsi_digest *dg);
 
 /* HS_EINVAL with "path: what: <the system's reason>" when errno names one a user can act on
  * (a full disk, a missing folder, a permission, another process's lock), else

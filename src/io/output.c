@@ -404,63 +404,9 @@ static herr_t digest_attr(hid_t loc, const char *name, const H5A_info_t *info, v
     return 0;
 }
 
-/* 1 for a type whose values in memory hold pointers (variable-length strings or sequences):
- * their bytes are not the data, so the digest leaves them to the strings' own checks. */
-static int has_pointers(hid_t t)
-{
-    switch (H5Tget_class(t)) {
-    case H5T_VLEN: return 1;
-    case H5T_STRING: return H5Tis_variable_str(t) != 0;
-    case H5T_COMPOUND:
-        for (int i = 0, n = H5Tget_nmembers(t); i < n; i++) {
-            hid_t m = H5Tget_member_type(t, (unsigned)i);
-            const int p = m < 0 || has_pointers(m);
-            if (m >= 0) H5Tclose(m);
-            if (p) return 1;
-        }
-        return 0;
-    case H5T_ARRAY: {
-        hid_t b = H5Tget_super(t);
-        const int p = b < 0 || has_pointers(b);
-        if (b >= 0) H5Tclose(b);
-        return p;
-    }
-    default: return 0;
-    }
-}
-
-/* A dataset's shape and values (as read, in the native layout) into the digest. The chunks'
- * Fletcher32 checks each chunk's bytes, not which chunk the index points to: a damaged index
+/* A chunk's Fletcher32 checks its bytes, not which chunk the index points to: a damaged index
  * entry of the 1.8 format (v1 B-trees carry no checksum) can point at another sound chunk, and
- * only the values tell. */
-static int digest_values(digest_ctx *c, hid_t d)
-{
-    hid_t ft = H5Dget_type(d), sp = H5Dget_space(d);
-    hid_t mt = ft < 0 ? -1 : H5Tget_native_type(ft, H5T_DIR_ASCEND);
-    int s = ft < 0 || sp < 0 || mt < 0;
-    if (!s && !has_pointers(mt)) {
-        const hssize_t n = H5Sget_simple_extent_npoints(sp);
-        const size_t size = H5Tget_size(mt);
-        int rank = H5Sget_simple_extent_ndims(sp);
-        hsize_t dims[H5S_MAX_RANK];
-        s = n < 0 || rank < 0 || size == 0 || H5Sget_simple_extent_dims(sp, dims, NULL) < 0;
-        unsigned char *buf = s || n == 0 ? NULL : calloc((size_t)n, size);
-        if (!s && n > 0 && buf == NULL) s = 1;
-        if (!s && n > 0) s = H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0;
-        if (!s) {
-            hsi_digest_str(&c->d, c->object);
-            hsi_digest_bytes(&c->d, &rank, sizeof rank);
-            hsi_digest_bytes(&c->d, dims, (size_t)rank * sizeof *dims);
-            if (n > 0) hsi_digest_bytes(&c->d, buf, (size_t)n * size);
-        }
-        free(buf);
-    }
-    if (mt >= 0) H5Tclose(mt);
-    if (ft >= 0) H5Tclose(ft);
-    if (sp >= 0) H5Sclose(sp);
-    return s;
-}
-
+ * only the values tell; so the digest holds every dataset's shape and values too. */
 static herr_t digest_object(hid_t g, const char *name, const H5O_info_t *info, void *data)
 {
     digest_ctx *c = data;
@@ -469,7 +415,8 @@ static herr_t digest_object(hid_t g, const char *name, const H5O_info_t *info, v
     c->object = name;
     hsize_t idx = 0;
     herr_t r = H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, &idx, digest_attr, c);
-    if (r >= 0 && info->type == H5O_TYPE_DATASET && digest_values(c, o)) {
+    if (r >= 0 && info->type == H5O_TYPE_DATASET) hsi_digest_str(&c->d, name);
+    if (r >= 0 && info->type == H5O_TYPE_DATASET && hsi_h5_digest_data(o, &c->d)) {
         c->failed = 1;
         r = -1;
     }

@@ -30,6 +30,11 @@ else
 fi
 max=$(find "$corpus" -type f -printf '%s\n' | sort -n | tail -1)
 export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$src/tests/lsan.supp"
+# A damaged length of a variable-length string makes HDF5 1.10 allocate that length (up to
+# 4 GiB) inside H5Dread before it finds the heap object shorter: beyond 1 GiB malloc returns NULL
+# here, as it would on a machine without the memory, and HDF5 then fails the read, which the
+# reader reports as damage (found by this fuzzer in a 120 s run).
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}max_allocation_size_mb=1024:allocator_may_return_null=1"
 log="$PWD/fuzz-$kind.log"
 "$fuzzer" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len="$max" -print_final_stats=1 \
   -artifact_prefix="$art/" "${dict[@]}" "$corpus" >"$log" 2>&1
