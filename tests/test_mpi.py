@@ -12,7 +12,8 @@ import tempfile
 import time
 
 import h5py
-import numpy as np
+
+from h5content import runs_content, same
 
 EXE = os.path.abspath(sys.argv[1])
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -47,22 +48,8 @@ def hydro(*args, mpi=0, **kw):
 
 
 def content(path):
-    """Everything a run holds except wall times, with the run order and the run table."""
-    out = {}
-    with h5py.File(path, "r") as f:
-        out["run_table"] = [s.decode() if isinstance(s, bytes) else s for s in f["run_table"][()]]
-        for name in f["runs"]:
-            g = f["runs"][name]
-            for k, v in g.attrs.items():
-                # the digest covers the wall times, which two computations do not share
-                if k != "digest":
-                    out[f"{name}@{k}"] = v
-
-            def visit(sub, obj, name=name):
-                if isinstance(obj, h5py.Dataset) and not sub.endswith("wall_time"):
-                    out[f"{name}/{sub}"] = obj[()]
-            g.visititems(visit)
-    return out
+    """Everything a run holds except wall times, with the run table."""
+    return runs_content(path)
 
 
 def order(path):
@@ -70,22 +57,6 @@ def order(path):
     r = hydro("info", path)
     # the table's rows, between its header and the summary line ("7 runs: ...")
     return [line.split()[0] for line in r.stdout.splitlines()[1:-1] if line.strip()]
-
-
-def same(a, b):
-    if a.keys() != b.keys():
-        print("  keys differ:", sorted(set(a) ^ set(b))[:5])
-        return False
-    for k in a:
-        x, y = np.asarray(a[k]), np.asarray(b[k])
-        if x.dtype.kind == "f":
-            eq = x.shape == y.shape and np.array_equal(x, y, equal_nan=True)
-        else:
-            eq = x.shape == y.shape and np.all(x == y)
-        if not eq:
-            print("  differs:", k)
-            return False
-    return True
 
 
 def launch(cmd):

@@ -40,7 +40,8 @@ import tempfile
 import time
 
 import h5py
-import numpy as np
+
+from h5content import runs_content, same
 
 ap = argparse.ArgumentParser()
 ap.add_argument("exe")
@@ -148,38 +149,9 @@ def content(path):
 
 
 def content_of(path):
-    out = {"order": order(path)}
-    with h5py.File(path, "r") as f:
-        out["run_table"] = [s.decode() if isinstance(s, bytes) else s for s in f["run_table"][()]]
-        for name in f["runs"]:
-            g = f["runs"][name]
-            for k, v in g.attrs.items():
-                # the digest covers the wall times, which a recomputed run does not share
-                if k != "digest":
-                    out[f"{name}@{k}"] = v
-
-            def visit(sub, obj, name=name):
-                if isinstance(obj, h5py.Dataset) and not sub.endswith("wall_time"):
-                    out[f"{name}/{sub}"] = obj[()]
-            g.visititems(visit)
+    out = runs_content(path)
+    out["order"] = order(path)
     return out
-
-
-def same(a, b, quiet=False):
-    if a is None or b is None:
-        return False
-    if a.keys() != b.keys():
-        if not quiet:
-            print("  keys differ:", sorted(set(a) ^ set(b))[:6])
-        return False
-    for k in a:
-        x, y = np.asarray(a[k]), np.asarray(b[k])
-        eq = x.shape == y.shape and (np.array_equal(x, y, equal_nan=True) if x.dtype.kind == "f" else np.all(x == y))
-        if not eq:
-            if not quiet:
-                print("  differs:", k)
-            return False
-    return True
 
 
 def statuses(path):
@@ -297,7 +269,7 @@ def resume(d):
     check(r.returncode == 1 and tree(base) == before, "--resume of a .partial with another config: nothing changed")
 
     # an edited @include
-    inc = write(d, "resume/inc/shell.cfg", 'shell = { thickness = "4 mm"; };\n')
+    write(d, "resume/inc/shell.cfg", 'shell = { thickness = "4 mm"; };\n')
     main = write(d, "resume/withinc.cfg",
                  'defaults = {\n  model = { modes = 6; }; solver = { end_time = "0.5 ms"; };\n'
                  '  @include "inc/shell.cfg"\n};\nruns = ( { name = "a"; }, { name = "b"; } );\n')
@@ -619,7 +591,6 @@ def signals(d):
 
 
 def config(d):
-    base = os.path.join(d, "config")
     big = write(d, "config/big.cfg", 'sweeps = ( { name = "s"; vary = "shell.thickness"; from = "3 mm"; '
                 'to = "5 mm"; steps = 1000000; } );\n')
     t0 = time.time()
