@@ -5,6 +5,10 @@ the uniform grid of its finest resolution and hold the boundary known in closed 
 results file's /maps group is complete (every dataset with units), `info` prints the
 thresholds, --only and --shard treat maps as documented, a map killed with SIGKILL resumes
 to the same file as a straight run, and under mpirun (where built) gives the same file too.
+A study with maps is one change of its output: commands racing it on the same file (salvage,
+merge, run --force, info) change nothing, --force interrupted during the maps leaves the old
+file whole, random SIGKILLs and a file-size limit met while the maps are written resume to the
+straight run's file, and a study with an @include runs its maps.
 
 The rigid circle is the test case: it descends at the impact speed, so its lowest point
 reaches the bottom (gap `contact_gap` = 1e-3 h') at t = 0.999 h'/V exactly, and a run whose end
@@ -14,11 +18,13 @@ V 3.5 m/s) by bisection and by the secant method against a uniform sweep at 0.01
 
 Usage: test_maps.py HYDROSHELL [--real]"""
 import os
+import random
 import shutil
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 import h5py
@@ -50,6 +56,24 @@ defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; 
              output = { sample_interval = "0.0005 ms"; }; };
 maps = ( { name = "tb"; map = ( { key = "solver.end_time"; from = "1 ms"; to = "5 ms"; steps = 5; },
                                 { key = "water.depth"; from = "5 mm"; to = "15 mm"; steps = 3; } ); levels = 2; } );
+"""
+
+# A plain run, a map of two levels and a threshold: the study the safety trials act on
+# (about 1 s); the threshold's rounds come after the map's group is written.
+STUDY = """
+defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; };
+             output = { sample_interval = "0.005 ms"; }; };
+runs = ( { name = "plain"; } );
+maps = ( { name = "tb"; map = ( { key = "solver.end_time"; from = "1 ms"; to = "5 ms"; steps = 5; },
+                                { key = "water.depth"; from = "5 mm"; to = "15 mm"; steps = 3; } ); levels = 2; },
+         { name = "theta"; threshold = { key = "model.max_contact_angle"; from = 0.3; to = 0.9; tolerance = 0.0375; };
+           over = ( { key = "water.depth"; values = ["5 mm", "10 mm"]; } ); } );
+"""
+
+# Another config's small file: what the racing commands would write over the study's.
+OTHER = """
+defaults = { model = { structure = "rigid"; }; solver = { end_time = "1 ms"; }; };
+runs = ( { name = "x"; } );
 """
 
 STEEL = """
@@ -287,6 +311,131 @@ def crash(d):
         check(list(a["runs"]) == list(b["runs"]), "the runs in the same order")
 
 
+def whole(path):
+    """The runs and maps of a finished file (None if it cannot be read)."""
+    try:
+        return {**datasets(path, "runs"), **{"maps/" + k: v for k, v in datasets(path, "maps").items()}}
+    except OSError:
+        return None
+
+
+def file_bytes(path):
+    """The bytes of a file, None if it is not there."""
+    try:
+        with open(path, "rb") as f:
+            return f.read()
+    except FileNotFoundError:
+        return None
+
+
+def safety(d):
+    base = os.path.join(d, "safety")
+    os.makedirs(base)
+    cfg = write(base, "study.cfg", STUDY)
+    straight = os.path.join(base, "straight.h5")
+    t0 = time.time()
+    r = run("run", cfg, "-o", straight, "--quiet")
+    span = time.time() - t0
+    if not check(r.returncode == 0, f"the safety study runs straight ({span:.2f} s)"):
+        return
+    ref = whole(straight)
+    other_cfg = write(base, "other.cfg", OTHER)
+    other = os.path.join(base, "other.h5")
+    run("run", other_cfg, "-o", other, "--quiet")
+
+    # an @include'd defaults group: the maps' rounds carry the study's whole identity
+    write(base, "common.cfg", STUDY.split("runs =")[0])
+    inc = write(base, "inc.cfg", '@include "common.cfg"\n' + "runs =" + STUDY.split("runs =")[1])
+    out = os.path.join(base, "inc.h5")
+    r = run("run", inc, "-o", out, "--quiet")
+    check(r.returncode == 0 and same(ref, whole(out) or {}),
+          "a study whose defaults are @include'd runs its map: " + (r.stderr.strip()[-200:] or "the straight file"))
+
+    # commands racing the study on its output: from the moment it holds the lock (its .partial
+    # exists) through the map's rounds and the writing of its group, to the threshold's first
+    # run, well before the study lets go (a command started later may rightly get in)
+    out = os.path.join(base, "race.h5")
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    lines = []
+    reader = threading.Thread(target=lambda: lines.extend(p.stderr), daemon=True)
+    reader.start()
+    t0 = time.time()
+    while not os.path.exists(out + ".partial") and p.poll() is None and time.time() - t0 < 60:
+        time.sleep(0.002)
+    tried, got_in = 0, []
+    races = [["salvage", other, out], ["merge", out, other], ["run", other_cfg, "-o", out, "--force", "--quiet"],
+             ["info", out]]
+    while p.poll() is None and not any("theta_" in line and "completed" in line for line in list(lines)):
+        cmd = races[tried % len(races)]
+        r = run(*cmd)
+        tried += 1
+        if r.returncode == 0 and cmd[0] != "info":
+            got_in.append(cmd[0])
+    p.wait()
+    reader.join(timeout=60)
+    check(p.returncode == 0 and tried >= 4 and not got_in and same(ref, whole(out) or {}),
+          f"{tried} commands racing the study on its output: none got in ({got_in[:4]}), the study's file equals "
+          "the straight run's" + (": " + "".join(lines).strip()[-200:] if p.returncode else ""))
+
+    # --force over another config's complete file, interrupted during the map
+    out = os.path.join(base, "force.h5")
+    shutil.copy(other, out)
+    before = file_bytes(out)
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out, "--force"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         text=True)
+    seen, t0 = False, time.time()
+    while time.time() - t0 < 600:
+        line = p.stderr.readline()
+        if not line:
+            break
+        if "tb_04_4: completed" in line:
+            seen = True
+            break
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=600)
+    check(seen and p.returncode == 130 and file_bytes(out) == before and os.path.exists(out + ".partial"),
+          f"--force interrupted during the map (exit {p.returncode}): the old file is whole, the new one left to resume")
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 0 and same(ref, whole(out) or {}) and not os.path.exists(out + ".partial"),
+          "... and --resume of it ends with the straight run's file" + (": " + r.stderr.strip()[-200:] if r.returncode else ""))
+
+    # random SIGKILLs of the study, each resumed
+    rng = random.Random(7)
+    trials = 8
+    bad = []
+    for i in range(trials):
+        out = os.path.join(base, f"kill{i}.h5")
+        p = subprocess.Popen([EXE, "run", cfg, "-o", out, "--quiet"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+        delay = rng.uniform(0.0, span * 1.05)
+        time.sleep(delay)
+        p.kill()
+        p.wait()
+        r = run("run", cfg, "-o", out, "--resume", "--quiet")
+        if not (r.returncode == 0 and same(ref, whole(out) or {})):
+            bad.append(f"{delay:.2f} s: exit {r.returncode} {r.stderr.strip()[-150:]}")
+        for name in os.listdir(base):
+            if name.startswith(f"kill{i}."):
+                os.unlink(os.path.join(base, name))
+    check(not bad, f"{trials} random SIGKILLs of the map study: each resumed to the straight run's file {bad[:2]}")
+
+    # a file-size limit met while the map's group is written (the runs all fit): no signal
+    # exit, and --resume without the limit ends with the straight run's file
+    size = os.path.getsize(straight)
+    bad = []
+    limits = [size - k * 4096 for k in (1, 3, 9)]
+    for i, lim in enumerate(limits):
+        out = os.path.join(base, f"fsize{i}.h5")
+        r = subprocess.run(["bash", "-c", f"ulimit -f {lim // 1024}; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"],
+                           capture_output=True, text=True, timeout=600)
+        first = r.returncode
+        r2 = run("run", cfg, "-o", out, "--resume", "--quiet")
+        if first < 0 or first > 128 or r2.returncode != 0 or not same(ref, whole(out) or {}):
+            bad.append(f"limit {lim // 1024} KiB: exit {first}, resume {r2.returncode} {r2.stderr.strip()[-150:]}")
+    check(not bad, f"file-size limits {limits[-1] // 1024}-{limits[0] // 1024} KiB during the map's write: no signal "
+          f"exit, each resumed to the straight run's file {bad[:2]}")
+
+
 def mpi(d, serial):
     r = run("--version")
     if "MPI: yes" not in r.stdout or shutil.which("mpirun") is None or serial is None:
@@ -341,6 +490,7 @@ def main():
             capped(d, serial)
             options(d)
             crash(d)
+            safety(d)
             mpi(d, serial)
     finally:
         shutil.rmtree(d, ignore_errors=True)

@@ -6,7 +6,8 @@
  * so far, renamed over OUT when the batch ends; this process's scratch file
  * OUT.scratch.<pid> (.scratch.<rank>.<pid> under MPI), which only it removes, and new files
  * OUT.partial.new.<pid>, renamed when whole. A later batch holding the lock removes what a
- * killed one left of these. */
+ * killed one left of these. A study with maps (hs_study_run, maps.h) holds the lock and
+ * OUT.partial from its runs to its last map, and renames once. */
 #ifndef HYDROSHELL_BATCH_H
 #define HYDROSHELL_BATCH_H
 

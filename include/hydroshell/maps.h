@@ -86,9 +86,12 @@ void hs_map_case(const hs_map_spec *m, const double *axis_values, size_t line, c
 /* The study's runs, then its maps, into opt->output: hs_batch_run (use_mpi: hs_batch_run_mpi,
  * on every rank) for the runs, then each map level by level, every level's runs one batch
  * appended to the file (completed runs skipped, as --resume does, so an interrupted map
- * resumes where it stopped), and /maps/<name>/ written when the map ends. --only names runs
- * and maps; --shard is refused for maps. sum receives every run of the call in order, and
- * partial when it was interrupted. Statuses as hs_batch_run's. */
+ * resumes where it stopped), and /maps/<name>/ written when the map ends. With maps, the whole
+ * study is one change of the output: its lock is held from the runs to the last map, and
+ * output.partial renamed over the output only when the last map has been written, so that an
+ * interrupted or refused map leaves an earlier output whole. --only names runs and maps;
+ * --shard is refused for maps. sum receives every run of the call in order, and partial when
+ * it was interrupted or a map failed. Statuses as hs_batch_run's. */
 int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, hs_batch_summary *sum, char *msg,
                  size_t msglen);
 

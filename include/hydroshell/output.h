@@ -119,10 +119,8 @@ typedef struct hs_results_run {
  * HS_EINVAL with a message if it is no HDF5 file, not a hydroshell one or too damaged to list. */
 int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen);
 void hs_results_close(hs_results *r);
-/* The runs in /runs (in the order they were declared), /config, the shard attribute ("" if none). */
+/* The runs in /runs (in the order they were declared). */
 size_t hs_results_count(const hs_results *r);
-const char *hs_results_config(const hs_results *r);
-const char *hs_results_shard(const hs_results *r);
 /* Run i (< hs_results_count) with the peak inner strain at each probe. */
 int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *run, char *msg, size_t msglen);
 /* Reads every attribute and every byte of run i (so that HDF5 checks each checksum), checks the

@@ -76,6 +76,9 @@ void hs_study_free(hs_study *s);
 /* The config's identity: a digest of its text and of every included file's text, in order
  * ("fnv1a64:" and 16 hex digits, NUL-terminated, into out[32]). */
 void hs_study_digest(const hs_study *s, char out[32]);
+/* The same digest of a config's text and its included files' texts, as a results file stores
+ * them. */
+void hs_study_texts_digest(const char *text, size_t n_includes, char *const *include_texts, char out[32]);
 
 /* The case named `name`, or NULL. */
 const hs_case *hs_study_find(const hs_study *s, const char *name);

@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <hdf5.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include "batch_impl.h"
+#include "h5util.h"
 #include "hydroshell/error.h"
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/output.h"
@@ -163,6 +165,22 @@ static char *damaged_name(const char *src)
     return p;
 }
 
+/* 1 (why says where) when the file's /maps cannot be read whole: a map's group cut short by a
+ * kill or a full disk while it was written. The groups are derived from the runs and written
+ * again when the maps run, so a resume rebuilds the file from its runs without them rather
+ * than write into a damaged structure. Files in the format before checksums hold no maps a
+ * reader could trust less than their runs, and are left to the runs' rehearsal. */
+static int maps_damaged(const hs_results *r, char *why, size_t len)
+{
+    if (hsi_h5_superblock_version(r->path) < 2 || H5Lexists(r->file, "maps", H5P_DEFAULT) <= 0) return 0;
+    hid_t g = H5Gopen2(r->file, "maps", H5P_DEFAULT);
+    char what[256] = "";
+    const int bad = g < 0 || hsi_h5_verify(g, what, sizeof what) != 0;
+    if (g >= 0) H5Gclose(g);
+    if (bad) snprintf(why, len, "its /maps group cannot be read (%s; maps are written again when they run)", what);
+    return bad;
+}
+
 /* --resume of src (OUT.partial, or a complete OUT): checked read-only first (the config's
  * identity, every completed run verified), so that a refusal changes nothing; then continued
  * in place if every run is sound, or rebuilt from its sound runs if not. */
@@ -211,10 +229,11 @@ static int resume_from(const hs_study *st, const hs_batch_options *opt, const hs
                          "new batch has ended)",
                          why, opt->output);
     }
-    if (!s && (sc.damaged || !r->listed || !r->table)) {
+    char mwhy[320] = "";
+    if (!s && (sc.damaged || !r->listed || !r->table || maps_damaged(r, mwhy, sizeof mwhy))) {
         /* a new .partial from the sound runs; the damaged file is kept beside it */
-        char rwhy[256];
-        snprintf(rwhy, sizeof rwhy, "%s", r->why[0] ? r->why : "its list of runs is damaged");
+        char rwhy[320];
+        snprintf(rwhy, sizeof rwhy, "%s", r->why[0] ? r->why : mwhy[0] ? mwhy : "its list of runs is damaged");
         char *fresh = hsi_own_path(partial, ".new"), *keep = damaged_name(src);
         if (fresh == NULL || keep == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
         if (!s) s = hsi_output_rebuild(r, &sc, fresh, st, sel->names, sel->n_table, shard, o, msg, msglen);
@@ -413,12 +432,9 @@ int hsi_batch_select(const hs_study *st, const hs_batch_options *opt, hsi_select
     memset(sel, 0, sizeof *sel);
     for (size_t j = 0; j < opt->n_only; j++) {
         if (hs_study_find(st, opt->only[j])) continue;
-        const char *best = NULL;
-        size_t bd = 4;
-        for (size_t i = 0; i < st->n; i++) {
-            const size_t d = hsi_edit_distance(opt->only[j], st->cases[i].name);
-            if (d < bd) bd = d, best = st->cases[i].name;
-        }
+        hsi_suggest sg = hsi_suggest_begin(opt->only[j], 3);
+        for (size_t i = 0; i < st->n; i++) hsi_suggest_offer(&sg, st->cases[i].name);
+        const char *best = sg.best;
         if (best)
             return hs_error(msg, msglen, HS_EINVAL, "--only %s: no such run in %s (did you mean %s?)", opt->only[j],
                             st->path, best);
@@ -457,17 +473,23 @@ void hsi_batch_selection_free(hsi_selection *sel)
     memset(sel, 0, sizeof *sel);
 }
 
-int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
-                    char *msg, size_t msglen)
+int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, int held, hs_batch_summary *sum,
+                    int status, char *msg, size_t msglen)
 {
     char m2[512];
     if (o && hs_output_close(o, m2, sizeof m2) && !status) status = hs_error(msg, msglen, HS_EINVAL, "%s", m2);
     if (status && o) sum->partial = 1;
-    /* the one moment an earlier complete output is replaced: by the whole new file, at once */
-    if (!status && !sum->partial && rename(partial, opt->output))
-        status = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", partial, opt->output, strerror(errno));
+    if (!status && !sum->partial && !held) status = hsi_batch_finish(opt->output, partial, msg, msglen);
     if (sum->partial) sum->kept = exists(opt->output);
     return status;
+}
+
+int hsi_batch_finish(const char *out, const char *partial, char *msg, size_t msglen)
+{
+    /* the one moment an earlier complete output is replaced: by the whole new file, at once */
+    if (rename(partial, out))
+        return hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", partial, out, strerror(errno));
+    return HS_SUCCESS;
 }
 
 int hsi_batch_check_output(const char *out, char *msg, size_t msglen)
@@ -504,17 +526,23 @@ char *hsi_batch_path(const char *path, const char *suffix)
 
 int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
+    return hsi_batch_run_held(st, opt, 0, sum, msg, msglen);
+}
+
+int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
+                       size_t msglen)
+{
     memset(sum, 0, sizeof *sum);
     hsi_selection sel;
     if (hsi_batch_check_output(opt->output, msg, msglen) || hsi_batch_select(st, opt, &sel, msg, msglen))
         return HS_EINVAL;
     /* the lock first: a process that cannot take it must not touch a file, not even a scratch */
-    hsi_lock *lock;
-    if (hsi_lock_take(opt->output, &lock, msg, msglen)) {
+    hsi_lock *lock = NULL;
+    if (!held && hsi_lock_take(opt->output, &lock, msg, msglen)) {
         hsi_batch_selection_free(&sel);
         return HS_EINVAL;
     }
-    hsi_lock_clean(opt->output);
+    if (!held) hsi_lock_clean(opt->output);
     char *partial = hsi_batch_path(opt->output, ".partial"), *scratch = hsi_own_path(opt->output, ".scratch");
     sum->runs = calloc(sel.n ? sel.n : 1, sizeof *sum->runs);
     if (partial == NULL || scratch == NULL || sum->runs == NULL) {
@@ -551,7 +579,7 @@ int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summa
         }
         if (hsi_batch_tally(sum, &info)) break;
     }
-    s = hsi_batch_close(opt, o, partial, sum, s, msg, msglen);
+    s = hsi_batch_close(opt, o, partial, held, sum, s, msg, msglen);
     unlink(scratch); /* this process's own */
     free(partial);
     free(scratch);

@@ -52,8 +52,22 @@ void hsi_batch_write_hint(char *msg, size_t msglen);
 /* path + suffix, malloc'd (NULL when out of memory): OUT.partial, OUT.scratch, ... */
 char *hsi_batch_path(const char *path, const char *suffix);
 
-/* Closes the file and renames partial over the output when the batch ended. */
-int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, hs_batch_summary *sum, int status,
-                    char *msg, size_t msglen);
+/* Closes the file and, unless held, renames partial over the output when the batch ended. */
+int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, int held, hs_batch_summary *sum,
+                    int status, char *msg, size_t msglen);
+
+/* Renames partial over out: the one moment an earlier complete output is replaced. */
+int hsi_batch_finish(const char *out, const char *partial, char *msg, size_t msglen);
+
+/* A study that is several batches on one output (its runs, then every round of its maps) is
+ * one change of that output: the study takes the lock once, before the first batch, and lets
+ * go after the last, and OUT.partial is renamed over OUT only when the last has ended, so that
+ * no other process gets in between two rounds and an interrupted or refused map leaves an
+ * earlier OUT whole. With `held`, the caller holds the lock (and cleaned up), and the batch
+ * leaves OUT.partial for the next; otherwise as hs_batch_run / hs_batch_run_mpi. */
+int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
+                       size_t msglen);
+int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
+                           size_t msglen);
 
 #endif

@@ -40,7 +40,13 @@ void hs_batch_mpi_finalize(void) {}
 
 int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
-    (void)st, (void)opt;
+    return hsi_batch_run_mpi_held(st, opt, 0, sum, msg, msglen);
+}
+
+int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
+                           size_t msglen)
+{
+    (void)st, (void)opt, (void)held;
     memset(sum, 0, sizeof *sum);
     return hs_error(msg, msglen, HS_EINVAL, "this hydroshell was built without MPI");
 }
@@ -184,7 +190,7 @@ static void relay_progress(void *ctx, const hs_progress *p)
     if (r->c->opt->progress) r->c->opt->progress(r->c->opt->progress_ctx, p);
 }
 
-static int run_coordinator(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel,
+static int run_coordinator(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, int held,
                            hs_batch_summary *sum, int size, char *msg, size_t msglen)
 {
     char *partial = hsi_batch_path(opt->output, ".partial");
@@ -193,9 +199,9 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
      * create their scratch files only after the broadcast below */
     hsi_lock *lock = NULL;
     int s = hsi_batch_check_output(opt->output, msg, msglen);
-    if (!s) s = hsi_lock_take(opt->output, &lock, msg, msglen);
+    if (!s && !held) s = hsi_lock_take(opt->output, &lock, msg, msglen);
     if (!s) {
-        hsi_lock_clean(opt->output);
+        if (!held) hsi_lock_clean(opt->output);
         s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, sum->notice, sizeof sum->notice, msg, msglen)
                     : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
@@ -259,7 +265,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
             (void)hsi_batch_tally(sum, &c.info[i]);
     }
     if (opt->interrupt && *opt->interrupt) sum->partial = 1;
-    s = hsi_batch_close(opt, c.o, partial, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
+    s = hsi_batch_close(opt, c.o, partial, held, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
     hsi_lock_release(lock);
     free(partial);
     free(c.todo);
@@ -312,6 +318,12 @@ static int run_worker(const hs_study *st, const hs_batch_options *opt, const hsi
 
 int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
+    return hsi_batch_run_mpi_held(st, opt, 0, sum, msg, msglen);
+}
+
+int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
+                           size_t msglen)
+{
     memset(sum, 0, sizeof *sum);
     int rank, size;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -319,7 +331,7 @@ int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_s
     hsi_selection sel;
     /* every rank read the same config, so every rank selects the same runs or fails alike */
     if (hsi_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
-    int s = rank == 0 ? run_coordinator(st, opt, &sel, sum, size, msg, msglen) : run_worker(st, opt, &sel, rank);
+    int s = rank == 0 ? run_coordinator(st, opt, &sel, held, sum, size, msg, msglen) : run_worker(st, opt, &sel, rank);
     hsi_batch_selection_free(&sel);
     int all[2] = {s, sum->partial};
     MPI_Bcast(all, 2, MPI_INT, 0, MPI_COMM_WORLD);

@@ -117,6 +117,8 @@ static const hsi_key keys[] = {
     IO_INT("output.snapshot_points", 2, 100000, snapshot_points),
 };
 
+_Static_assert(sizeof keys / sizeof keys[0] <= HSI_KEYS_MAX, "the key table outgrew HSI_KEYS_MAX (config_keys.h)");
+
 const hsi_key *hsi_keys(size_t *count)
 {
     *count = sizeof keys / sizeof keys[0];
@@ -168,8 +170,7 @@ int hsi_key_has_field(const hsi_key *k, const char *field)
 
 const char *hs_config_suggest(const char *key)
 {
-    const char *best = NULL;
-    size_t bd = (size_t)-1;
+    hsi_suggest sg = hsi_suggest_begin(key, 3);
     const char *dot = strchr(key, '.');
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
         size_t d = hsi_edit_distance(key, keys[i].path);
@@ -178,7 +179,7 @@ const char *hs_config_suggest(const char *key)
         if (dot && kd && strcmp(dot, kd) == 0 && d > 2) d = 2;
         /* and so is a truncated name ("shell.thick") */
         if (strlen(key) > 4 && strncmp(keys[i].path, key, strlen(key)) == 0 && d > 1) d = 1;
-        if (d < bd) bd = d, best = keys[i].path;
+        hsi_suggest_offer_at(&sg, keys[i].path, d);
     }
-    return bd <= 3 ? best : NULL;
+    return sg.best;
 }

@@ -39,6 +39,10 @@ typedef struct hsi_key {
     int list_max;
 } hsi_key;
 
+/* The most keys the table may hold: the config reader keeps, per case being read, where each
+ * key was set (a static assertion beside the table keeps it within this). */
+#define HSI_KEYS_MAX 64
+
 const hsi_key *hsi_keys(size_t *count);
 const hsi_key *hsi_key_find(const char *path);
 /* Stores a parsed value: a real (SI), an integer or an enum index (checked to fit the member). */

@@ -8,7 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "config_impl.h"
+#include "config_maps.h"
+#include "config_reader.h"
 #include "hydroshell/error.h"
 #include "hydroshell/maps.h"
 
@@ -34,11 +35,10 @@ static int listed(const char *name, const char *const *list)
 /* Every member of group g is one of `allowed` (or a section, when sections is set). */
 static int only_members(hsi_reader *r, const config_setting_t *g, const char *const *allowed, const char *what)
 {
-    static const char *const sections[] = {"shell", "water", "impact", "model", "solver", "output", NULL};
     for (int i = 0; i < config_setting_length(g); i++) {
         const config_setting_t *s = config_setting_get_elem(g, (unsigned)i);
         const char *name = config_setting_name(s);
-        if (listed(name, allowed) || (allowed == map_members && listed(name, sections))) continue;
+        if (listed(name, allowed) || (allowed == map_members && listed(name, hsi_config_sections))) continue;
         char list[256] = "";
         for (int k = 0; allowed[k]; k++) {
             strncat(list, k ? ", " : "", sizeof list - strlen(list) - 1);

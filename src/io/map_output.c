@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "h5util.h"
 #include "hydroshell/error.h"
@@ -302,26 +301,14 @@ static int write_group(hid_t file, const hsi_map_report *rep)
     return s;
 }
 
-int hsi_map_write(const char *output, const hsi_map_report *rep, char *msg, size_t msglen)
+int hsi_map_write(const char *partial, const hsi_map_report *rep, char *msg, size_t msglen)
 {
-    const size_t n = strlen(output) + 16;
-    char *partial = malloc(n);
-    if (partial == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    snprintf(partial, n, "%s.partial", output);
-    /* the file is modified as OUT.partial only, as a batch modifies it (docs/output.md) */
-    int s = access(partial, F_OK) != 0 && rename(output, partial) != 0
-                ? hs_error(msg, msglen, HS_EINVAL, "%s: cannot rename to %s: %s", output, partial, strerror(errno))
-                : HS_SUCCESS;
-    if (!s) {
-        errno = 0;
-        hid_t f = H5Fopen(partial, H5F_ACC_RDWR, H5P_DEFAULT);
-        const int bad = f < 0 || write_group(f, rep) || H5Fflush(f, H5F_SCOPE_GLOBAL) < 0;
-        if (f >= 0 && H5Fclose(f) < 0 && !bad) s = hsi_h5_fail(msg, msglen, "cannot finish the map", partial);
-        if (bad) s = hsi_h5_fail(msg, msglen, "cannot write the map", partial);
-    }
-    if (!s && rename(partial, output) != 0)
-        s = hs_error(msg, msglen, HS_EINVAL, "cannot rename %s to %s: %s", partial, output, strerror(errno));
-    free(partial);
+    hid_t f = hsi_h5_open(partial, 1, msg, msglen);
+    if (f < 0) return HS_EINVAL;
+    errno = 0;
+    const int bad = write_group(f, rep) || H5Fflush(f, H5F_SCOPE_GLOBAL) < 0;
+    int s = bad ? hsi_h5_fail(msg, msglen, "cannot write the map", partial) : HS_SUCCESS;
+    if (f >= 0 && H5Fclose(f) < 0 && !s) s = hsi_h5_fail(msg, msglen, "cannot finish the map", partial);
     return s;
 }
 

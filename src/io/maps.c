@@ -1,16 +1,21 @@
 /* Maps as batches (maps.h): every evaluation the algorithms of map_search.h ask for becomes a
  * run named after its place in the map, every round of them one batch appended to the results
- * file (hs_batch_run or hs_batch_run_mpi with --resume's semantics, so runs an interrupted
- * attempt completed are not run again), and the answers are read back from the file: on rank 0
- * under MPI, handed to every rank, so that every rank takes the same decisions and the next
- * round is the same batch everywhere. */
+ * file (with --resume's semantics, so runs an interrupted attempt completed are not run again),
+ * and the answers are read back from the file: on rank 0 under MPI, handed to every rank, so
+ * that every rank takes the same decisions and the next round is the same batch everywhere.
+ * A study with maps is one change of its output (batch_impl.h, hsi_batch_run_held): the lock
+ * is held from the study's runs to the last map's group, every batch and the maps' groups go
+ * into OUT.partial, and OUT is replaced only when the last map has been written. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "batch_impl.h"
 #include "hydroshell/error.h"
 #include "hydroshell/maps.h"
+#include "lock.h"
 #include "maps_impl.h"
 
 #ifdef HS_HAVE_MPI
@@ -24,6 +29,7 @@ typedef struct driver {
     const hs_study *st;
     const hs_map_spec *m;
     const hs_batch_options *opt;
+    const char *partial; /* OUT.partial, where the study's batches and maps go */
     int use_mpi, rank;
     hs_batch_summary *sum;
     char *msg;
@@ -72,18 +78,15 @@ static int tally(hs_batch_summary *sum, const hs_batch_summary *add)
 /* The round's n cases as one batch appended to the file, then their outcomes (every rank). */
 static int round_run(driver *dv, hs_case *cases, size_t n, hsi_map_outcome *out)
 {
-    const hs_study *st = dv->st;
-    const hs_study batch = {.path = st->path,
-                            .text = st->text,
-                            .text_len = st->text_len,
-                            .output_file = st->output_file,
-                            .n = n,
-                            .cases = cases};
+    /* the study's identity whole (its text and included files): the round's batch resumes
+     * the study's own file */
+    hs_study batch = *dv->st;
+    batch.n = n, batch.cases = cases, batch.n_maps = 0, batch.maps = NULL;
     hs_batch_options bo = *dv->opt;
     bo.force = 0, bo.resume = 1, bo.only = NULL, bo.n_only = 0, bo.shard_index = bo.shard_count = 0;
     hs_batch_summary rs;
-    int s = dv->use_mpi ? hs_batch_run_mpi(&batch, &bo, &rs, dv->msg, dv->msglen)
-                        : hs_batch_run(&batch, &bo, &rs, dv->msg, dv->msglen);
+    int s = dv->use_mpi ? hsi_batch_run_mpi_held(&batch, &bo, 1, &rs, dv->msg, dv->msglen)
+                        : hsi_batch_run_held(&batch, &bo, 1, &rs, dv->msg, dv->msglen);
     if (tally(dv->sum, &rs) && !s) s = hs_error(dv->msg, dv->msglen, HS_ENOMEM, "out of memory");
     /* rank 0 says whether the batch ended and what its runs gave */
     int state[2] = {s, rs.partial};
@@ -92,7 +95,7 @@ static int round_run(driver *dv, hs_case *cases, size_t n, hsi_map_outcome *out)
         const char **names = calloc(n + 1, sizeof *names);
         if (names == NULL) state[0] = hs_error(dv->msg, dv->msglen, HS_ENOMEM, "out of memory");
         for (size_t i = 0; names && i < n; i++) names[i] = cases[i].name;
-        if (names) state[0] = hsi_map_read_outcomes(dv->opt->output, n, names, out, dv->msg, dv->msglen);
+        if (names) state[0] = hsi_map_read_outcomes(dv->partial, n, names, out, dv->msg, dv->msglen);
         free(names);
     }
     share(dv, state, sizeof state);
@@ -236,7 +239,7 @@ static int eval_map(void *ctx, size_t n, hs_map_point *p)
 /* Rank 0 writes the map's group; every rank learns how that went. */
 static int write_report(driver *dv, const hsi_map_report *rep)
 {
-    int s = dv->rank == 0 ? hsi_map_write(dv->opt->output, rep, dv->msg, dv->msglen) : HS_SUCCESS;
+    int s = dv->rank == 0 ? hsi_map_write(dv->partial, rep, dv->msg, dv->msglen) : HS_SUCCESS;
     share(dv, &s, sizeof s);
     if (s && dv->rank != 0) hs_error(dv->msg, dv->msglen, HS_EINVAL, "the map failed (rank 0 reports why)");
     return s;
@@ -298,12 +301,13 @@ static int run_adaptive(driver *dv)
     return s == MAP_INTERRUPTED ? HS_SUCCESS : s;
 }
 
-static int run_one(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, int use_mpi,
-                   hs_batch_summary *sum, char *msg, size_t msglen)
+static int run_one(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, const char *partial,
+                   int use_mpi, hs_batch_summary *sum, char *msg, size_t msglen)
 {
     driver dv = {.st = st,
                  .m = m,
                  .opt = opt,
+                 .partial = partial,
                  .use_mpi = use_mpi,
                  .rank = rank_of(use_mpi),
                  .sum = sum,
@@ -346,16 +350,47 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
     hs_batch_options ro = *opt;
     ro.only = only, ro.n_only = n_only;
     if (opt->n_only > 0 && n_only == 0) runs.n = 0; /* maps only */
-    if (!s) s = use_mpi ? hs_batch_run_mpi(&runs, &ro, sum, msg, msglen) : hs_batch_run(&runs, &ro, sum, msg, msglen);
+    /* with maps, the study's one change of its output begins: the lock, taken by rank 0 */
+    const int held = n_chosen > 0;
+    const int rank = rank_of(use_mpi);
+    driver dv = {.use_mpi = use_mpi, .rank = rank};
+    hsi_lock *lock = NULL;
+    char *partial = NULL;
+    if (!s && held) {
+        partial = hsi_batch_path(opt->output, ".partial");
+        if (partial == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+        if (!s && rank == 0) s = hsi_batch_check_output(opt->output, msg, msglen);
+        if (!s && rank == 0) s = hsi_lock_take(opt->output, &lock, msg, msglen);
+        if (!s && rank == 0) hsi_lock_clean(opt->output);
+        int ok = s;
+        share(&dv, &ok, sizeof ok);
+        if (ok && !s) s = hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
+    }
+    if (!s)
+        s = use_mpi ? hsi_batch_run_mpi_held(&runs, &ro, held, sum, msg, msglen)
+                    : hsi_batch_run_held(&runs, &ro, held, sum, msg, msglen);
     /* every rank must know whether the runs' batch ended before the maps begin */
     if (!s && use_mpi) {
-        driver dv = {.use_mpi = use_mpi};
-        int partial = sum->partial;
-        share(&dv, &partial, sizeof partial);
-        sum->partial = partial;
+        int partial_left = sum->partial;
+        share(&dv, &partial_left, sizeof partial_left);
+        sum->partial = partial_left;
     }
     for (size_t k = 0; !s && !sum->partial && k < st->n_maps; k++)
-        if (chosen[k]) s = run_one(st, &st->maps[k], opt, use_mpi, sum, msg, msglen);
+        if (chosen[k]) s = run_one(st, &st->maps[k], opt, partial, use_mpi, sum, msg, msglen);
+    if (held && rank == 0 && lock) {
+        /* the study's end: OUT replaced by the whole new file, or left as it was */
+        if (!s && !sum->partial) s = hsi_batch_finish(opt->output, partial, msg, msglen);
+        if (s) sum->partial = 1;
+        if (sum->partial) sum->kept = access(opt->output, F_OK) == 0;
+        hsi_lock_release(lock);
+    }
+    if (held && use_mpi) {
+        int all[2] = {s, sum->partial};
+        share(&dv, all, sizeof all);
+        if (rank != 0 && all[0] && !s) hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
+        s = all[0], sum->partial = all[1];
+    }
+    free(partial);
     free(only), free(chosen);
     return s;
 }

@@ -50,8 +50,8 @@ typedef struct hsi_map_report {
     long next_level_runs;        /* map, capped: what the level not started needs */
 } hsi_map_report;
 
-/* Writes /maps/<name>/ of report into the results file `output` (replacing an earlier one),
- * through output.partial as a batch does. */
-int hsi_map_write(const char *output, const hsi_map_report *rep, char *msg, size_t msglen);
+/* Writes /maps/<name>/ of report into OUT.partial (replacing an earlier one), with OUT's lock
+ * held by the study (maps.c). */
+int hsi_map_write(const char *partial, const hsi_map_report *rep, char *msg, size_t msglen);
 
 #endif

@@ -3,7 +3,7 @@ git_commit_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--a
 
 io_deps = [hydroshell_dep, libconfig_dep, udunits_dep, hdf5_dep, hdf5_hl_dep, sundials_dep]
 libhydroshell_io = static_library('hydroshell_io',
-  files('units.c', 'suggest.c', 'config_keys.c', 'config_include.c', 'config.c', 'h5util.c', 'output.c',
+  files('units.c', 'suggest.c', 'config_keys.c', 'config_include.c', 'config_reader.c', 'config.c', 'study.c', 'h5util.c', 'output.c',
         'run_writer.c', 'results.c', 'isolate.c', 'merge.c', 'salvage.c', 'lock.c', 'batch.c', 'batch_mpi.c',
         'map_search.c', 'map_spec.c', 'config_maps.c', 'map_output.c', 'maps.c'),
   git_commit_h, include_directories : inc, dependencies : io_deps + [mpi_dep], c_args : mpi_args)

@@ -178,9 +178,8 @@ static int stored_read(hid_t f, stored_config *c, char *why, size_t len)
         c->n = np;
     }
     if (c->digest[0]) {
-        const hs_study as = {.text = c->text, .n_includes = c->n, .include_texts = c->texts};
         char have[32];
-        hs_study_digest(&as, have);
+        hs_study_texts_digest(c->text, c->n, c->texts, have);
         if (strcmp(have, c->digest) != 0)
             return hs_error(why, len, HS_EINVAL, "its stored config does not match its digest");
     }

@@ -143,8 +143,6 @@ int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen
 }
 
 size_t hs_results_count(const hs_results *r) { return r->n; }
-const char *hs_results_config(const hs_results *r) { return r->config; }
-const char *hs_results_shard(const hs_results *r) { return r->shard; }
 
 /* The inner strain of largest magnitude at each probe, and the probe angles, from the run's
  * series; nothing (n_probes 0) for a run without strains. */

@@ -24,13 +24,22 @@ size_t hsi_edit_distance(const char *a, const char *b)
     return row[m];
 }
 
-const char *hsi_nearest(const char *word, const char *const *names, size_t n, size_t max_distance)
+hsi_suggest hsi_suggest_begin(const char *word, size_t max_distance)
 {
-    const char *best = NULL;
-    size_t bd = max_distance + 1;
-    for (size_t i = 0; i < n; i++) {
-        const size_t d = hsi_edit_distance(word, names[i]);
-        if (d < bd) bd = d, best = names[i];
-    }
-    return best;
+    return (hsi_suggest){.word = word, .best = NULL, .distance = max_distance + 1};
+}
+
+void hsi_suggest_offer_at(hsi_suggest *s, const char *name, size_t distance)
+{
+    if (distance < s->distance) s->distance = distance, s->best = name;
+}
+
+void hsi_suggest_offer(hsi_suggest *s, const char *name)
+{
+    hsi_suggest_offer_at(s, name, hsi_edit_distance(s->word, name));
+}
+
+void hsi_suggest_offer_all(hsi_suggest *s, const char *const *names, size_t n)
+{
+    for (size_t i = 0; i < n && names[i]; i++) hsi_suggest_offer(s, names[i]);
 }
