@@ -1,6 +1,7 @@
 /* The KLU Jacobian: structural entries exact, hydrodynamic rows by forward differences,
  * against a dense central-difference Jacobian computed here column by column, and zero outside
  * its pattern. */
+#include <signal.h>
 #include <stdlib.h>
 
 #include "harness.h"
@@ -58,6 +59,19 @@ int main(void)
         ht_check(&t, outside <= 1e-9 * scale, "motion %d: dense Jacobian vanishes outside the pattern (rel %.2g)",
                  motion, outside / scale);
         ht_check(&t, nnz < n * n, "motion %d: pattern is sparse (%zu of %zu)", motion, nnz, n * n);
+        /* at 1000 modes an evaluation takes thousands of right-hand sides: a signal must stop it */
+        volatile sig_atomic_t flag = 1;
+        hs_jacobian_set_interrupt(j, &flag);
+        nrhs = 0;
+        const int si = hs_jacobian_eval(j, m, 0.2, y, f0, v, &nrhs);
+        ht_check(&t, si == HS_EINVAL && nrhs == 0,
+                 "motion %d: an interrupt set stops it before any right-hand side "
+                 "(status %d, %ld rhs)",
+                 motion, si, nrhs);
+        flag = 0;
+        nrhs = 0;
+        ht_check(&t, hs_jacobian_eval(j, m, 0.2, y, f0, v, &nrhs) == 0 && nrhs > 0,
+                 "motion %d: with the flag clear it evaluates (%ld rhs)", motion, nrhs);
         free(y);
         free(f0);
         free(fp);

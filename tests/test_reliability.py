@@ -20,8 +20,8 @@ failing machine against the real command and checks what is left on disk:
                no signal exit, no hang
   kills        SIGKILL at random moments of a small batch; every trial resumes to the straight
                run's data
-  signals      SIGTERM honoured within a second at 1000 modes; SIGXFSZ reported as the write
-               error it is
+  signals      SIGTERM, and SIGINT under BDF (its Jacobian's columns), honoured within a second at
+               1000 modes; SIGXFSZ reported as the write error it is
   config       check linear in the runs (1e6-run sweep refused at once), the caps, @include
                relative to the including file, a directory included, messages of the CLI
 
@@ -558,17 +558,18 @@ def kills(d, n, ref_dir):
     counts["kills"] = tally
 
 
-def signals(d):
-    base = os.path.join(d, "signals")
+def interrupt_big(d, name, solver, sig):
+    """Runs one run at 1000 modes (samples 1 ms apart), sends sig 3 s in, and checks that it is
+    honoured within a second with the run marked interrupted."""
     # 1000 modes: one right-hand side takes about 0.1 s; the samples are 1 ms apart
     modes = 400 if SANITIZED else 1000
-    cfg = write(d, "signals/big.cfg", f'defaults = {{ model = {{ modes = {modes}; }}; solver = {{ end_time = "2 ms"; }};\n'
-                '  output = { sample_interval = "1 ms"; }; };\n')
-    out = os.path.join(base, "big.h5")
+    cfg = write(d, f"signals/{name}.cfg", f'defaults = {{ model = {{ modes = {modes}; }};\n'
+                f'  solver = {{ end_time = "2 ms"; {solver} }};\n  output = {{ sample_interval = "1 ms"; }}; }};\n')
+    out = os.path.join(d, "signals", f"{name}.h5")
     p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(3.0)
     t0 = time.time()
-    p.send_signal(signal.SIGTERM)
+    p.send_signal(sig)
     try:
         so, se = p.communicate(timeout=120)
     except subprocess.TimeoutExpired:
@@ -576,9 +577,16 @@ def signals(d):
         so, se = p.communicate()
     dt = time.time() - t0
     st = statuses(out + ".partial") if os.path.exists(out + ".partial") else {}
-    check(p.returncode == 130 and dt < 1.0 and st.get("big") == "interrupted",
-          f"SIGTERM at {modes} modes, samples 1 ms apart: honoured in {dt:.2f} s (exit {p.returncode}), the run "
-          f"marked interrupted: {st}")
+    check(p.returncode == 130 and dt < 1.0 and st.get(name) == "interrupted",
+          f"{signal.Signals(sig).name} at {modes} modes ({solver or 'the default integrator'}), samples 1 ms apart: "
+          f"honoured in {dt:.2f} s (exit {p.returncode}), the run marked interrupted: {st}")
+
+
+def signals(d):
+    base = os.path.join(d, "signals")
+    interrupt_big(d, "big", "", signal.SIGTERM)
+    # BDF's first step builds the Jacobian, one right-hand side a column: thousands of them
+    interrupt_big(d, "bdf", 'integrator = "cvode"; method = "bdf";', signal.SIGINT)
     cfg = write(d, "signals/study.cfg", STUDY)
     out = os.path.join(base, "full.h5")
     # no `trap '' XFSZ`: the program itself must not die of the signal

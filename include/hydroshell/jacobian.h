@@ -11,6 +11,7 @@
 #ifndef HYDROSHELL_JACOBIAN_H
 #define HYDROSHELL_JACOBIAN_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "hydroshell/model.h"
@@ -29,9 +30,13 @@ size_t hs_jacobian_nnz(const hs_jacobian *j);
 const size_t *hs_jacobian_colptr(const hs_jacobian *j);
 const size_t *hs_jacobian_rowind(const hs_jacobian *j);
 
+/* A flag polled before every column's right-hand side (NULL: never; a signal handler sets it):
+ * at 1000 modes one evaluation is thousands of right-hand sides, tens of seconds in all. */
+void hs_jacobian_set_interrupt(hs_jacobian *j, const volatile sig_atomic_t *flag);
+
 /* Values (nnz) at (t, y) with fy = F(t, y). Counts the right-hand sides it spent in *nrhs.
- * Returns HS_EDOMAIN if no difference could be taken inside the model. The model's current
- * point is left undefined. */
+ * Returns HS_EDOMAIN if no difference could be taken inside the model, HS_EINVAL (values
+ * incomplete) once the interrupt flag is set. The model's current point is left undefined. */
 int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, const double *fy, double *values,
                      long *nrhs);
 

@@ -65,6 +65,8 @@ static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
     if (hsi_run_interrupted(d->ctx)) return -1;
     int s = hs_jacobian_eval(d->jac, d->ctx->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy),
                              SUNSparseMatrix_Data(J), &d->jac_rhs);
+    /* an interrupt between its columns is unrecoverable: CVode returns at once */
+    if (s && hsi_run_interrupted(d->ctx)) return -1;
     return s == HS_SUCCESS ? 0 : 1;
 }
 
@@ -97,6 +99,7 @@ static int attach_solver(cv_run *d)
     }
     if (o->linear_solver == HS_LINSOL_KLU) {
         if (hs_jacobian_alloc(d->ctx->m, &d->jac)) return HS_ENOMEM;
+        hs_jacobian_set_interrupt(d->jac, o->interrupt);
         const size_t nnz = hs_jacobian_nnz(d->jac);
         d->A = SUNSparseMatrix(n, n, (sunindextype)nnz, CSC_MAT, d->sctx);
         if (!d->A) return HS_ENOMEM;

@@ -15,6 +15,7 @@ struct hs_jacobian {
     size_t n, nnz;
     size_t *colptr, *rowind;
     double *yp, *fp; /* perturbed state and its rhs */
+    const volatile sig_atomic_t *interrupt;
 };
 
 enum { BLK_A, BLK_B, BLK_DA, BLK_DB, BLK_C };
@@ -109,6 +110,8 @@ void hs_jacobian_free(hs_jacobian *j)
     free(j);
 }
 
+void hs_jacobian_set_interrupt(hs_jacobian *j, const volatile sig_atomic_t *flag) { j->interrupt = flag; }
+
 size_t hs_jacobian_nnz(const hs_jacobian *j) { return j->nnz; }
 const size_t *hs_jacobian_colptr(const hs_jacobian *j) { return j->colptr; }
 const size_t *hs_jacobian_rowind(const hs_jacobian *j) { return j->rowind; }
@@ -125,6 +128,7 @@ int hs_jacobian_eval(hs_jacobian *j, hs_model *m, double t, const double *y, con
         const int hydro = bc != BLK_DB; /* columns the hydrodynamic rows depend on */
         double inc = 0.0;
         if (hydro) {
+            if (j->interrupt && *j->interrupt) return HS_EINVAL;
             /* sqrt(eps) relative, with a floor of sqrt(eps) in the O(1) nondimensional scale;
              * step back if the forward point leaves the model (e.g. c at its limit) */
             inc = sqrt(DBL_EPSILON) * fmax(fabs(y[col]), 1e-2);
