@@ -1,6 +1,7 @@
 /* A config file's `maps`: what the reader makes of a threshold and an adaptive map (values in
  * SI, levels from a resolution, the default regimes, run names, the case of a point), and every
- * error it promises, each at its file:line. Expected values are worked by hand. */
+ * error it promises, each at its file:line; and that `check` refuses every map that `run` would
+ * (hs_map_spec_check against the run path's own starts). Expected values are worked by hand. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +11,7 @@
 #include "config_files.h"
 #include "harness.h"
 #include "hydroshell/io.h"
+#include "hydroshell/maps.h"
 
 static const char *const GOOD =
     "defaults = { shell = { material = \"aluminium\"; }; model = { modes = 12; }; };\n"
@@ -206,6 +208,281 @@ static void errors(ht *t)
 #undef MAP
 }
 
+/* What `run` refused after writing an empty results file, each refused by `check` at the line
+ * of the member at fault, with the numbers. */
+static void run_refusals(ht *t)
+{
+    const char *pre = "defaults = { model = { modes = 6; }; };\n";
+    char text[2048];
+#define MAP(body) (snprintf(text, sizeof text, "%smaps = (\n%s\n);\n", pre, body), text)
+    expect_error(t, "levels past 2^24 intervals",
+                 MAP("  { name = \"m\"; levels = 16;\n"
+                     "    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 1000; } ); }"),
+                 3, "65470464 intervals", "`levels`");
+    expect_error(t, "a resolution past 2^24 intervals, at the line of `resolution`",
+                 MAP("  { name = \"m\";\n    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 1000;\n"
+                     "      resolution = 5e-10; } ); }"),
+                 5, "axis water.depth", "at most 16777216");
+    expect_error(
+        t, "a threshold with max_runs = 1",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    max_runs = 1; }"),
+        4, "`max_runs` = 1 leaves fewer than 2 runs", NULL);
+    expect_error(
+        t, "a threshold whose max_runs leaves its 3 lines 1 run each",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; };\n"
+            "    over = ( { key = \"shell.thickness\"; values = [\"3 mm\", \"4 mm\", \"5 mm\"]; } );\n"
+            "    max_runs = 5; }"),
+        5, "its 3 lines", "at least 6");
+    expect_error(
+        t, "max_runs below the coarse grid",
+        MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 5; "
+            "} );\n    max_runs = 4; }"),
+        4, "the coarse grid has 5 points, more than the cap of 4 runs", "`max_runs`");
+    expect_error(t, "a coarse grid of 1e10 points",
+                 MAP("  { name = \"m\"; levels = 0;\n"
+                     "    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 100000; },\n"
+                     "            { key = \"impact.velocity\"; from = 1.0; to = 4.0; steps = 100000; } ); }"),
+                 4, "10000000000 points", "at most 100000");
+    expect_error(t, "a coarse grid of 1e20 points, counted without overflow",
+                 MAP("  { name = \"m\"; levels = 0;\n"
+                     "    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 100000; },\n"
+                     "            { key = \"impact.velocity\"; from = 1.0; to = 4.0; steps = 100000; },\n"
+                     "            { key = \"shell.thickness\"; from = 0.001; to = 0.003; steps = 100000; },\n"
+                     "            { key = \"shell.density\"; from = 2000.0; to = 8000.0; steps = 100000; } ); }"),
+                 4, "100000000000000000000 points", "`steps`");
+    expect_error(t, "a coarse grid over the cap through its over axis",
+                 MAP("  { name = \"m\"; levels = 1;\n"
+                     "    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2000; } );\n"
+                     "    over = ( { key = \"impact.velocity\"; from = 1.0; to = 4.0; steps = 60; } ); }"),
+                 4, "120000 points", "at most 100000");
+    expect_error(
+        t, "a threshold of 1e20 lines, counted without overflow",
+        MAP("  { name = \"m\"; threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = 0.001; "
+            "};\n"
+            "    over = ( { key = \"impact.velocity\"; from = 1.0; to = 4.0; steps = 100000; },\n"
+            "             { key = \"shell.thickness\"; from = 0.001; to = 0.003; steps = 100000; },\n"
+            "             { key = \"shell.density\"; from = 2000.0; to = 8000.0; steps = 100000; },\n"
+            "             { key = \"water.density\"; from = 900.0; to = 1100.0; steps = 100000; } ); }"),
+        4, "100000000000000000000 points", "`over`");
+#undef MAP
+}
+
+/* A run-path stand-in for the evaluations: the map got past its checks. */
+#define PASSED 99
+static int stop_search(void *ctx, size_t n, const hs_search_point *p, hs_search_outcome *out)
+{
+    (void)ctx, (void)n, (void)p, (void)out;
+    return PASSED;
+}
+static int stop_map(void *ctx, size_t n, hs_map_point *p)
+{
+    (void)ctx, (void)n, (void)p;
+    return PASSED;
+}
+
+/* Whether the run path gets to its first batch with map m: the adaptive map's own start, or
+ * the threshold's cap shared out over its lines as hs_study_run does (fewer than 2 a line is
+ * refused) and the search's start. NULL lines: more than the run path could allocate. */
+static int run_path_accepts(const hs_map_spec *m)
+{
+    char msg[256] = "";
+    if (m->kind == HS_MAP_ADAPTIVE) {
+        hs_map_grid g;
+        hs_map_grid_of(m, &g);
+        hs_map_result res;
+        const int s = hs_adaptive_map(&g, stop_map, NULL, &res, msg, sizeof msg);
+        hs_map_result_free(&res);
+        return s == PASSED;
+    }
+    const size_t lines = hs_map_lines(m);
+    long steps = HS_SEARCH_STEPS_MAX;
+    if (m->max_runs > 0 && m->max_runs / (long)lines < steps) steps = m->max_runs / (long)lines;
+    if (steps < 2) return 0;
+    const hs_search_options o = {.method = m->method,
+                                 .tolerance = m->tolerance / fabs(m->axes[0].to - m->axes[0].from),
+                                 .max_steps = (int)steps};
+    hs_search_line *l = calloc(lines, sizeof *l);
+    const int s = l ? hs_threshold_search(lines, &o, stop_search, NULL, l, msg, sizeof msg) : HS_ENOMEM;
+    free(l);
+    return s == PASSED;
+}
+
+/* Points log-uniform in [lo, hi], an end now and then. */
+static int rand_points(ht_rng *r, int lo, int hi)
+{
+    const double u = ht_uniform(r, 0.0, 1.0);
+    if (u < 0.1) return lo;
+    if (u < 0.15) return hi;
+    return (int)fmin(hi, floor(exp(ht_uniform(r, log(lo), log1p(hi)))));
+}
+
+static void random_spec(ht_rng *r, hs_map_spec *m, int small)
+{
+    memset(m, 0, sizeof *m);
+    snprintf(m->name, sizeof m->name, "m");
+    m->kind = ht_uniform(r, 0.0, 1.0) < 0.5 ? HS_MAP_THRESHOLD : HS_MAP_ADAPTIVE;
+    double coarse = 1.0;
+    if (m->kind == HS_MAP_THRESHOLD) {
+        m->n_axes = 1;
+        m->axes[0] = (hs_map_axis){.n = 2, .from = 0.01, .to = 0.02};
+        m->tolerance = 0.01 * exp2(-ht_uniform(r, 0.05, 40.0));
+        m->method = ht_uniform(r, 0.0, 1.0) < 0.5 ? HS_SEARCH_BISECTION : HS_SEARCH_SECANT;
+    } else {
+        m->n_axes = small ? 1 + (int)ht_uniform(r, 0.0, 3.0) : 1 + (int)ht_uniform(r, 0.0, 4.0);
+        const int levels = small ? (int)ht_uniform(r, 0.0, 17.0) : (int)ht_uniform(r, 0.0, 22.0);
+        for (int i = 0; i < m->n_axes; i++) {
+            m->axes[i] = (hs_map_axis){.n = rand_points(r, 2, 100000), .from = 0.0, .to = 1.0, .levels = levels};
+            coarse *= m->axes[i].n;
+        }
+    }
+    m->n_over = small ? (int)ht_uniform(r, 0.0, 3.0) : (int)ht_uniform(r, 0.0, HS_MAP_AXES_MAX - m->n_axes + 1.0);
+    for (int i = 0; i < m->n_over; i++) {
+        m->over[i] = (hs_map_axis){.n = small ? 1 + (int)ht_uniform(r, 0.0, 4.0) : rand_points(r, 1, 100000)};
+        coarse *= m->over[i].n;
+    }
+    /* no cap, or one about the coarse grid (two runs a line for a threshold) */
+    const double want = m->kind == HS_MAP_THRESHOLD ? 2.0 * coarse : coarse;
+    const double u = ht_uniform(r, 0.0, 1.0);
+    if (u < 0.3)
+        m->max_runs = 0;
+    else if (u < 0.5)
+        m->max_runs = (long)fmin(2e9, want);
+    else if (u < 0.6)
+        m->max_runs = (long)fmax(1.0, fmin(2e9, want - 1.0));
+    else
+        m->max_runs = (long)fmin(2e9, fmax(1.0, floor(want * exp(ht_uniform(r, -2.0, 2.0)))));
+}
+
+/* hs_map_spec_check refuses exactly what the run path refuses (the run path taken for real:
+ * the adaptive map's start, the threshold's cap shared out and the search's start), over
+ * random specs and the edges of each limit; past HS_MAP_COARSE_MAX lines, where the run path
+ * would only fail to allocate, it refuses too. */
+static void spec_check_agrees(ht *t)
+{
+    ht_rng r = {20261224};
+    int disagree = 0, refused = 0, n = 0;
+    hs_map_spec m;
+    for (int k = 0; k < 1500; k++, n++) {
+        random_spec(&r, &m, 0);
+        char msg[512] = "";
+        const int ok = hs_map_spec_check(&m, NULL, NULL, msg, sizeof msg) == HS_SUCCESS;
+        refused += !ok;
+        double lines = 1.0;
+        for (int i = 0; i < m.n_over; i++) lines *= m.over[i].n;
+        const int want = m.kind == HS_MAP_THRESHOLD && lines > HS_MAP_COARSE_MAX ? 0 : run_path_accepts(&m);
+        if (ok != want && disagree++ < 5)
+            printf("  disagree: kind %d, axes %d (n %d, levels %d), over %d, lines %.0f, max_runs %ld: %s\n", m.kind,
+                   m.n_axes, m.axes[0].n, m.axes[0].levels, m.n_over, lines, m.max_runs, msg);
+        if (!ok && strncmp(msg, "map 'm'", 7) != 0 && disagree++ < 5) printf("  unnamed refusal: %s\n", msg);
+    }
+    /* the edges: 2^24 intervals, HS_MAP_COARSE_MAX points, a cap of the coarse grid, 2 runs a line */
+    static const struct {
+        int kind, n0, levels, n1;
+        long max_runs;
+        int ok;
+    } edge[] = {{HS_MAP_ADAPTIVE, 257, 16, 0, 0, 1},    {HS_MAP_ADAPTIVE, 258, 16, 0, 0, 0},
+                {HS_MAP_ADAPTIVE, 2, 20, 0, 0, 1},      {HS_MAP_ADAPTIVE, 2, 21, 0, 0, 0},
+                {HS_MAP_ADAPTIVE, 1000, 0, 100, 0, 1},  {HS_MAP_ADAPTIVE, 1001, 0, 100, 0, 0},
+                {HS_MAP_ADAPTIVE, 50, 3, 20, 1000, 1},  {HS_MAP_ADAPTIVE, 50, 3, 20, 999, 0},
+                {HS_MAP_THRESHOLD, 0, 0, 100000, 0, 1}, {HS_MAP_THRESHOLD, 0, 0, 100001, 0, 0},
+                {HS_MAP_THRESHOLD, 0, 0, 30, 60, 1},    {HS_MAP_THRESHOLD, 0, 0, 30, 59, 0},
+                {HS_MAP_THRESHOLD, 0, 0, 1, 2, 1},      {HS_MAP_THRESHOLD, 0, 0, 1, 1, 0}};
+    for (size_t e = 0; e < sizeof edge / sizeof edge[0]; e++, n++) {
+        memset(&m, 0, sizeof m);
+        snprintf(m.name, sizeof m.name, "m");
+        m.kind = (hs_map_kind)edge[e].kind;
+        m.n_axes = 1;
+        m.axes[0] = edge[e].kind == HS_MAP_THRESHOLD
+                        ? (hs_map_axis){.n = 2, .from = 0.01, .to = 0.02}
+                        : (hs_map_axis){.n = edge[e].n0, .to = 1.0, .levels = edge[e].levels};
+        m.tolerance = 0.001;
+        if (edge[e].n1) m.n_over = 1, m.over[0] = (hs_map_axis){.n = edge[e].n1};
+        m.max_runs = edge[e].max_runs;
+        char msg[512] = "";
+        const int ok = hs_map_spec_check(&m, NULL, NULL, msg, sizeof msg) == HS_SUCCESS;
+        const int want = edge[e].n1 > HS_MAP_COARSE_MAX ? 0 : run_path_accepts(&m);
+        if ((ok != want || ok != edge[e].ok) && disagree++ < 10)
+            printf("  edge %zu: the check %s, the run path %s, expected %s: %s\n", e, ok ? "accepts" : "refuses",
+                   want ? "accepts" : "refuses", edge[e].ok ? "accepted" : "refused", msg);
+    }
+    ht_check(t, disagree == 0 && refused > 100 && refused < n - 100,
+             "hs_map_spec_check accepts exactly what the run path accepts: %d random and edge specs, %d refused, "
+             "%d disagreements",
+             n, refused, disagree);
+}
+
+/* The config as text of a spec random_spec(small) made, with real keys (corners valid), which
+ * it gives the spec's axes too. */
+static void spec_text(hs_map_spec *m, char *text, size_t len)
+{
+    static const char *const keys[] = {"water.depth", "impact.velocity", "shell.thickness"};
+    static const double lo[] = {0.01, 1.0, 0.001}, hi[] = {0.04, 4.0, 0.003};
+    for (int i = 0; i < m->n_axes; i++) snprintf(m->axes[i].key, sizeof m->axes[i].key, "%s", keys[i]);
+    for (int i = 0; i < m->n_over; i++)
+        snprintf(m->over[i].key, sizeof m->over[i].key, "%s", i == 0 ? "model.modes" : "impact.motion");
+    size_t u = (size_t)snprintf(text, len, "defaults = { model = { modes = 6; }; };\nmaps = (\n  { name = \"m\";\n");
+    if (m->kind == HS_MAP_THRESHOLD) {
+        u += (size_t)snprintf(text + u, len - u,
+                              "    threshold = { key = \"water.depth\"; from = 0.01; to = 0.02; tolerance = %.17g; };\n"
+                              "    method = \"%s\";\n",
+                              m->tolerance, hs_search_method_name(m->method));
+    } else {
+        u += (size_t)snprintf(text + u, len - u, "    levels = %d;\n    map = (\n", m->axes[0].levels);
+        for (int i = 0; i < m->n_axes; i++)
+            u +=
+                (size_t)snprintf(text + u, len - u, "      { key = \"%s\"; from = %.17g; to = %.17g; steps = %d; }%s\n",
+                                 keys[i], lo[i], hi[i], m->axes[i].n, i + 1 < m->n_axes ? "," : "");
+        u += (size_t)snprintf(text + u, len - u, "    );\n");
+    }
+    if (m->n_over) {
+        u += (size_t)snprintf(text + u, len - u, "    over = (\n");
+        for (int i = 0; i < m->n_over; i++) {
+            u += (size_t)snprintf(text + u, len - u, "      { key = \"%s\"; values = [",
+                                  i == 0 ? "model.modes" : "impact.motion");
+            for (int j = 0; j < m->over[i].n; j++)
+                u += i == 0 ? (size_t)snprintf(text + u, len - u, "%s%d", j ? ", " : "", 6 + j)
+                            : (size_t)snprintf(text + u, len - u, "%s\"%s\"", j ? ", " : "",
+                                               j % 2 ? "constant_velocity" : "free");
+            u += (size_t)snprintf(text + u, len - u, "]; }%s\n", i + 1 < m->n_over ? "," : "");
+        }
+        u += (size_t)snprintf(text + u, len - u, "    );\n");
+    }
+    if (m->max_runs) u += (size_t)snprintf(text + u, len - u, "    max_runs = %ld;\n", m->max_runs);
+    snprintf(text + u, len - u, "  }\n);\n");
+}
+
+/* `check` (the config reader) accepts a map exactly when hs_map_spec_check does, and refuses it
+ * with that function's words at a line of the file: random specs whose other members are all
+ * valid, so that only the run path's refusals can refuse them. */
+static void check_agrees(ht *t)
+{
+    ht_rng r = {424242};
+    int disagree = 0, refused = 0, n = 0;
+    for (; n < 300; n++) {
+        hs_map_spec m;
+        random_spec(&r, &m, 1);
+        if (m.n_over == 2) m.over[1].n = m.over[1].n > 2 ? 2 : m.over[1].n; /* impact.motion: 2 values */
+        if (m.kind == HS_MAP_ADAPTIVE)
+            for (int i = 0; i < m.n_axes; i++) m.axes[i].levels = m.axes[0].levels; /* one `levels` */
+        static char text[4096];
+        spec_text(&m, text, sizeof text);
+        char why[512] = "", msg[1024] = "";
+        const int want = hs_map_spec_check(&m, NULL, NULL, why, sizeof why) == HS_SUCCESS;
+        hs_study *s = load(text, msg, sizeof msg);
+        const int ok = s != NULL;
+        hs_study_free(s);
+        refused += !ok;
+        const int same = ok == want && (ok || (strstr(msg, "m.cfg:") && strstr(msg, why)));
+        if (!same && disagree++ < 5)
+            printf("  disagree (the function %s): %s\n%s", want ? "accepts" : "refuses", msg, text);
+    }
+    ht_check(t, disagree == 0 && refused > 30 && refused < n - 30,
+             "check accepts a map exactly when hs_map_spec_check does, with its message at a line of the file: "
+             "%d random specs, %d refused, %d disagreements",
+             n, refused, disagree);
+}
+
 /* Every member of a map and of its axes is documented in docs/config.md's "Maps" section. */
 static void documented(ht *t, const char *doc)
 {
@@ -241,6 +518,9 @@ int main(int argc, char **argv)
     cfg_name = "m.cfg";
     good(&t);
     errors(&t);
+    run_refusals(&t);
+    spec_check_agrees(&t);
+    check_agrees(&t);
     if (argc > 1) documented(&t, argv[1]);
     char cmd[128];
     snprintf(cmd, sizeof cmd, "rm -rf %s", cfg_dir);

@@ -387,6 +387,36 @@ static void map_cap_and_resume(ht *t)
     hs_map_result_free(&part);
 }
 
+static int silent_enomem_line(void *ctx, size_t n, const hs_search_point *p, hs_search_outcome *out)
+{
+    (void)ctx, (void)n, (void)p, (void)out;
+    return HS_ENOMEM;
+}
+
+static int silent_enomem_map(void *ctx, size_t n, hs_map_point *p)
+{
+    (void)ctx, (void)n, (void)p;
+    return HS_ENOMEM;
+}
+
+/* An allocation that fails without a word (a callback's, a keyset's) still ends in words: the
+ * command line has nothing else to print after "hydroshell: ". */
+static void out_of_memory_said(ht *t)
+{
+    const hs_search_options o = {.method = HS_SEARCH_BISECTION, .tolerance = 0.01, .max_steps = 20};
+    hs_search_line lines[2];
+    char msg[256] = "";
+    int s = hs_threshold_search(2, &o, silent_enomem_line, NULL, lines, msg, sizeof msg);
+    ht_check(t, s == HS_ENOMEM && strcmp(msg, "out of memory") == 0, "a threshold search's ENOMEM says so: \"%s\"",
+             msg);
+    const hs_map_grid g = {.d = 2, .n = {3, 3}, .levels = {2, 2}};
+    hs_map_result r;
+    msg[0] = '\0';
+    s = hs_adaptive_map(&g, silent_enomem_map, NULL, &r, msg, sizeof msg);
+    hs_map_result_free(&r);
+    ht_check(t, s == HS_ENOMEM && strcmp(msg, "out of memory") == 0, "an adaptive map's ENOMEM says so: \"%s\"", msg);
+}
+
 int main(void)
 {
     ht t = {0, 0};
@@ -396,5 +426,6 @@ int main(void)
     map_line(&t);
     map_shapes(&t);
     map_cap_and_resume(&t);
+    out_of_memory_said(&t);
     return ht_finish(&t, "map_search");
 }

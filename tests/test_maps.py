@@ -3,7 +3,8 @@
 of the fine uniform sweep of the same points, an adaptive map's boundary cells are those of
 the uniform grid of its finest resolution and hold the boundary known in closed form, the
 results file's /maps group is complete (every dataset with units), `info` prints the
-thresholds, --only and --shard treat maps as documented, a map killed with SIGKILL resumes
+thresholds, --only and --shard treat maps as documented, a map `run` would refuse is refused by
+`check` first (and by `run` before it writes anything), a map killed with SIGKILL resumes
 to the same file as a straight run, and under mpirun (where built) gives the same file too.
 
 The rigid circle is the test case: it descends at the impact speed, so its lowest point
@@ -252,6 +253,32 @@ def options(d):
           "a bad map: file:line on stderr, exit 1, nothing written")
 
 
+def refused(d):
+    """Maps that `run` used to refuse only after it had written an empty OUT: `check` refuses
+    them at the line at fault, and so does `run`, before it creates any file."""
+    axis = '{ key = "water.depth"; from = "10 mm"; to = "20 mm"; steps = %d; }'
+    thr = 'threshold = { key = "water.depth"; from = "10 mm"; to = "20 mm"; tolerance = "1 mm"; };'
+    cases = (("levels", f'{{ name = "m"; levels = 16;\n    map = ( {axis % 1000} ); }}', 2, "intervals"),
+             ("max_runs = 1", f'{{ name = "m"; {thr}\n    max_runs = 1; }}', 3, "max_runs"),
+             ("max_runs below the coarse grid", f'{{ name = "m"; levels = 1; map = ( {axis % 5} );\n'
+              '    max_runs = 4; }', 3, "coarse grid"),
+             ("a coarse grid of 1e10 points", f'{{ name = "m"; levels = 0;\n    map = ( {axis % 100000},\n'
+              '      { key = "impact.velocity"; from = 1.0; to = 4.0; steps = 100000; } ); }', 3, "10000000000"))
+    for i, (what, body, line, frag) in enumerate(cases):
+        sub = os.path.join(d, f"refused{i}")
+        os.makedirs(sub)
+        cfg = write(sub, "m.cfg", f"maps = (\n  {body}\n);\n")
+        before = sorted(os.listdir(sub))
+        c = run("check", cfg)
+        t0 = time.time()
+        r = run("run", cfg, "-o", os.path.join(sub, "out.h5"))
+        dt = time.time() - t0
+        check(c.returncode == 1 and r.returncode == 1 and f"{cfg}:{line}:" in c.stderr and frag in c.stderr and
+              r.stderr == c.stderr and sorted(os.listdir(sub)) == before and dt < 1.0,
+              f"{what}: check and run refuse it alike at m.cfg:{line}, run in {dt:.2f} s writing nothing: "
+              f"{r.stderr.strip()}")
+
+
 def crash(d):
     cfg = write(d, "slow.cfg", RIGID_SLOW)
     straight = os.path.join(d, "straight.h5")
@@ -340,6 +367,7 @@ def main():
             serial = rigid(d)
             capped(d, serial)
             options(d)
+            refused(d)
             crash(d)
             mpi(d, serial)
     finally:

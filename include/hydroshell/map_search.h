@@ -80,6 +80,10 @@ typedef struct hs_search_line {
 /* The evaluations a bisection of one line takes to the tolerance: 2 + ceil(log2(1/tol)). */
 int hs_search_bisection_steps(double tolerance);
 
+/* The refusals hs_threshold_search begins with: HS_SUCCESS or HS_EINVAL (msg; *field, when
+ * field is non-NULL, the member refused: "tolerance", "max_steps", "method"). */
+int hs_search_options_check(const hs_search_options *o, const char **field, char *msg, size_t msglen);
+
 /* Searches n_lines lines (lines[n_lines] receives the results). HS_SUCCESS, HS_EINVAL for bad
  * options (msg), HS_ENOMEM, or the callback's nonzero status (lines then hold the state so
  * far, the lines still running marked active). */
@@ -132,6 +136,17 @@ typedef int (*hs_map_eval_fn)(void *ctx, size_t n, hs_map_point *p);
 
 /* The finest lattice's largest index along axis i: (n - 1) 2^levels (slice axes: n - 1). */
 long hs_map_extent(const hs_map_grid *g, int i);
+
+/* The points of a coarse grid, at most (as a config's runs): more is refused before any is built. */
+#define HS_MAP_COARSE_MAX 100000
+
+/* The refusals hs_adaptive_map begins with, so that a caller can refuse a grid before it starts
+ * anything: HS_SUCCESS or HS_EINVAL, msg the reason, *field (when non-NULL) the member refused
+ * ("d", "n", "levels", "slice", "max_evals") and *axis its axis (-1: the grid as a whole; the
+ * message then names no axis). Refused: an axis of too few points, more than 20 levels or 2^24
+ * intervals at the finest level; a coarse grid (the product of n, in double) of more than
+ * HS_MAP_COARSE_MAX points or more than max_evals. */
+int hs_map_grid_check(const hs_map_grid *g, const char **field, int *axis, char *msg, size_t msglen);
 
 /* Runs the map. HS_SUCCESS, HS_EINVAL for a bad grid (msg), HS_ENOMEM or the callback's status.
  * The result is the caller's to free with hs_map_result_free, whatever the status. */

@@ -79,6 +79,21 @@ void hs_map_grid_of(const hs_map_spec *m, hs_map_grid *g);
 int hs_map_threshold_name(const hs_map_spec *m, size_t line, int step, char *out, size_t len);
 int hs_map_point_name(const hs_map_spec *m, const int *idx, char *out, size_t len);
 
+/* The runs a threshold gives each of its lines: HS_SEARCH_STEPS_MAX, or max_runs shared out
+ * over the lines when that is fewer (a map hs_map_spec_check accepts). */
+int hs_map_threshold_steps(const hs_map_spec *m);
+
+/* Every refusal hs_study_run would make of map m's definition, made before anything runs, so
+ * that the config reader refuses the same maps (`check` and `run` cannot disagree): a lattice
+ * hs_map_grid_check refuses (an axis past 2^24 intervals at its finest level, a coarse grid of
+ * more than HS_MAP_COARSE_MAX points or more than max_runs), a threshold of more than
+ * HS_MAP_COARSE_MAX lines, or whose max_runs leaves a line fewer than 2 runs, or whose options
+ * hs_search_options_check refuses. Counts are taken in double, never overflowed. HS_SUCCESS
+ * or HS_EINVAL with msg ("map 'NAME': ..."); *member (when non-NULL) receives the config member
+ * at fault ("steps", "levels", "max_runs", "over", "tolerance", "method", "map") and *axis its
+ * axis (0..n_axes-1 the map's axes, n_axes + j over axis j; -1 none). */
+int hs_map_spec_check(const hs_map_spec *m, const char **member, int *axis, char *msg, size_t msglen);
+
 /* The case of a map's point: its base with the axes' values (axis_values: the map axes' SI
  * values, NULL for none; line: the over point), named `name`. */
 void hs_map_case(const hs_map_spec *m, const double *axis_values, size_t line, const char *name, hs_case *out);

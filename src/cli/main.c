@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "git_commit.h"
+#include "hydroshell/error.h"
 #include "hydroshell/io.h"
 
 enum { EXIT_OK = 0, EXIT_ERROR = 1, EXIT_USAGE = 2, EXIT_RUNS_FAILED = 3, EXIT_INTERRUPTED = 130 };
@@ -339,7 +340,8 @@ static int report(const hs_batch_summary *sum, const char *out, int status, cons
            sum->interrupted, sum->skipped, out, sum->partial ? ".partial" : "");
     if (sum->notice[0]) fprintf(stderr, "hydroshell: note: %s\n", sum->notice);
     if (status) {
-        fprintf(stderr, "hydroshell: %s\n", msg);
+        /* a path that set no message must not leave "hydroshell: " and nothing */
+        fprintf(stderr, "hydroshell: %s\n", msg[0] ? msg : hs_strerror(status));
         return EXIT_ERROR;
     }
     if (sum->partial) {
@@ -360,7 +362,7 @@ static int cmd_run(int argc, char **argv, int rank, int size)
     }
     int rc = parse_run_args(argc, argv, &a);
     hs_study *st = NULL;
-    char msg[1024];
+    char msg[1024] = "";
     if (rc == EXIT_OK && hs_study_load(a.file, &st, msg, sizeof msg)) {
         if (rank == 0) fprintf(stderr, "hydroshell: %s\n", msg);
         rc = EXIT_ERROR;
@@ -388,6 +390,7 @@ static int cmd_run(int argc, char **argv, int rank, int size)
                                  .interrupt = &interrupted};
     hs_batch_summary sum;
     /* the runs, then the maps (docs/config.md, "Maps") */
+    msg[0] = '\0';
     const int s = hs_study_run(st, &bo, size > 1, &sum, msg, sizeof msg);
     if (rank == 0) {
         if (ps.tty && !a.quiet) fprintf(stderr, "\r\033[K");

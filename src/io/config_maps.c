@@ -21,7 +21,7 @@ static const char *const map_members[] = {"name",    "threshold", "map",      "o
 
 /* Where each axis was set, for the corner check's messages. */
 typedef struct axis_where {
-    const config_setting_t *key, *from, *to, *values;
+    const config_setting_t *key, *from, *to, *values, *steps, *resolution;
 } axis_where;
 
 static int listed(const char *name, const char *const *list)
@@ -96,7 +96,7 @@ static int read_range(hsi_reader *r, const hsi_key *k, const config_setting_t *g
 {
     w->from = config_setting_get_member(g, "from");
     w->to = config_setting_get_member(g, "to");
-    const config_setting_t *steps = config_setting_get_member(g, "steps");
+    const config_setting_t *steps = w->steps = config_setting_get_member(g, "steps");
     if (!w->from || !w->to || (n_min > 0 && !steps))
         return hsi_config_fail(r, g, "the axis over %s needs `from`, `to`%s", k->path, n_min > 0 ? " and `steps`" : "");
     if (axis_value(r, k, w->from, &a->from) || axis_value(r, k, w->to, &a->to)) return HS_EINVAL;
@@ -173,7 +173,7 @@ static int read_map_axis(hsi_reader *r, const config_setting_t *g, const config_
     const hsi_key *k;
     if (axis_start(r, g, 0, a, w, &k) || only_members(r, g, allowed, "a map axis") || read_range(r, k, g, 2, a, w))
         return HS_EINVAL;
-    const config_setting_t *res = config_setting_get_member(g, "resolution");
+    const config_setting_t *res = w->resolution = config_setting_get_member(g, "resolution");
     if (res == NULL) {
         if (levels == NULL)
             return hsi_config_fail(r, g, "the map axis over %s needs a `resolution`, or the map `levels`", k->path);
@@ -265,6 +265,31 @@ static int check_corners(hsi_reader *r, const config_setting_t *g_map, const hsi
         }
     }
     return HS_SUCCESS;
+}
+
+/* What hs_study_run would refuse of the map (hs_map_spec_check), at the line of the member at
+ * fault: so that `check` refuses it, and `run` before it writes anything. */
+static int check_spec(hsi_reader *r, const config_setting_t *g, const hs_map_spec *m, const axis_where *aw,
+                      const axis_where *ow)
+{
+    const char *member = "map";
+    int axis = -1;
+    char why[512];
+    if (!hs_map_spec_check(m, &member, &axis, why, sizeof why)) return HS_SUCCESS;
+    const axis_where *w = axis < 0 ? NULL : axis < m->n_axes ? &aw[axis] : &ow[axis - m->n_axes];
+    const config_setting_t *at = NULL;
+    if (strcmp(member, "levels") == 0)
+        at = w && w->resolution ? w->resolution : config_setting_get_member(g, "levels");
+    else if (strcmp(member, "steps") == 0 && w)
+        at = w->steps ? w->steps : w->values;
+    else if (strcmp(member, "steps") == 0 || strcmp(member, "map") == 0)
+        at = config_setting_get_member(g, "map");
+    else if (strcmp(member, "tolerance") == 0 && config_setting_get_member(g, "threshold"))
+        at = config_setting_get_member(config_setting_get_member(g, "threshold"), "tolerance");
+    else
+        at = config_setting_get_member(g, member); /* max_runs, over, method */
+    if (at == NULL && w) at = w->key;
+    return hsi_config_fail(r, at ? at : g, "%s", why);
 }
 
 /* The map's name: valid, its runs' names short enough, none of them taken. */
@@ -406,7 +431,7 @@ static int read_map(hsi_reader *r, hs_study *st, const hsi_builder *base, const 
                 return hsi_config_fail(r, i < m->n_axes ? aw[i].key : ow[i - m->n_axes].key, "%s is an axis twice",
                                        a->key);
         }
-    if (check_name(r, name_s, m, st, cases, n_cases)) return HS_EINVAL;
+    if (check_spec(r, g, m, aw, ow) || check_name(r, name_s, m, st, cases, n_cases)) return HS_EINVAL;
     /* the map's own settings over `defaults`, then the corners */
     hsi_builder *mb = hsi_builder_clone(r, base, g);
     if (mb == NULL) return HS_ENOMEM;

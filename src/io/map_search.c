@@ -150,16 +150,23 @@ static hs_search_status line_update(line_state *s, const hs_search_options *o, d
     return HS_SEARCH_ACTIVE;
 }
 
+int hs_search_options_check(const hs_search_options *o, const char **field, char *msg, size_t msglen)
+{
+    if (!(o->tolerance > 0.0 && o->tolerance < 1.0))
+        return hs_check_fail("tolerance", field, msg, msglen, "search tolerance %g: it must lie in (0, 1) of the range",
+                             o->tolerance);
+    if (o->max_steps < 2 || o->max_steps > HS_SEARCH_STEPS_MAX)
+        return hs_check_fail("max_steps", field, msg, msglen, "search steps %d: at most %d, at least 2", o->max_steps,
+                             HS_SEARCH_STEPS_MAX);
+    if ((unsigned)o->method >= HS_SEARCH_METHOD_COUNT)
+        return hs_check_fail("method", field, msg, msglen, "unknown search method");
+    return HS_SUCCESS;
+}
+
 int hs_threshold_search(size_t n_lines, const hs_search_options *o, hs_search_eval_fn eval, void *ctx,
                         hs_search_line *lines, char *msg, size_t msglen)
 {
-    if (!(o->tolerance > 0.0 && o->tolerance < 1.0))
-        return hs_error(msg, msglen, HS_EINVAL, "search tolerance %g: it must lie in (0, 1) of the range",
-                        o->tolerance);
-    if (o->max_steps < 2 || o->max_steps > HS_SEARCH_STEPS_MAX)
-        return hs_error(msg, msglen, HS_EINVAL, "search steps %d: at most %d, at least 2", o->max_steps,
-                        HS_SEARCH_STEPS_MAX);
-    if ((unsigned)o->method >= HS_SEARCH_METHOD_COUNT) return hs_error(msg, msglen, HS_EINVAL, "unknown search method");
+    if (hs_search_options_check(o, NULL, msg, msglen)) return HS_EINVAL;
     if (n_lines == 0) return HS_SUCCESS;
     line_state *st = calloc(n_lines, sizeof *st);
     hs_search_point *pts = calloc(2 * n_lines, sizeof *pts);
@@ -211,7 +218,8 @@ int hs_threshold_search(size_t n_lines, const hs_search_options *o, hs_search_ev
         }
     }
     free(st), free(pts), free(out), free(which);
-    return s;
+    /* a callback's allocation failure may come without a word */
+    return s == HS_ENOMEM ? hs_error(msg, msglen, s, "out of memory") : s;
 }
 
 /* ---- adaptive map ---- */
@@ -444,25 +452,36 @@ static int evaluate(mapper *m, const keyset *fresh, int l, hs_map_eval_fn eval, 
     return HS_SUCCESS;
 }
 
-static int check_grid(const hs_map_grid *g, char *msg, size_t msglen)
+int hs_map_grid_check(const hs_map_grid *g, const char **field, int *axis, char *msg, size_t msglen)
 {
+    *axis = -1;
     if (g->d < 1 || g->d > HS_MAP_AXES_MAX)
-        return hs_error(msg, msglen, HS_EINVAL, "a map has 1 to %d axes, not %d", HS_MAP_AXES_MAX, g->d);
+        return hs_check_fail("d", field, msg, msglen, "a map has 1 to %d axes, not %d", HS_MAP_AXES_MAX, g->d);
     int mapped = 0;
+    double coarse = 1.0; /* in double: the product of eight axes' points overflows any integer */
     for (int i = 0; i < g->d; i++) {
+        *axis = i;
         if (g->n[i] < (g->slice[i] ? 1 : 2))
-            return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %d points; a map axis needs at least 2", i + 1,
-                            g->n[i]);
+            return hs_check_fail("n", field, msg, msglen, "%d points; a map axis needs at least 2", g->n[i]);
         if (!g->slice[i] && (g->levels[i] < 0 || g->levels[i] > 20))
-            return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %d levels; at most 20", i + 1, g->levels[i]);
+            return hs_check_fail("levels", field, msg, msglen, "%d levels; at most 20", g->levels[i]);
         const double extent = g->slice[i] ? g->n[i] - 1.0 : (g->n[i] - 1.0) * ldexp(1.0, g->levels[i]);
         if (extent > 1 << 24)
-            return hs_error(msg, msglen, HS_EINVAL, "map axis %d: %.0f intervals at the finest level; at most %d",
-                            i + 1, extent, 1 << 24);
+            return hs_check_fail("levels", field, msg, msglen,
+                                 "%d points refined %d times: %.0f intervals at the finest level; at most %d", g->n[i],
+                                 g->levels[i], extent, 1 << 24);
         mapped += !g->slice[i];
+        coarse *= g->n[i];
     }
-    if (mapped == 0) return hs_error(msg, msglen, HS_EINVAL, "a map needs an axis that is not a slice");
-    if (g->max_evals < 0) return hs_error(msg, msglen, HS_EINVAL, "a map's run cap must not be negative");
+    *axis = -1;
+    if (mapped == 0) return hs_check_fail("slice", field, msg, msglen, "a map needs an axis that is not a slice");
+    if (g->max_evals < 0) return hs_check_fail("max_evals", field, msg, msglen, "a map's run cap must not be negative");
+    if (coarse > HS_MAP_COARSE_MAX)
+        return hs_check_fail("n", field, msg, msglen, "the coarse grid has %.0f points; at most %d", coarse,
+                             HS_MAP_COARSE_MAX);
+    if (g->max_evals > 0 && coarse > (double)g->max_evals)
+        return hs_check_fail("max_evals", field, msg, msglen,
+                             "the coarse grid has %.0f points, more than the cap of %ld runs", coarse, g->max_evals);
     return HS_SUCCESS;
 }
 
@@ -487,7 +506,11 @@ static int collect_cells(mapper *m, const keyset *cand, int l)
 int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map_result *res, char *msg, size_t msglen)
 {
     memset(res, 0, sizeof *res);
-    if (check_grid(g, msg, msglen)) return HS_EINVAL;
+    char why[200];
+    int axis;
+    if (hs_map_grid_check(g, NULL, &axis, why, sizeof why))
+        return axis < 0 ? hs_error(msg, msglen, HS_EINVAL, "%s", why)
+                        : hs_error(msg, msglen, HS_EINVAL, "map axis %d: %s", axis + 1, why);
     mapper m = {.g = g, .d = g->d, .res = res, .points = {.d = g->d}};
     res->uniform = 1.0;
     for (int i = 0; i < g->d; i++) {
@@ -499,11 +522,8 @@ int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map
     keyset fresh = {.d = g->d}, cand = {.d = g->d};
     int s = HS_SUCCESS;
     /* level 0: the coarse grid */
-    long total = 1;
+    long total = 1; /* at most HS_MAP_COARSE_MAX (hs_map_grid_check) */
     for (int i = 0; i < g->d; i++) total *= g->n[i];
-    if (g->max_evals > 0 && total > g->max_evals)
-        s = hs_error(msg, msglen, HS_EINVAL, "the coarse grid has %ld points, more than the cap of %ld runs", total,
-                     g->max_evals);
     for (long t = 0; !s && t < total; t++) {
         int c[HS_MAP_AXES_MAX] = {0};
         long rest = t;
@@ -554,7 +574,8 @@ int hs_adaptive_map(const hs_map_grid *g, hs_map_eval_fn eval, void *ctx, hs_map
     keyset_free(&fresh);
     keyset_free(&cand);
     keyset_free(&m.points);
-    return s;
+    /* the keysets' allocation failures come without a word */
+    return s == HS_ENOMEM ? hs_error(msg, msglen, s, "out of memory") : s;
 }
 
 void hs_map_result_free(hs_map_result *res)

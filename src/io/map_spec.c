@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "config_keys.h"
+#include "hydroshell/error.h"
 #include "hydroshell/maps.h"
 
 HS_NAMES_DEFINE(hs_map_kind, hs_map_kind, HS_MAP_KIND_LIST, HS_MAP_KIND_COUNT, "map kind")
@@ -78,6 +79,67 @@ void hs_map_grid_of(const hs_map_spec *m, hs_map_grid *g)
     for (int i = 0; i < m->n_axes; i++) g->n[i] = m->axes[i].n, g->levels[i] = m->axes[i].levels;
     for (int i = 0; i < m->n_over; i++) g->n[m->n_axes + i] = m->over[i].n, g->slice[m->n_axes + i] = 1;
     g->max_evals = m->max_runs;
+}
+
+int hs_map_threshold_steps(const hs_map_spec *m)
+{
+    const long lines = (long)hs_map_lines(m);
+    long steps = HS_SEARCH_STEPS_MAX;
+    if (m->max_runs > 0 && m->max_runs / lines < steps) steps = m->max_runs / lines;
+    return (int)steps;
+}
+
+/* A threshold: its lines (before any product is taken in size_t), the steps its cap leaves each
+ * of them, and hs_threshold_search's own refusals. */
+static int check_threshold(const hs_map_spec *m, double lines, const char **member, char *msg, size_t msglen)
+{
+    if (lines > HS_MAP_COARSE_MAX)
+        return hs_check_fail("over", member, msg, msglen,
+                             "map '%s': its `over` axes have %.0f points, one line of the search each; at most %d",
+                             m->name, lines, HS_MAP_COARSE_MAX);
+    const size_t n = hs_map_lines(m);
+    const hs_search_options o = {.method = m->method,
+                                 .tolerance = m->tolerance / fabs(m->axes[0].to - m->axes[0].from),
+                                 .max_steps = hs_map_threshold_steps(m)};
+    if (o.max_steps < 2)
+        return hs_check_fail("max_runs", member, msg, msglen,
+                             "map '%s': `max_runs` = %ld leaves fewer than 2 runs to each of its %zu line%s (it "
+                             "needs at least %zu)",
+                             m->name, m->max_runs, n, n == 1 ? "" : "s", 2 * n);
+    char why[200];
+    const char *f = "tolerance";
+    if (hs_search_options_check(&o, &f, why, sizeof why))
+        return hs_check_fail(strcmp(f, "method") == 0 ? "method" : "tolerance", member, msg, msglen, "map '%s': %s",
+                             m->name, why);
+    return HS_SUCCESS;
+}
+
+int hs_map_spec_check(const hs_map_spec *m, const char **member, int *axis, char *msg, size_t msglen)
+{
+    int a = -1;
+    if (axis) *axis = -1;
+    double lines = 1.0; /* in double: eight over axes of 100000 points overflow a size_t */
+    for (int i = 0; i < m->n_over; i++) lines *= m->over[i].n;
+    if (m->kind == HS_MAP_THRESHOLD) return check_threshold(m, lines, member, msg, msglen);
+    hs_map_grid g;
+    hs_map_grid_of(m, &g);
+    char why[200];
+    const char *f = "n";
+    if (!hs_map_grid_check(&g, &f, &a, why, sizeof why)) return HS_SUCCESS;
+    if (axis) *axis = a;
+    if (strcmp(f, "max_evals") == 0)
+        return hs_check_fail("max_runs", member, msg, msglen, "map '%s': %s (`max_runs` = %ld)", m->name, why,
+                             m->max_runs);
+    if (a < 0)
+        return hs_check_fail(strcmp(f, "n") == 0 ? "steps" : "map", member, msg, msglen,
+                             "map '%s': %s (the product of every axis's `steps` and `over` axis's points)", m->name,
+                             why);
+    const char *key = a < m->n_axes ? m->axes[a].key : m->over[a - m->n_axes].key;
+    if (strcmp(f, "levels") == 0)
+        return hs_check_fail("levels", member, msg, msglen,
+                             "map '%s', axis %s: %s (fewer `steps`, fewer `levels` or a coarser `resolution`)", m->name,
+                             key, why);
+    return hs_check_fail("steps", member, msg, msglen, "map '%s', axis %s: %s", m->name, key, why);
 }
 
 static int digits(long v)
