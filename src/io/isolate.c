@@ -1,10 +1,5 @@
-/* A file in the format before HDF5 1.8 (superblock version 0 or 1: every results file
- * hydroshell wrote before it wrote checksums) has no checksum on any metadata, and HDF5 1.10
- * parses damaged metadata unchecked: it may crash or never return. Before a reader trusts such
- * a file, what it will do with it (open, list, read and verify every run, copy every sound one)
- * is done first in a child process with a time limit; a run the child does not come back from
- * is poisoned, and the reader never touches it. Files hydroshell writes now are read directly:
- * their metadata is checksummed and HDF5 refuses damage before it parses it. */
+/* A trial in a child process with a time limit (isolate.h): what a library may crash or hang
+ * on is found out where it costs only the child. */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -14,49 +9,35 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "hydroshell/error.h"
-#include "output_impl.h"
+#include "isolate.h"
 
-/* The child: everything a reader does, run by run, each announced ("B i") and finished
- * ("E i") on fd; "N n" once the file is open and listed, "D" at the end, "X" if the file does
- * not open (a refusal, not a crash). Never returns. */
-static void rehearse(const char *path, size_t start, int fd, unsigned seconds)
+#include "hydroshell/error.h"
+
+/* The child: the trial's items from `start` on, each announced ("B i") and finished ("E i")
+ * on fd; "N n" once the file is open, "D" at the end, "X" if the file does not open (a
+ * refusal, not a crash). Never returns. */
+static void rehearse(const char *path, const hsi_trial *trial, void *ctx, size_t start, int fd, unsigned seconds)
 {
     alarm(seconds);
-    hs_results *r = NULL;
-    char msg[512];
-    if (hsi_results_open_raw(path, 1, &r, msg, sizeof msg)) {
+    const long n = trial->open(ctx, path);
+    if (n < 0) {
         dprintf(fd, "X\n");
         _exit(0);
     }
-    dprintf(fd, "N %zu\n", r->n);
-    /* the copies go to a file of the child's own, removed when it ends */
-    char tmp[] = "/tmp/hydroshell-rehearsal-XXXXXX";
-    const int t = mkstemp(tmp);
-    if (t >= 0) {
-        close(t);
-        unlink(tmp);
-    }
-    const hs_study st = {.path = "", .text = (char *)""};
-    hs_output *o = NULL;
-    if (t >= 0 && hs_output_create(tmp, &st, NULL, 0, NULL, &o, msg, sizeof msg)) o = NULL;
-    for (size_t i = start; i < r->n; i++) {
+    dprintf(fd, "N %ld\n", n);
+    for (size_t i = start; i < (size_t)n; i++) {
         dprintf(fd, "B %zu\n", i);
         alarm(seconds);
-        hs_results_run run;
-        hs_results_run_read(r, i, &run, msg, sizeof msg);
-        if (hs_results_run_verify(r, i, msg, sizeof msg) == 0 && run.status == HS_RUN_COMPLETED && o &&
-            strlen(r->names[i]) < HS_NAME_MAX)
-            hsi_output_copy_run(o, r->runs, r->names[i], msg, sizeof msg);
+        trial->item(ctx, i);
         dprintf(fd, "E %zu\n", i);
     }
-    if (o) hs_output_close(o, msg, sizeof msg);
-    if (t >= 0) unlink(tmp);
+    if (trial->close) trial->close(ctx);
     dprintf(fd, "D\n");
     _exit(0);
 }
 
-int hsi_rehearse(const char *path, unsigned char **poison, size_t *n, char *msg, size_t msglen)
+int hsi_isolate(const char *path, const hsi_trial *trial, void *ctx, unsigned char **poison, size_t *n, char *msg,
+                size_t msglen)
 {
     *poison = NULL, *n = 0;
     struct stat sb;
@@ -77,7 +58,7 @@ int hsi_rehearse(const char *path, unsigned char **poison, size_t *n, char *msg,
         }
         if (pid == 0) {
             close(fds[0]);
-            rehearse(path, start, fds[1], seconds);
+            rehearse(path, trial, ctx, start, fds[1], seconds);
         }
         close(fds[1]);
         FILE *in = fdopen(fds[0], "r");

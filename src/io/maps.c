@@ -255,16 +255,10 @@ static int run_threshold(driver *dv)
     dv->ends = calloc(lines, sizeof *dv->ends);
     int s = !res || !rl || !dv->line_rec || !dv->ends ? hs_error(dv->msg, dv->msglen, HS_ENOMEM, "out of memory") : 0;
     for (size_t i = 0; !s && i < lines * HS_SEARCH_STEPS_MAX; i++) dv->line_rec[i] = -1;
-    /* the cap shared out over the lines */
-    long steps = HS_SEARCH_STEPS_MAX;
-    if (m->max_runs > 0 && m->max_runs / (long)lines < steps) steps = m->max_runs / (long)lines;
-    if (!s && steps < 2)
-        s = hs_error(dv->msg, dv->msglen, HS_EINVAL,
-                     "map %s: max_runs %ld leaves fewer than 2 runs to each of its %zu lines", m->name, m->max_runs,
-                     lines);
+    /* the cap shared out over the lines, as hs_map_spec_check judged it */
     const hs_search_options o = {.method = m->method,
                                  .tolerance = m->tolerance / fabs(m->axes[0].to - m->axes[0].from),
-                                 .max_steps = (int)steps};
+                                 .max_steps = hs_map_threshold_steps(m)};
     if (!s) s = hs_threshold_search(lines, &o, eval_threshold, dv, res, dv->msg, dv->msglen);
     int capped = 0;
     for (size_t l = 0; !s && l < lines; l++) {
@@ -341,7 +335,11 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
     if (opt->n_only == 0)
         for (size_t k = 0; k < st->n_maps; k++) chosen[k] = 1, n_chosen++;
     int s = HS_SUCCESS;
-    if (n_chosen > 0 && opt->shard_count > 0)
+    /* every refusal a map's definition can meet, before any file is touched (the config reader
+     * made the same; a caller may have built the spec itself) */
+    for (size_t k = 0; !s && k < st->n_maps; k++)
+        if (chosen[k]) s = hs_map_spec_check(&st->maps[k], NULL, NULL, msg, msglen);
+    if (!s && n_chosen > 0 && opt->shard_count > 0)
         s = hs_error(
             msg, msglen, HS_EINVAL,
             "--shard: maps cannot be sharded (each level's runs follow from the last's); run them whole (under "

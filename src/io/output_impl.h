@@ -40,16 +40,10 @@ struct hs_results {
 
 /* Opens a results file read-only. Strict (hs_results_open): every part readable. Lenient:
  * HDF5 must open the file; what cannot be read is left NULL and described in r->why. A file in
- * the format before checksums is rehearsed first (hsi_rehearse). */
+ * the format before checksums is rehearsed first in a child process (isolate.h). */
 int hsi_results_open(const char *path, int lenient, hs_results **out, char *msg, size_t msglen);
 /* The same without the rehearsal (the rehearsing child's own). */
 int hsi_results_open_raw(const char *path, int lenient, hs_results **out, char *msg, size_t msglen);
-
-/* Does in a child process, with a time limit, what the readers do with the file at path
- * (open, list, read, verify and copy each run); *poison (malloc'd, *n entries, one per run in
- * the file's order) marks the runs the child did not come back from. HS_EINVAL with a message
- * when HDF5 does not survive opening the file at all. */
-int hsi_rehearse(const char *path, unsigned char **poison, size_t *n, char *msg, size_t msglen);
 
 /* What a resume or a salvage finds of each run: completed with every byte readable and its
  * digest right (GOOD), not completed (REDO: computed again), or damaged. */

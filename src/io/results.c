@@ -6,8 +6,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "hydroshell/error.h"
+#include "isolate.h"
 #include "output_impl.h"
 
 void hs_results_close(hs_results *r)
@@ -52,14 +54,63 @@ static void read_includes(hs_results *r)
     r->include_paths = p, r->include_texts = t, r->n_includes = np;
 }
 
+/* The rehearsal of a file in the format before checksums (isolate.h), in the child: what the
+ * readers do with it (open and list it, read and verify every run, copy every sound one into
+ * a file of the child's own, removed when it ends), run by run. */
+typedef struct rehearsal {
+    hs_results *r;
+    hs_output *o;
+    char tmp[64];
+    int made;
+} rehearsal;
+
+static long rehearse_open(void *ctx, const char *path)
+{
+    rehearsal *h = ctx;
+    char msg[512];
+    if (hsi_results_open_raw(path, 1, &h->r, msg, sizeof msg)) return -1;
+    snprintf(h->tmp, sizeof h->tmp, "/tmp/hydroshell-rehearsal-XXXXXX");
+    const int t = mkstemp(h->tmp);
+    if (t >= 0) {
+        close(t);
+        unlink(h->tmp);
+        h->made = 1;
+        const hs_study st = {.path = "", .text = (char *)""};
+        if (hs_output_create(h->tmp, &st, NULL, 0, NULL, &h->o, msg, sizeof msg)) h->o = NULL;
+    }
+    return (long)h->r->n;
+}
+
+static void rehearse_run(void *ctx, size_t i)
+{
+    rehearsal *h = ctx;
+    hs_results *r = h->r;
+    char msg[512];
+    hs_results_run run;
+    hs_results_run_read(r, i, &run, msg, sizeof msg);
+    if (hs_results_run_verify(r, i, msg, sizeof msg) == 0 && run.status == HS_RUN_COMPLETED && h->o &&
+        strlen(r->names[i]) < HS_NAME_MAX)
+        hsi_output_copy_run(h->o, r->runs, r->names[i], msg, sizeof msg);
+}
+
+static void rehearse_close(void *ctx)
+{
+    rehearsal *h = ctx;
+    char msg[512];
+    if (h->o) hs_output_close(h->o, msg, sizeof msg);
+    if (h->made) unlink(h->tmp);
+}
+
 int hsi_results_open(const char *path, int lenient, hs_results **out, char *msg, size_t msglen)
 {
     *out = NULL;
     unsigned char *poison = NULL;
     size_t np = 0;
-    /* no checksums in this format: HDF5 could crash or hang on its damage (isolate.c) */
+    /* no checksums in this format: HDF5 could crash or hang on its damage */
     const int v = hsi_h5_superblock_version(path);
-    if ((v == 0 || v == 1) && hsi_rehearse(path, &poison, &np, msg, msglen)) return HS_EINVAL;
+    static const hsi_trial trial = {.open = rehearse_open, .item = rehearse_run, .close = rehearse_close};
+    rehearsal h = {0};
+    if ((v == 0 || v == 1) && hsi_isolate(path, &trial, &h, &poison, &np, msg, msglen)) return HS_EINVAL;
     int s = hsi_results_open_raw(path, lenient, out, msg, msglen);
     if (s == HS_SUCCESS && poison) {
         hs_results *r = *out;
