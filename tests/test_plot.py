@@ -1,15 +1,22 @@
 #!/usr/bin/python3
 """tools/plot on small results files made by the hydroshell executable: a 3-run 1-D sweep with
 snapshots, a rigid run beside a run that fails at its start, a 2x2 2-D sweep, a file with a
-pending run, a file with a map and a threshold. Checks which PNG files are written (valid PNGs of a reasonable size, the list
+run edited behind hydroshell's back, one with a pending run, a file with a map and a threshold. Checks which PNG files are written (valid PNGs of a reasonable size, the list
 printed), that runs are skipped as documented, that the shape the figure draws from the modal
 series matches the snapshots, and that errors give "plot: ..." on stderr and exit status 1.
-Does not judge how the figures look. Prints PASS/FAIL lines.
+Mutants: bit-flipped copies of a small finished file (a fixed seed), each plotted as
+`hydroshell info` judges it: no traceback, exit 0 or 1 as info's, every run info finds damaged
+named, a file info refuses refused with its message; the same files read without info (no
+executable found) end without a traceback. Does not judge how the figures look. Prints
+PASS/FAIL lines.
 
-Usage: test_plot.py HYDROSHELL"""
+Usage: test_plot.py HYDROSHELL [--mutants N] [--seed S]"""
+import argparse
 import importlib.machinery
 import importlib.util
 import os
+import random
+import re
 import shutil
 import struct
 import subprocess
@@ -19,9 +26,17 @@ import tempfile
 import h5py
 import numpy as np
 
-EXE = os.path.abspath(sys.argv[1])
+ap = argparse.ArgumentParser()
+ap.add_argument("exe")
+ap.add_argument("--mutants", type=int, default=80, help="bit-flipped copies of a small results file")
+ap.add_argument("--seed", type=int, default=20251224)
+ARGS = ap.parse_args()
+EXE = os.path.abspath(ARGS.exe)
 PLOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "plot")
 results = {"passed": 0, "failed": 0}
+# HDF5 leaks a few blocks of its own on its error paths through damaged files (tests/lsan.supp)
+SUPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lsan.supp")
+os.environ["LSAN_OPTIONS"] = (os.environ.get("LSAN_OPTIONS", "") + f":suppressions={SUPP}").lstrip(":")
 
 PER_RUN = ("strain", "centre", "shape", "velocity", "pressure", "contact")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -67,6 +82,15 @@ defaults = { model = { modes = 5; }; solver = { end_time = "1 ms"; };
              output = { sample_interval = "0.05 ms"; }; };
 sweeps = ( { name = "map"; vary = ( { key = "shell.thickness"; values = ["2 mm", "4 mm"]; },
                                     { key = "water.depth"; values = ["20 mm", "30 mm"]; } ); } );
+"""
+
+
+# Four short runs (one rigid): a file of about 270 kB whose mutants take a second each.
+SMALL = """
+defaults = { model = { modes = 4; }; solver = { end_time = "0.5 ms"; };
+             output = { sample_interval = "0.05 ms"; probe_angles = ["0 deg", "20 deg"]; }; };
+runs = ( { name = "rigid"; model = { structure = "rigid"; }; } );
+sweeps = ( { name = "h"; vary = "shell.thickness"; values = ["2 mm", "3 mm", "4 mm"]; } );
 """
 
 
@@ -159,9 +183,98 @@ def shape_matches_snapshots(mod, path):
     return worst, n
 
 
+def info_verdict(path):
+    """hydroshell info's exit status, the runs its table calls damaged, and its last message
+    (None when it printed no table: the file refused as a whole)."""
+    r = subprocess.run([EXE, "info", path], capture_output=True, text=True, errors="replace", timeout=120)
+    lines = r.stdout.splitlines()
+    msgs = [l for l in r.stderr.splitlines() if l.startswith("hydroshell: ")]
+    if not lines or not lines[0].startswith("run "):
+        return r.returncode, None, msgs[-1] if msgs else ""
+    return r.returncode, [l.split()[0] for l in lines[1:] if l.split()[1:] == ["damaged"]], msgs[-1] if msgs else ""
+
+
+def mutants(tmp, env):
+    """Bit flips of a small finished file: tools/plot against hydroshell info's verdict on each,
+    and the same files read by h5py alone (tools/plot with no executable to find)."""
+    d = os.path.join(tmp, "mutants")
+    os.makedirs(d)
+    src, r = simulate(d, "small", SMALL)
+    if not check(r.returncode == 0, "the small file for the mutants is written" + why(r, r.returncode == 0)):
+        return
+    # a copy of tools/plot with no build/ beside it, run with no hydroshell on PATH or in $HYDROSHELL
+    alone = os.path.join(d, "tools", "plot")
+    os.makedirs(os.path.dirname(alone))
+    shutil.copy(PLOT, alone)
+    env_alone = {k: v for k, v in env.items() if k != "HYDROSHELL"}
+    env_alone["PATH"] = os.pathsep.join(p for p in env.get("PATH", "").split(os.pathsep)
+                                        if p and not os.path.exists(os.path.join(p, "hydroshell")))
+    with open(src, "rb") as f:
+        ref = f.read()
+    rng = random.Random(ARGS.seed)
+    tally = {"files": 0, "sound": 0, "runs_damaged": 0, "other_damage": 0, "refused": 0, "tracebacks": 0, "bad": 0,
+             "unverified_runs": 0, "unverified_tracebacks": 0}
+    for i in range(ARGS.mutants):
+        data = bytearray(ref)
+        offs = [rng.randrange(len(data)) for _ in range(rng.randrange(1, 4))]
+        for o in offs:
+            data[o] ^= 1 << rng.randrange(8)
+        m = os.path.join(d, f"m{i}.h5")
+        with open(m, "wb") as f:
+            f.write(data)
+        tally["files"] += 1
+        out = os.path.join(d, f"m{i}_figs")
+        # the per-run figures for every tenth: drawing is what takes the time
+        args = [m, "-o", out] + ([] if i % 10 == 0 else ["--per-run"])
+        bad = []
+        rc, damaged, last = info_verdict(m)
+        try:
+            r = subprocess.run([PLOT, *args], capture_output=True, text=True, timeout=120, env=env)
+        except subprocess.TimeoutExpired:
+            r = None
+            bad.append("tools/plot did not end in 120 s")
+        if r is not None:
+            if "Traceback" in r.stderr:
+                tally["tracebacks"] += 1
+                bad.append("a traceback: " + r.stderr.strip().splitlines()[-1][:200])
+            if r.returncode not in (0, 1) or r.returncode != min(rc, 1):
+                bad.append(f"exit {r.returncode} where hydroshell info exits {rc}")
+            lines = r.stderr.splitlines()
+            if damaged is None:
+                tally["refused"] += 1
+                if not lines or lines[-1] != "plot: " + last[len("hydroshell: "):]:
+                    bad.append(f"refused without info's message ({last!r})")
+            else:
+                key = "runs_damaged" if damaged else "sound" if rc == 0 else "other_damage"
+                tally[key] += 1
+                unnamed = [n for n in damaged
+                           if not any(re.search(rf"\brun {re.escape(n)}\b.*damaged", l) for l in lines)]
+                if unnamed:
+                    bad.append(f"damaged runs not named: {unnamed}")
+        if damaged:
+            # h5py alone, where info accepts the file as a whole: its errors name the run, no traceback
+            try:
+                ra = subprocess.run([alone, *args[:3], "--per-run"], capture_output=True, text=True, timeout=120,
+                                    env=env_alone)
+                tally["unverified_runs"] += 1
+                if "Traceback" in ra.stderr or ra.returncode not in (0, 1):
+                    tally["unverified_tracebacks"] += 1
+                    bad.append(f"unverified: exit {ra.returncode}, " + (ra.stderr.strip().splitlines() or [""])[-1][:200])
+            except subprocess.TimeoutExpired:
+                bad.append("unverified: tools/plot did not end in 120 s")
+        if bad:
+            tally["bad"] += 1
+            check(False, f"mutant {i} (bits flipped at {offs}): " + "; ".join(bad))
+        os.unlink(m)
+        shutil.rmtree(out, ignore_errors=True)
+    check(tally["bad"] == 0 and tally["tracebacks"] == 0 and tally["unverified_tracebacks"] == 0,
+          f"{tally['files']} bit-flipped files: tools/plot names every run hydroshell info finds damaged, refuses "
+          f"what info refuses with its message, exits as info does, never with a traceback: {tally}")
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="hs_plot_")
-    env = dict(os.environ, MPLCONFIGDIR=os.path.join(tmp, "mpl"))
+    env = dict(os.environ, MPLCONFIGDIR=os.path.join(tmp, "mpl"), HYDROSHELL=EXE)
     os.environ["MPLCONFIGDIR"] = env["MPLCONFIGDIR"]
     try:
         check(os.access(PLOT, os.X_OK), "tools/plot exists and is executable")
@@ -196,13 +309,27 @@ def main():
             expect_figures(plot(sweep, "-o", out, "--per-run", env=env), out, ["regime_map.png", "peak_strain.png"],
                            [f"h0_00{i}_{k}.png" for i in range(3) for k in PER_RUN], "--per-run with no name")
 
-            # A pending run is skipped (and said so), and the default folder is the file's stem.
-            pend = os.path.join(tmp, "pending.h5")
-            shutil.copy(sweep, pend)
-            with h5py.File(pend, "r+") as f:
+            # A run edited behind hydroshell's back (its digest no longer matches): named as
+            # hydroshell info names it, not drawn, the others drawn, exit 1.
+            edited = os.path.join(tmp, "edited.h5")
+            shutil.copy(sweep, edited)
+            with h5py.File(edited, "r+") as f:
                 g = f["runs/h0_002"]
                 g.attrs["status"] = "pending"
                 del g["series"], g["snapshots"]
+            out = os.path.join(tmp, "edited_figs")
+            r = plot(edited, "-o", out, env=env)
+            have = sorted(os.listdir(out)) if os.path.isdir(out) else []
+            want = sorted([f"h0_00{i}_{k}.png" for i in (0, 1) for k in PER_RUN] + ["regime_map.png", "peak_strain.png"])
+            ok = r.returncode == 1 and have == want and "Traceback" not in r.stderr and \
+                f"{edited}: run h0_002 is damaged: its values or texts" in r.stderr
+            check(ok, "an edited run: named damaged with hydroshell info's message, the others drawn, exit 1" + why(r, ok))
+
+            # A pending run (what salvage declares in place of the damaged one) is skipped (and
+            # said so), and the default folder is the file's stem.
+            pend = os.path.join(tmp, "pending.h5")
+            rs = subprocess.run([EXE, "salvage", edited, pend], capture_output=True, text=True, timeout=300)
+            check(rs.returncode == 0, "salvage of the edited file declares its run pending" + why(rs, rs.returncode == 0))
             r = plot(pend, env=env)
             out = os.path.join(tmp, "pending_figures")
             expect_figures(r, out, [f"h0_00{i}_{k}.png" for i in (0, 1) for k in PER_RUN] +
@@ -220,7 +347,7 @@ def main():
                            ["deep_water.png", "regime_map.png", "peak_strain.png"], [], "deep water beside layers")
             mod = load_plot_module()
             with h5py.File(deep, "r") as f:
-                runs = mod.load_runs(f, deep, None)
+                runs, _ = mod.load_runs(f, deep, None)
             check(sorted(r.flow for r in runs) == ["thin_layer"] * 3 + ["wagner"],
                   "the runs' flow is read from parameters@flow")
 
@@ -264,7 +391,7 @@ def main():
                            ["map_tb.png", "threshold_theta.png"], "maps with --runs (map figures left out)")
             mod = load_plot_module()
             with h5py.File(maps, "r") as f:
-                ms = mod.load_maps(f)
+                ms, _ = mod.load_maps(f, maps)
                 mp = [m for m in ms if m.name == "tb"][0]
                 panels = mod.slices(mp, [])
             check(len(ms) == 2 and len(panels) == 2 and all(mask.sum() == mask.size // 2 for _, mask in panels),
@@ -299,6 +426,8 @@ def main():
               not os.path.exists(os.path.join(tmp, "other_figures")) and
               not os.path.exists(os.path.join(tmp, "nope_figs")),
               "a failed plot creates no output folder")
+
+        mutants(tmp, env)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
