@@ -76,6 +76,9 @@ endif
 test('lint', find_program('bash'), args : [meson.project_source_root() / 'scripts' / 'lint.sh'], suite : 'lint',
   timeout : 300)
 
+# The include graph's checker on temporary trees with a circle and upward includes, and on this tree.
+test('include_graph', system_python, args : [files('test_include_graph.py')], suite : 'lint', timeout : 120)
+
 # libFuzzer targets (scripts/fuzz.sh; built only with -Dfuzz=true and clang).
 if get_option('fuzz')
   subdir('fuzz')
