@@ -416,6 +416,8 @@ def main():
         if os.path.exists(sweep):
             cases.append(("an unknown run name", [sweep, "--runs", "nope", "-o",
                                                   os.path.join(tmp, "nope_figs")]))
+            cases.append(("a --hydroshell that is not an executable", [sweep, "--hydroshell", text_file, "-o",
+                                                                       os.path.join(tmp, "nope_figs")]))
         for what, args in cases:
             r = plot(*args, env=env)
             lines = r.stderr.strip().splitlines()
