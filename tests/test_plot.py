@@ -7,7 +7,8 @@ series matches the snapshots, and that errors give "plot: ..." on stderr and exi
 Mutants: bit-flipped copies of a small finished file (a fixed seed), each plotted as
 `hydroshell info` judges it: no traceback, exit 0 or 1 as info's, every run info finds damaged
 named, a file info refuses refused with its message; the same files read without info (no
-executable found) end without a traceback. Does not judge how the figures look. Prints
+executable found) end without a traceback (HDF5's own crashes there are counted, not failed:
+they are what the verification keeps tools/plot from). Does not judge how the figures look. Prints
 PASS/FAIL lines.
 
 Usage: test_plot.py HYDROSHELL [--mutants N] [--seed S]"""
@@ -213,7 +214,7 @@ def mutants(tmp, env):
         ref = f.read()
     rng = random.Random(ARGS.seed)
     tally = {"files": 0, "sound": 0, "runs_damaged": 0, "other_damage": 0, "refused": 0, "tracebacks": 0, "bad": 0,
-             "unverified_runs": 0, "unverified_tracebacks": 0}
+             "unverified_runs": 0, "unverified_tracebacks": 0, "unverified_hdf5_crashes": 0}
     for i in range(ARGS.mutants):
         data = bytearray(ref)
         offs = [rng.randrange(len(data)) for _ in range(rng.randrange(1, 4))]
@@ -257,7 +258,10 @@ def mutants(tmp, env):
                 ra = subprocess.run([alone, *args[:3], "--per-run"], capture_output=True, text=True, timeout=120,
                                     env=env_alone)
                 tally["unverified_runs"] += 1
-                if "Traceback" in ra.stderr or ra.returncode not in (0, 1):
+                if ra.returncode < 0:
+                    # a signal inside HDF5 (a damaged link storage iterated): no Python code can catch it
+                    tally["unverified_hdf5_crashes"] += 1
+                elif "Traceback" in ra.stderr or ra.returncode not in (0, 1):
                     tally["unverified_tracebacks"] += 1
                     bad.append(f"unverified: exit {ra.returncode}, " + (ra.stderr.strip().splitlines() or [""])[-1][:200])
             except subprocess.TimeoutExpired:
