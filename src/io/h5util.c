@@ -38,6 +38,46 @@ hid_t hsi_h5_create(const char *path, int ordered)
     return f;
 }
 
+/* The descriptor of f on HDF5's default driver (sec2), with its allocated end; -1 if another
+ * driver holds it. */
+static int sec2_fd(hid_t f, haddr_t *eoa)
+{
+    hid_t fapl = H5Fget_access_plist(f);
+    const int sec2 = fapl >= 0 && H5Pget_driver(fapl) == H5FD_SEC2;
+    if (fapl >= 0) H5Pclose(fapl);
+    int *fd = NULL;
+    if (!sec2 || H5Fget_eoa(f, eoa) < 0 || H5Fget_vfd_handle(f, H5P_DEFAULT, (void **)&fd) < 0 || fd == NULL) return -1;
+    return *fd;
+}
+
+int hsi_h5_reserve(hid_t f, unsigned long long bytes)
+{
+    haddr_t eoa;
+    const int fd = sec2_fd(f, &eoa);
+    if (fd < 0) return 0;
+    struct stat sb;
+    if (fstat(fd, &sb) != 0) return -1;
+    /* from the end of what is on disk: space HDF5 has allocated but not written yet is not */
+    const unsigned long long from = (unsigned long long)sb.st_size < eoa ? (unsigned long long)sb.st_size : eoa;
+    /* allocated, not merely a size: a sparse extension would still fail on a full disk */
+    const int e = posix_fallocate(fd, (off_t)from, (off_t)(eoa - from + bytes));
+    if (e == 0) return 0;
+    errno = e;
+    return -1;
+}
+
+void hsi_h5_release(hid_t f)
+{
+    haddr_t eoa;
+    const int fd = sec2_fd(f, &eoa);
+    struct stat sb;
+    /* past the allocated end lie only the reservation's zeros; if the cut fails they stay,
+     * and HDF5 reads the file as any file longer than it needs */
+    if (fd >= 0 && fstat(fd, &sb) == 0 && (unsigned long long)sb.st_size > (unsigned long long)eoa &&
+        ftruncate(fd, (off_t)eoa) != 0)
+        errno = 0;
+}
+
 static unsigned long long le64(const unsigned char *b)
 {
     unsigned long long v = 0;

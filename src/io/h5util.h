@@ -45,6 +45,17 @@ unsigned long long hsi_h5_recorded_eof(const char *path);
  * hydroshell writes 2), or -1 if path is no HDF5 file (no user block) or cannot be read. */
 int hsi_h5_superblock_version(const char *path);
 
+/* HDF5 1.10 is not safe against a write that fails: H5Ocopy crashes in its error path when a
+ * chunk cannot be written, and a flush cut short leaves a file whose recorded end lies past its
+ * real one, which HDF5 then refuses to open. So before a change of file f, the `bytes` it may
+ * add are allocated on disk past its allocated end: a full disk or a file-size limit fails here
+ * (-1, errno ENOSPC or EFBIG), before HDF5 has written anything. A file not on HDF5's default
+ * driver is left as it is (0). */
+int hsi_h5_reserve(hid_t f, unsigned long long bytes);
+/* Gives back what hsi_h5_reserve allocated and the change did not use: the file is cut to its
+ * allocated end, as HDF5 itself cuts it when closing. Call after a successful flush. */
+void hsi_h5_release(hid_t f);
+
 /* Scalar attributes, replaced if they exist. */
 int hsi_h5_attr_str(hid_t loc, const char *name, const char *value);
 int hsi_h5_attr_double(hid_t loc, const char *name, double v);

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_version.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -74,6 +75,18 @@ static int output_abandon(hs_output *o, int s)
     free(o->path);
     free(o);
     return s;
+}
+
+/* What a change of the results file that writes no run data may add to it (groups, attributes,
+ * the run table's growth), reserved before it so that a full disk stops it before HDF5 writes. */
+#define META_RESERVE ((unsigned long long)64 << 10)
+
+/* Flushed, then what was reserved and not used given back. */
+static int output_flush(hid_t f)
+{
+    if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) return -1;
+    hsi_h5_release(f);
+    return 0;
 }
 
 /* /config (the main text, verbatim, with its path and the identity's digest) and, when the
@@ -246,7 +259,7 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
     if (o == NULL) return HS_SUCCESS;
     int s = HS_SUCCESS;
     errno = 0;
-    if (H5Gclose(o->runs) < 0 || H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0 || H5Fclose(o->file) < 0)
+    if (H5Gclose(o->runs) < 0 || output_flush(o->file) || H5Fclose(o->file) < 0)
         s = hsi_h5_fail(msg, msglen, "cannot finish the results file", o->path);
     free(o->path);
     free(o);
@@ -256,8 +269,7 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
 int hsi_output_flush(hs_output *o, char *msg, size_t msglen)
 {
     errno = 0;
-    return H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0 ? hsi_h5_fail(msg, msglen, "cannot write the results file", o->path)
-                                                   : HS_SUCCESS;
+    return output_flush(o->file) ? hsi_h5_fail(msg, msglen, "cannot write the results file", o->path) : HS_SUCCESS;
 }
 
 int hsi_output_rename(hs_output *o, const char *to, char *msg, size_t msglen)
@@ -293,6 +305,7 @@ int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msgl
 {
     if (H5Lexists(o->runs, name, H5P_DEFAULT) > 0) return HS_SUCCESS;
     errno = 0;
+    if (hsi_h5_reserve(o->file, META_RESERVE)) return hsi_h5_fail(msg, msglen, "cannot create a run group", o->path);
     hid_t g = H5Gcreate2(o->runs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const int s = g < 0 || hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_PENDING));
     if (g >= 0) H5Gclose(g);
@@ -340,11 +353,15 @@ int hs_output_update_table(hs_output *o, char *msg, size_t msglen)
     /* rewritten only when it changed (a resume with another --only): the root is then touched
      * in one short window, not at every resume */
     const int same = s ? 0 : names_equal(o->file, "run_table", (const char *const *)names, n) == 1;
+    unsigned long long bytes = META_RESERVE;
+    for (size_t i = 0; !s && !same && i < n; i++) bytes += strlen(names[i]) + 32;
+    errno = 0;
+    if (!s && !same) s = hsi_h5_reserve(o->file, bytes);
     if (!s && !same && H5Lexists(o->file, "run_table", H5P_DEFAULT) > 0)
         s = H5Ldelete(o->file, "run_table", H5P_DEFAULT) < 0;
     if (!s && !same) s = hsi_h5_write_names(o->file, "run_table", (const char *const *)names, n);
     hsi_h5_free_names(names, n);
-    if (!s && !same) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
+    if (!s && !same) s = output_flush(o->file);
     return s ? hsi_h5_fail(msg, msglen, "cannot write the run table", o->path) : HS_SUCCESS;
 }
 
@@ -355,8 +372,9 @@ int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen
 {
     if (hs_output_run_declare(o, name, msg, msglen)) return HS_EINVAL;
     errno = 0;
-    hid_t g = H5Gopen2(o->runs, name, H5P_DEFAULT);
-    int s = g < 0;
+    int s = hsi_h5_reserve(o->file, META_RESERVE);
+    hid_t g = s ? -1 : H5Gopen2(o->runs, name, H5P_DEFAULT);
+    if (!s) s = g < 0;
     /* a rerun (resume) replaces whatever an interrupted attempt left */
     size_t n = 0;
     char **names = s ? NULL : hsi_output_links(g, H5_INDEX_NAME, &n);
@@ -367,7 +385,7 @@ int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen
         if (H5Aexists(g, outcome_attrs[i]) > 0) s = H5Adelete(g, outcome_attrs[i]) < 0;
     if (!s) s = hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_RUNNING));
     if (g >= 0) H5Gclose(g);
-    if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
+    if (!s) s = output_flush(o->file);
     return s ? hsi_h5_fail(msg, msglen, "cannot mark a run as running", o->path) : HS_SUCCESS;
 }
 
@@ -486,8 +504,13 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs
                          hs_event_kind end_event, double end_time, const char *message, char *msg, size_t msglen)
 {
     errno = 0;
-    hid_t run = H5Gopen2(o->runs, name, H5P_DEFAULT);
-    int s = run < 0;
+    /* the copy writes about the scratch file's size (the same objects, chunks copied as they
+     * are); an eighth more covers the metadata HDF5 lays out differently here */
+    struct stat sb;
+    const unsigned long long data = scratch && stat(scratch, &sb) == 0 ? (unsigned long long)sb.st_size : 0;
+    int s = hsi_h5_reserve(o->file, data + data / 8 + META_RESERVE);
+    hid_t run = s ? -1 : H5Gopen2(o->runs, name, H5P_DEFAULT);
+    if (!s) s = run < 0;
     if (!s && scratch) {
         hid_t src = H5Fopen(scratch, H5F_ACC_RDONLY, H5P_DEFAULT);
         hid_t root = src < 0 ? -1 : H5Gopen2(src, "/", H5P_DEFAULT);
@@ -506,7 +529,7 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs
         s = hsi_output_run_digest(run, digest) || hsi_h5_attr_str(run, "digest", digest);
     }
     if (run >= 0) H5Gclose(run);
-    if (!s) s = H5Fflush(o->file, H5F_SCOPE_GLOBAL) < 0;
+    if (!s) s = output_flush(o->file);
     return s ? hsi_h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
 }
 
