@@ -22,6 +22,9 @@ failing machine against the real command and checks what is left on disk:
                run's data
   signals      SIGTERM honoured within a second at 1000 modes; SIGXFSZ reported as the write
                error it is
+  disk         file-size limits swept from 8 KiB to 2 MiB and a full filesystem (a small tmpfs):
+               no signal exit, what is left readable by info, --resume ends with the straight
+               run's data; a complete OUT replaced under a limit stays as it was
   config       check linear in the runs (1e6-run sweep refused at once), the caps, @include
                relative to the including file, a directory included, messages of the CLI
 
@@ -590,6 +593,111 @@ def signals(d):
         check("runs" in f and "config" in f, "... and the results file is readable")
 
 
+def limits(n):
+    """n file sizes from 8 KiB to 2 MiB, geometric: the study's file is 1.4 MB, so the limit falls
+    on the creation, the scratch file and every one of its commits."""
+    lo, hi = 8 << 10, 2 << 20
+    return sorted({int(lo * (hi / lo) ** (i / (n - 1))) for i in range(n)})
+
+
+def disk_trial(base, cfg, i, how, ref, tally):
+    """One batch cut short by `how` (a command prefix that sets the limit and runs it, returning
+    the directory the files are left in), then --resume without the limit."""
+    out = os.path.join(base, f"t{i}.h5")
+    r = how(out)
+    left = sorted(n for n in os.listdir(base) if n.startswith(f"t{i}."))
+    problems = []
+    if signalled(r.returncode):
+        problems.append(f"signal exit {r.returncode}")
+    if r.returncode != 0 and not ("File too large" in r.stderr or "No space left" in r.stderr):
+        problems.append("no reason given")
+    if r.returncode == 0 and not (os.path.exists(out) and all(v == "completed" for v in statuses(out).values())):
+        problems.append("exit 0 without the complete file")
+    if any(".scratch" in n or ".new" in n for n in left):
+        problems.append(f"left behind: {left}")
+    kept = [p for p in (out, out + ".partial") if os.path.exists(p)]
+    for p in kept:
+        ri = run("info", p)
+        if ri.returncode != 0:
+            problems.append(f"info {os.path.basename(p)}: {ri.stderr.strip()[-120:]}")
+    tally["complete" if r.returncode == 0 else "partial" if kept else "nothing_left"] += 1
+    rr = run("run", cfg, "-o", out, "--resume", "--quiet")
+    if rr.returncode != 0 or not same(ref, content(out), quiet=True):
+        problems.append(f"--resume: exit {rr.returncode}, {rr.stderr.strip()[-120:]}")
+    if problems:
+        tally["failed"] += 1
+        check(False, f"{how.__doc__} {how.limit} bytes: exit {r.returncode} ({r.stderr.strip()[-120:]}): "
+              + "; ".join(problems))
+    for n in os.listdir(base):
+        if n.startswith(f"t{i}."):
+            os.unlink(os.path.join(base, n))
+
+
+def disk(d):
+    """A file-size limit over a sweep of sizes, and a full filesystem (a small tmpfs in a mount
+    namespace of its own): never a signal, a clear error, what is left readable, and --resume
+    completes it to the straight run's data."""
+    base = os.path.join(d, "disk")
+    cfg = write(d, "disk/study.cfg", STUDY)
+    straight = os.path.join(d, "disk", "straight.h5")
+    run("run", cfg, "-o", straight, "--quiet")
+    ref = content(straight)
+    n_fsize, n_full = (8, 4) if SANITIZED else (16, 8)
+    t0 = time.time()
+    tally = {"trials": 0, "complete": 0, "partial": 0, "nothing_left": 0, "failed": 0}
+    for i, limit in enumerate(limits(n_fsize)):
+        def fsize(out, limit=limit):
+            """file-size limit"""
+            # no `trap '' XFSZ`: the program itself must not die of the signal
+            return subprocess.run(["bash", "-c", f"ulimit -f {limit // 1024}; exec '{EXE}' run '{cfg}' -o '{out}' "
+                                   "--quiet"], capture_output=True, text=True, errors="replace", timeout=600)
+        fsize.limit = limit // 1024 * 1024
+        tally["trials"] += 1
+        disk_trial(base, cfg, i, fsize, ref, tally)
+    check(tally["failed"] == 0, f"{n_fsize} file-size limits from 8 KiB to 2 MiB: no signal, what is left readable, "
+          f"every one resumed to the straight run's data: {tally}")
+    counts["fsize"] = tally
+
+    # a tmpfs of 4 MiB filled up to `limit` bytes free, in a mount namespace of this trial's own;
+    # what the batch left is copied out for the checks
+    mnt = os.path.join(base, "mnt")
+    os.makedirs(mnt)
+    ns = ["unshare", "--mount"] if os.geteuid() == 0 else ["unshare", "--mount", "--map-root-user"]
+    tally = {"trials": 0, "complete": 0, "partial": 0, "nothing_left": 0, "failed": 0}
+    for i, limit in enumerate(limits(n_full)):
+        def full(out, limit=limit):
+            """full filesystem,"""
+            name = os.path.basename(out)
+            sh = (f"mount -t tmpfs -o size=4m tmpfs '{mnt}' || exit 97; "
+                  f"free=$(( $(stat -f -c '%a * %S' '{mnt}') )); head -c $((free - {limit})) /dev/zero >'{mnt}/fill'; "
+                  f"'{EXE}' run '{cfg}' -o '{mnt}/{name}' --quiet; rc=$?; rm '{mnt}/fill'; "
+                  f"cp '{mnt}/{name}'* '{base}/' 2>/dev/null; rm -f '{base}/{name}.lock'; exit $rc")
+            return subprocess.run(ns + ["bash", "-c", sh], capture_output=True, text=True, errors="replace",
+                                  timeout=600)
+        full.limit = limit // 4096 * 4096
+        if i == 0:
+            r = subprocess.run(ns + ["bash", "-c", f"mount -t tmpfs -o size=4m tmpfs '{mnt}'"], capture_output=True,
+                               text=True)
+            if not check(r.returncode == 0, f"a tmpfs can be mounted in a namespace of its own: {r.stderr.strip()}"):
+                break
+        tally["trials"] += 1
+        disk_trial(base, cfg, i, full, ref, tally)
+    check(tally["trials"] == n_full and tally["failed"] == 0, f"a full filesystem with {n_full} amounts of free space "
+          f"from 8 KiB to 2 MiB: no signal, what is left readable, every one resumed to the straight run's data: "
+          f"{tally}")
+    counts["full"] = tally
+
+    # a complete OUT replaced (--force) under a limit that cuts the new batch short: OUT untouched
+    r = run("run", cfg, "-o", os.path.join(base, "old.h5"), "--quiet")
+    before = digest(os.path.join(base, "old.h5"))
+    r = subprocess.run(["bash", "-c", f"ulimit -f 600; exec '{EXE}' run '{cfg}' -o '{base}/old.h5' --force --quiet"],
+                       capture_output=True, text=True, errors="replace", timeout=600)
+    check(r.returncode == 1 and digest(os.path.join(base, "old.h5")) == before and "File too large" in r.stderr,
+          f"--force over a complete OUT under a 600 KiB limit: exit {r.returncode}, OUT unchanged byte for byte: "
+          f"{r.stderr.strip()[-120:]}")
+    print(f"  disk section: {time.time() - t0:.1f} s")
+
+
 def config(d):
     big = write(d, "config/big.cfg", 'sweeps = ( { name = "s"; vary = "shell.thickness"; from = "3 mm"; '
                 'to = "5 mm"; steps = 1000000; } );\n')
@@ -694,6 +802,7 @@ def main():
                          ("repair", lambda: repair(d, tiny_ref)), ("mutants", lambda: mutants(d, ARGS.mutants)),
                          ("legacy", lambda: mutants(d, ARGS.legacy, legacy=True)),
                          ("kills", lambda: kills(d, ARGS.kills, d)), ("signals", lambda: signals(d)),
+                         ("disk", lambda: disk(d)),
                          ("config", lambda: config(d)), ("messages", lambda: messages(d))):
             if want(name):
                 try:

@@ -77,9 +77,10 @@ static int output_abandon(hs_output *o, int s)
     return s;
 }
 
-/* What a change of the results file that writes no run data may add to it (groups, attributes,
- * the run table's growth), reserved before it so that a full disk stops it before HDF5 writes. */
-#define META_RESERVE ((unsigned long long)64 << 10)
+/* What a change of the results file that writes no run data may add to it (a group, attributes,
+ * the run table), reserved before it so that a full disk stops it before HDF5 writes: the links
+ * of /runs live in a fractal heap, which grows by blocks of up to 64 KiB. */
+#define META_RESERVE ((unsigned long long)128 << 10)
 
 /* Flushed, then what was reserved and not used given back. */
 static int output_flush(hid_t f)
