@@ -695,6 +695,23 @@ def disk(d):
     check(r.returncode == 1 and digest(os.path.join(base, "old.h5")) == before and "File too large" in r.stderr,
           f"--force over a complete OUT under a 600 KiB limit: exit {r.returncode}, OUT unchanged byte for byte: "
           f"{r.stderr.strip()[-120:]}")
+
+    # salvage writes a new file by copying runs (as merge and a repairing --resume do)
+    bad = []
+    for limit in limits(4 if SANITIZED else 8):
+        new = os.path.join(base, "salvaged.h5")
+        r = subprocess.run(["bash", "-c", f"ulimit -f {limit // 1024}; exec '{EXE}' salvage '{straight}' '{new}'"],
+                           capture_output=True, text=True, errors="replace", timeout=600)
+        left = sorted(n for n in os.listdir(base) if n.startswith("salvaged.h5"))
+        ok = not signalled(r.returncode) and (r.returncode == 0) == (left == ["salvaged.h5"])
+        ok = ok and (r.returncode == 0 and run("info", new).returncode == 0 or not left and "File too large" in r.stderr)
+        if not ok:
+            bad.append(f"{limit // 1024} KiB: exit {r.returncode}, left {left}: {r.stderr.strip()[-100:]}")
+        for n in left:
+            os.unlink(os.path.join(base, n))
+    check(not bad and same(ref, content(straight), quiet=True),
+          f"salvage under file-size limits from 8 KiB to 2 MiB: no signal, a readable copy or none, the source "
+          f"unchanged: {bad}")
     print(f"  disk section: {time.time() - t0:.1f} s")
 
 

@@ -315,9 +315,6 @@ static void catch_signals(void)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    /* a file-size limit (ulimit -f) then makes the write fail with EFBIG, reported as the
-     * write error it is, instead of killing the process without a word */
-    signal(SIGXFSZ, SIG_IGN);
 }
 
 /* The summary table on stdout, and the exit status. */
@@ -475,6 +472,9 @@ static int dispatch(int argc, char **argv, int rank, int size);
 
 int main(int argc, char **argv)
 {
+    /* a file-size limit (ulimit -f) then makes a write fail with EFBIG, reported as the write
+     * error it is, instead of killing the process without a word (merge and salvage write too) */
+    signal(SIGXFSZ, SIG_IGN);
     hs_output_library_init();
     int rank = 0, size = 1;
     const int mpi = hs_batch_mpi_launched();

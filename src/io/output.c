@@ -552,8 +552,32 @@ static herr_t strip_one(hid_t obj, const char *name, const H5O_info_t *info, voi
     return s ? -1 : 0;
 }
 
+/* What an object of a run takes in its file: its header, its index and heap of links and of
+ * attributes, a dataset's chunks. */
+static herr_t add_size(hid_t g, const char *name, const H5O_info_t *info, void *data)
+{
+    unsigned long long *bytes = data;
+    *bytes += info->hdr.space.total + info->meta_size.obj.index_size + info->meta_size.obj.heap_size +
+              info->meta_size.attr.index_size + info->meta_size.attr.heap_size;
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    if (d < 0) return -1;
+    *bytes += H5Dget_storage_size(d);
+    H5Dclose(d);
+    return 0;
+}
+
 int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *msg, size_t msglen)
 {
+    hid_t src = H5Gopen2(src_runs, name, H5P_DEFAULT);
+    unsigned long long bytes = 0;
+    /* a run that cannot be sized fails in H5Ocopy's reading, before anything is written */
+    if (src >= 0) H5Ovisit(src, H5_INDEX_NAME, H5_ITER_NATIVE, add_size, &bytes);
+    if (src >= 0) H5Gclose(src);
+    /* an eighth more, as for a commit, for what HDF5 lays out differently (strings included) */
+    errno = 0;
+    if (hsi_h5_reserve(o->file, bytes + bytes / 8 + META_RESERVE))
+        return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
     errno = 0;
     if (H5Ocopy(src_runs, name, o->runs, name, H5P_DEFAULT, H5P_DEFAULT) < 0)
         return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
