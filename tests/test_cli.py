@@ -210,7 +210,8 @@ def crashes(d):
 
     out = os.path.join(d, "full.h5")
     # a file-size limit stands in for a full disk (EFBIG instead of ENOSPC, same write path)
-    sh = f"trap '' XFSZ; ulimit -f 40; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"
+    # 600 KiB: room for the first run, not the second
+    sh = f"trap '' XFSZ; ulimit -f 600; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"
     r = subprocess.run(["bash", "-c", sh], capture_output=True, text=True, timeout=600)
     check(r.returncode == 1 and r.stderr.startswith("hydroshell: ") and ("too large" in r.stderr or "disk" in r.stderr),
           "full disk: a clear error, exit 1: " + r.stderr.strip().splitlines()[-1] if r.stderr else "no message")

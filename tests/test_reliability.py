@@ -584,13 +584,14 @@ def signals(d):
           f"marked interrupted: {st}")
     cfg = write(d, "signals/study.cfg", STUDY)
     out = os.path.join(base, "full.h5")
-    # no `trap '' XFSZ`: the program itself must not die of the signal
-    r = subprocess.run(["bash", "-c", f"ulimit -f 40; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"], capture_output=True,
-                       text=True, timeout=600)
+    # no `trap '' XFSZ`: the program itself must not die of the signal; 600 KiB hold the first
+    # run, not the second (each commit first reserves what it may write)
+    r = subprocess.run(["bash", "-c", f"ulimit -f 600; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"],
+                       capture_output=True, text=True, timeout=600)
     check(r.returncode == 1 and "File too large" in r.stderr,
           f"SIGXFSZ (file-size limit): exit {r.returncode}, the write error reported: {r.stderr.strip()[-200:]}")
-    with h5py.File(out + ".partial", "r") as f:
-        check("runs" in f and "config" in f, "... and the results file is readable")
+    st = statuses(out + ".partial") if os.path.exists(out + ".partial") else {}
+    check(st.get("h0_000") == "completed", f"... and the results file is readable, its first run completed: {st}")
 
 
 def limits(n):
