@@ -57,11 +57,15 @@ int hsi_h5_reserve(hid_t f, unsigned long long bytes)
     if (fd < 0) return 0;
     struct stat sb;
     if (fstat(fd, &sb) != 0) return -1;
-    /* from the end of what is on disk: space HDF5 has allocated but not written yet is not */
+    /* from the end of what is on disk (space HDF5 has allocated but not yet written is not) */
     const unsigned long long from = (unsigned long long)sb.st_size < eoa ? (unsigned long long)sb.st_size : eoa;
     /* allocated, not merely a size: a sparse extension would still fail on a full disk */
-    const int e = posix_fallocate(fd, (off_t)from, (off_t)(eoa - from + bytes));
-    if (e == 0) return 0;
+    int e;
+    do e = posix_fallocate(fd, (off_t)from, (off_t)(eoa - from + bytes));
+    while (e == EINTR); /* SIGINT and SIGTERM are caught without SA_RESTART */
+    /* only a lack of space stops the change: a filesystem that cannot allocate ahead (EINVAL,
+     * EOPNOTSUPP) is written as before */
+    if (e != ENOSPC && e != EFBIG && e != EDQUOT && e != EIO) return 0;
     errno = e;
     return -1;
 }
@@ -71,11 +75,11 @@ void hsi_h5_release(hid_t f)
     haddr_t eoa;
     const int fd = sec2_fd(f, &eoa);
     struct stat sb;
-    /* past the allocated end lie only the reservation's zeros; if the cut fails they stay,
+    if (fd < 0 || fstat(fd, &sb) != 0 || (unsigned long long)sb.st_size <= (unsigned long long)eoa) return;
+    /* past the allocated end lie only the reservation's zeros; a cut that fails leaves them,
      * and HDF5 reads the file as any file longer than it needs */
-    if (fd >= 0 && fstat(fd, &sb) == 0 && (unsigned long long)sb.st_size > (unsigned long long)eoa &&
-        ftruncate(fd, (off_t)eoa) != 0)
-        errno = 0;
+    const int cut = ftruncate(fd, (off_t)eoa);
+    (void)cut;
 }
 
 static unsigned long long le64(const unsigned char *b)

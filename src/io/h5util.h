@@ -49,8 +49,8 @@ int hsi_h5_superblock_version(const char *path);
  * chunk cannot be written, and a flush cut short leaves a file whose recorded end lies past its
  * real one, which HDF5 then refuses to open. So before a change of file f, the `bytes` it may
  * add are allocated on disk past its allocated end: a full disk or a file-size limit fails here
- * (-1, errno ENOSPC or EFBIG), before HDF5 has written anything. A file not on HDF5's default
- * driver is left as it is (0). */
+ * (-1, errno ENOSPC, EFBIG, EDQUOT or EIO), before HDF5 has written anything. A file not on
+ * HDF5's default driver, or on a filesystem that cannot allocate ahead, is left as it is (0). */
 int hsi_h5_reserve(hid_t f, unsigned long long bytes);
 /* Gives back what hsi_h5_reserve allocated and the change did not use: the file is cut to its
  * allocated end, as HDF5 itself cuts it when closing. Call after a successful flush. */
