@@ -18,6 +18,12 @@ failing machine against the real command and checks what is left on disk:
                salvage unless nothing can be saved (salvage then copies no run either)
   legacy       the same for a file in the format before checksums (what hydroshell wrote before):
                no signal exit, no hang
+  superblock   every one-bit mutant of the 48-byte superblock of a finished file (all 384; under
+               AddressSanitizer one bit of each byte, 48): recovered by --resume, or by salvage
+               and a resume of what it saved, equal to the original; the mutant never written
+  skills       SIGKILL at random moments of salvages that work from a private copy (a file cut
+               short, a damaged superblock); the next command on the same OUT leaves no file
+               but OUT (and what is meant to stay: OUT.partial, OUT.damaged)
   kills        SIGKILL at random moments of a small batch; every trial resumes to the straight
                run's data
   signals      SIGTERM honoured within a second at 1000 modes; SIGXFSZ reported as the write
@@ -25,12 +31,13 @@ failing machine against the real command and checks what is left on disk:
   config       check linear in the runs (1e6-run sweep refused at once), the caps, @include
                relative to the including file, a directory included, messages of the CLI
 
-Usage: test_reliability.py HYDROSHELL [--kills N] [--mutants N] [--seed S]
+Usage: test_reliability.py HYDROSHELL [--kills N] [--salvage-kills N] [--mutants N] [--seed S]
 Prints PASS/FAIL lines; the counts of the trials at the end."""
 import argparse
 import hashlib
 import os
 import random
+import re
 import shutil
 import signal
 import stat
@@ -46,6 +53,7 @@ from h5content import runs_content, same
 ap = argparse.ArgumentParser()
 ap.add_argument("exe")
 ap.add_argument("--kills", type=int, default=12, help="random SIGKILL trials")
+ap.add_argument("--salvage-kills", type=int, default=16, help="random SIGKILL trials of salvage")
 ap.add_argument("--mutants", type=int, default=None, help="byte-flipped and truncated files (default 40, 20 "
                 "under AddressSanitizer)")
 ap.add_argument("--legacy", type=int, default=None, help="the same for a file in the format before checksums "
@@ -519,6 +527,131 @@ def mutants(d, n, legacy=False):
         print("  resume refused:", why.replace(base + "/", ""))
 
 
+def superblock(d):
+    """Each one-bit mutant of the superblock (version 2: 48 bytes, the last 4 its checksum) of a
+    finished shard file, which HDF5 refuses as a whole although every run behind it is intact."""
+    base = os.path.join(d, "superblock")
+    cfg = write(d, "superblock/tiny.cfg", TINY)
+    src = os.path.join(base, "src.h5")
+    run("run", cfg, "--shard", "0/1", "-o", src, "--quiet")
+    ref = content(src)
+    with open(src, "rb") as f:
+        data = f.read()
+    if not check(data[8] == 2 and ref is not None, "the file to damage has a superblock of version 2"):
+        return
+    # every bit, or (the model runs slower under AddressSanitizer) one bit of each byte, at each
+    # bit position in turn
+    bits = [8 * b + b % 8 for b in range(48)] if SANITIZED else range(384)
+    tally = {"mutants": 0, "resumed": 0, "salvaged_then_resumed": 0, "unrecoverable": 0, "input_changed": 0,
+             "copy_left": 0}
+    failures = []
+    t0 = time.time()
+    for bit in bits:
+        m = os.path.join(base, f"m{bit}.h5")
+        mutant = bytearray(data)
+        mutant[bit // 8] ^= 1 << (bit % 8)
+        with open(m, "wb") as f:
+            f.write(mutant)
+        tally["mutants"] += 1
+        res = os.path.join(base, f"res{bit}.h5")
+        shutil.copy(m, res)
+        r = run("run", cfg, "--shard", "0/1", "-o", res, "--resume", "--quiet", timeout=300)
+        why = ""
+        if r.returncode == 0 and same(ref, content(res), quiet=True):
+            tally["resumed"] += 1
+        elif r.returncode == 0:
+            why = "--resume kept changed data"
+        else:
+            sal = os.path.join(base, f"sal{bit}.h5")
+            rs = run("salvage", m, sal, timeout=120)
+            if rs.returncode == 0:
+                rr = run("run", cfg, "--shard", "0/1", "-o", sal, "--resume", "--quiet", timeout=300)
+                if rr.returncode == 0 and same(ref, content(sal), quiet=True):
+                    tally["salvaged_then_resumed"] += 1
+                else:
+                    why = f"resume of the salvaged file: exit {rr.returncode}, data differ {rr.stderr.strip()}"
+            else:
+                why = f"resume and salvage refused: {(rs.stderr.strip().splitlines() or ['(no message)'])[-1]}"
+        if why:
+            tally["unrecoverable"] += 1
+            failures.append(f"bit {bit} (byte {bit // 8}): {why}"[:220])
+        if digest(m) != hashlib.sha256(mutant).hexdigest():
+            tally["input_changed"] += 1
+            failures.append(f"bit {bit}: the damaged file was written")
+        if any(".copy" in p for p in os.listdir(base)):
+            tally["copy_left"] += 1
+        for p in os.listdir(base):
+            if p.startswith((f"m{bit}.", f"res{bit}.", f"sal{bit}.")):
+                os.unlink(os.path.join(base, p))
+    dt = time.time() - t0
+    check(tally["unrecoverable"] == 0 and tally["input_changed"] == 0 and tally["copy_left"] == 0,
+          f"{tally['mutants']} one-bit superblock mutants ({dt:.0f} s): each recovered by --resume or by salvage "
+          f"and a resume of the salvaged file, equal to the original, the mutant unchanged: {tally}")
+    for f in failures[:12]:
+        print("  " + f)
+    counts["superblock"] = tally
+    # more than one bit: the superblock zeroed (a sector lost) is rebuilt, not corrected
+    m, sal = os.path.join(base, "zeroed.h5"), os.path.join(base, "zeroed.salvaged.h5")
+    with open(m, "wb") as f:
+        f.write(bytes(48) + data[48:])
+    r = run("salvage", m, sal, timeout=120)
+    rr = run("run", cfg, "--shard", "0/1", "-o", sal, "--resume", "--quiet", timeout=300) if r.returncode == 0 else r
+    check(r.returncode == 0 and "rebuilt" in r.stderr and rr.returncode == 0 and same(ref, content(sal)),
+          "a zeroed superblock: salvage rebuilds it in its copy, every run saved, equal to the original: "
+          + r.stderr.strip()[-160:])
+
+
+def salvage_kills(d, n):
+    base = os.path.join(d, "skills")
+    cfg = write(d, "skills/tiny.cfg", TINY)
+    src = os.path.join(base, "src.h5")
+    run("run", cfg, "--shard", "0/1", "-o", src, "--quiet")
+    with open(src, "rb") as f:
+        data = f.read()
+    # the inputs salvage reads from a private copy beside OUT: one cut short, one whose root group
+    # address has a flipped bit
+    cut, sup = os.path.join(base, "cut.h5"), os.path.join(base, "super.h5")
+    with open(cut, "wb") as f:
+        f.write(data[: len(data) * 3 // 4])
+    with open(sup, "wb") as f:
+        f.write(data[:36] + bytes([data[36] ^ 0x10]) + data[37:])
+    t0 = time.time()
+    run("salvage", cut, os.path.join(base, "timed.h5"))
+    span = time.time() - t0
+    os.unlink(os.path.join(base, "timed.h5"))
+    rng = random.Random(ARGS.seed + 2)
+    tally = {"trials": 0, "finished_before_kill": 0, "left_by_kill": 0, "next_failed": 0, "stray_after": 0}
+    for i in range(n):
+        bad = cut if i % 2 == 0 else sup
+        out = os.path.join(base, f"s{i}.h5")
+        p = subprocess.Popen([EXE, "salvage", bad, out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(rng.uniform(0.0, span * 1.05))
+        p.kill()
+        p.wait()
+        tally["trials"] += 1
+        tally["finished_before_kill"] += os.path.exists(out)
+        tally["left_by_kill"] += any(".new" in x for x in os.listdir(base) if x.startswith(f"s{i}."))
+        # the next command on OUT: salvage again, or a batch resuming it
+        nxt = "salvage" if i % 4 < 2 else "--resume"
+        if nxt == "salvage":
+            r = run("salvage", bad, out, "--force", timeout=120)
+        else:
+            r = run("run", cfg, "--shard", "0/1", "-o", out, "--resume", "--quiet", timeout=300)
+        tally["next_failed"] += r.returncode != 0
+        family = [x for x in os.listdir(base) if x.startswith(f"s{i}.")]
+        stay = re.compile(re.escape(f"s{i}.h5") + r"(\.partial)?(\.damaged(\.\d+)?)?")
+        stray = [x for x in family if not stay.fullmatch(x)]
+        if stray or r.returncode != 0:
+            tally["stray_after"] += bool(stray)
+            check(False, f"salvage of {os.path.basename(bad)} killed (trial {i}), then {nxt}: exit {r.returncode}, left {stray} {r.stderr.strip()[-160:]}")
+        for x in family:
+            os.unlink(os.path.join(base, x))
+    check(tally["stray_after"] == 0 and tally["next_failed"] == 0,
+          f"{n} random SIGKILLs of salvage ({span * 1e3:.0f} ms straight), each followed by a command on the same "
+          f"OUT: no file left but OUT: {tally}")
+    counts["salvage_kills"] = tally
+
+
 def kills(d, n, ref_dir):
     base = os.path.join(d, "kills")
     cfg = write(d, "kills/tiny.cfg", TINY)
@@ -693,6 +826,8 @@ def main():
                          ("resume", lambda: resume(d)), ("merge", lambda: merge(d)),
                          ("repair", lambda: repair(d, tiny_ref)), ("mutants", lambda: mutants(d, ARGS.mutants)),
                          ("legacy", lambda: mutants(d, ARGS.legacy, legacy=True)),
+                         ("superblock", lambda: superblock(d)),
+                         ("skills", lambda: salvage_kills(d, ARGS.salvage_kills)),
                          ("kills", lambda: kills(d, ARGS.kills, d)), ("signals", lambda: signals(d)),
                          ("config", lambda: config(d)), ("messages", lambda: messages(d))):
             if want(name):

@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,6 +103,109 @@ unsigned long long hsi_h5_recorded_eof(const char *path)
     else
         return 0;
     return le64(b + at);
+}
+
+/* Jenkins' lookup3 (hashlittle), byte by byte as HDF5 computes the checksum of its 1.8 format
+ * metadata (H5_checksum_lookup3): the words little-endian whatever the machine. */
+#define ROT(x, k) (((x) << (k)) ^ ((x) >> (32 - (k))))
+static uint32_t lookup3(const unsigned char *k, size_t length)
+{
+    uint32_t a, b, c;
+    a = b = c = 0xdeadbeefu + (uint32_t)length;
+    for (; length > 12; length -= 12, k += 12) {
+        a += (uint32_t)k[0] | (uint32_t)k[1] << 8 | (uint32_t)k[2] << 16 | (uint32_t)k[3] << 24;
+        b += (uint32_t)k[4] | (uint32_t)k[5] << 8 | (uint32_t)k[6] << 16 | (uint32_t)k[7] << 24;
+        c += (uint32_t)k[8] | (uint32_t)k[9] << 8 | (uint32_t)k[10] << 16 | (uint32_t)k[11] << 24;
+        a -= c, a ^= ROT(c, 4), c += b;
+        b -= a, b ^= ROT(a, 6), a += c;
+        c -= b, c ^= ROT(b, 8), b += a;
+        a -= c, a ^= ROT(c, 16), c += b;
+        b -= a, b ^= ROT(a, 19), a += c;
+        c -= b, c ^= ROT(b, 4), b += a;
+    }
+    if (length == 0) return c;
+    uint32_t w[3] = {a, b, c};
+    for (size_t i = 0; i < length; i++) w[i / 4] += (uint32_t)k[i] << (8 * (i % 4));
+    a = w[0], b = w[1], c = w[2];
+    c ^= b, c -= ROT(b, 14);
+    a ^= c, a -= ROT(c, 11);
+    b ^= a, b -= ROT(a, 25);
+    c ^= b, c -= ROT(b, 16);
+    a ^= c, a -= ROT(c, 4);
+    b ^= a, b -= ROT(a, 14);
+    c ^= b, c -= ROT(b, 24);
+    return c;
+}
+#undef ROT
+
+static uint32_t le32(const unsigned char *b)
+{
+    return (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
+}
+
+static const unsigned char h5_signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+
+/* 1 if b is a superblock of version 2 or 3 as HDF5 1.10 reads one of a file of `size` bytes
+ * written without a user block: 8-byte addresses and lengths, base address 0, its root group
+ * header (and extension, if any) past it and within the file, its checksum right. The EOF it
+ * records may exceed size (a file cut short). */
+static int superblock_sound(const unsigned char *b, unsigned long long size)
+{
+    const unsigned long long base = le64(b + 12), ext = le64(b + 20), eof = le64(b + 28), root = le64(b + 36);
+    return memcmp(b, h5_signature, 8) == 0 && (b[8] == 2 || b[8] == 3) && b[9] == 8 && b[10] == 8 &&
+           (b[11] & ~7u) == 0 && base == 0 && root >= HSI_H5_SUPERBLOCK && root < size && root < eof &&
+           (ext == ~0ull || (ext >= HSI_H5_SUPERBLOCK && ext < size && ext < eof)) && lookup3(b, 44) == le32(b + 44);
+}
+
+int hsi_h5_superblock_repair(const char *path, unsigned char sb[HSI_H5_SUPERBLOCK], unsigned long long *eof)
+{
+    *eof = 0;
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) return 0;
+    struct stat st;
+    unsigned char b[HSI_H5_SUPERBLOCK + 4];
+    const int got = fstat(fileno(f), &st) == 0 && fread(b, 1, sizeof b, f) == sizeof b;
+    long long root_at = -1; /* where the stored root address points, if inside the file */
+    unsigned char at_root[4] = {0}, at_end[4] = {0};
+    const unsigned long long size = got ? (unsigned long long)st.st_size : 0;
+    if (got && le64(b + 36) < size - 4 && fseek(f, (long)le64(b + 36), SEEK_SET) == 0 && fread(at_root, 1, 4, f) == 4)
+        root_at = (long long)le64(b + 36);
+    memcpy(at_end, b + HSI_H5_SUPERBLOCK, 4);
+    fclose(f);
+    /* a superblock whose checksum is right is what was written: the damage is elsewhere */
+    if (!got || (memcmp(b, h5_signature, 8) == 0 && (b[8] == 2 || b[8] == 3) && lookup3(b, 44) == le32(b + 44)))
+        return 0;
+    /* one bit wrong: the checksum tells which (a false match has odds of 384 in 2^32) */
+    for (int bit = 0; bit < 8 * HSI_H5_SUPERBLOCK; bit++) {
+        memcpy(sb, b, HSI_H5_SUPERBLOCK);
+        sb[bit / 8] ^= (unsigned char)(1u << (bit % 8));
+        if (superblock_sound(sb, size)) {
+            *eof = le64(sb + 28);
+            return 1;
+        }
+    }
+    /* more damage: rebuilt from what hydroshell's files hold, but never for the format before
+     * 1.8, which carries no checksum by which HDF5 could refuse a wrong guess */
+    if (memcmp(b, h5_signature, 8) == 0 && (b[8] == 0 || b[8] == 1)) return 0;
+    unsigned long long root;
+    if (root_at >= HSI_H5_SUPERBLOCK && memcmp(at_root, "OHDR", 4) == 0)
+        root = (unsigned long long)root_at;
+    else if (memcmp(at_end, "OHDR", 4) == 0)
+        root = HSI_H5_SUPERBLOCK; /* where HDF5 puts the root group of a file without extension */
+    else
+        return 0;
+    memset(sb, 0, HSI_H5_SUPERBLOCK);
+    memcpy(sb, h5_signature, 8);
+    sb[8] = 2, sb[9] = 8, sb[10] = 8;
+    for (int i = 0; i < 8; i++) {
+        sb[20 + i] = 0xff; /* no extension */
+        sb[28 + i] = (unsigned char)(size >> (8 * i));
+        sb[36 + i] = (unsigned char)(root >> (8 * i));
+    }
+    const uint32_t sum = lookup3(sb, 44);
+    for (int i = 0; i < 4; i++) sb[44 + i] = (unsigned char)(sum >> (8 * i));
+    *eof = size;
+    return 2;
 }
 
 long long hsi_h5_heap_trap(const char *path, int fix)

@@ -41,6 +41,16 @@ long long hsi_h5_heap_trap(const char *path, int fix);
  * block), or 0 if it is no HDF5 file or cannot be read: more than the file's size is a file
  * cut short, which HDF5 refuses to open. */
 unsigned long long hsi_h5_recorded_eof(const char *path);
+/* The superblock of the checksummed format (version 2 or 3) takes this many bytes at the
+ * start of the file. */
+#define HSI_H5_SUPERBLOCK 48
+/* A damaged superblock of path (one HDF5 refuses: its checksum wrong), repaired into sb (the
+ * file is only read): 1 where one flipped bit is found by the checksum, 2 where it is rebuilt
+ * (version 2, no extension, the EOF at the file's size, the root group header where the
+ * damaged superblock points or right after it, a new checksum), 0 where the superblock is sound
+ * or cannot be repaired. Only a guess, for a private copy that HDF5 then verifies (every object
+ * header it reads carries its own checksum). *eof receives the repaired EOF address. */
+int hsi_h5_superblock_repair(const char *path, unsigned char sb[HSI_H5_SUPERBLOCK], unsigned long long *eof);
 /* The superblock's version (0 or 1: the format before 1.8, with no checksum on any metadata;
  * hydroshell writes 2), or -1 if path is no HDF5 file (no user block) or cannot be read. */
 int hsi_h5_superblock_version(const char *path);

@@ -111,6 +111,19 @@ static int numbered(const char *s, int at_least)
     return *s == '\0' && groups >= at_least;
 }
 
+/* The one grammar of what a process leaves beside OUT when it is killed: a suffix and the least
+ * number of "." digit groups after it (the pid; a rank before it). What must stay is matched by
+ * none: OUT, OUT.partial, OUT.damaged and OUT.damaged.<k> (a resume's keep), the lock file. */
+static const struct {
+    const char *suffix;
+    int groups;
+} leftovers[] = {
+    {HSI_SUFFIX_SCRATCH, 0},        /* a batch's: OUT.scratch of old, .<pid>, .<rank>.<pid> */
+    {".partial" HSI_SUFFIX_NEW, 1}, /* a new OUT.partial being written whole */
+    {HSI_SUFFIX_NEW, 1},            /* merge's and salvage's new OUT */
+    {HSI_SUFFIX_COPY, 1},           /* salvage's repaired copy of its input, as large as it */
+};
+
 void hsi_lock_clean(const char *out)
 {
     const char *slash = strrchr(out, '/');
@@ -126,9 +139,11 @@ void hsi_lock_clean(const char *out)
     for (struct dirent *e; (e = readdir(d)) != NULL;) {
         if (strncmp(e->d_name, base, nb) != 0) continue;
         const char *tail = e->d_name + nb;
-        const int stale = (strncmp(tail, ".scratch", 8) == 0 && numbered(tail + 8, 0)) ||
-                          (strncmp(tail, ".partial.new", 12) == 0 && numbered(tail + 12, 1)) ||
-                          (strncmp(tail, ".new", 4) == 0 && numbered(tail + 4, 1));
+        int stale = 0;
+        for (size_t i = 0; !stale && i < sizeof leftovers / sizeof *leftovers; i++) {
+            const size_t n = strlen(leftovers[i].suffix);
+            stale = strncmp(tail, leftovers[i].suffix, n) == 0 && numbered(tail + n, leftovers[i].groups);
+        }
         if (!stale) continue;
         char p[8192];
         snprintf(p, sizeof p, "%s%s", dir, e->d_name);

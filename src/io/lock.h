@@ -19,9 +19,17 @@ int hsi_lock_take(const char *out, hsi_lock **lock, char *msg, size_t msglen);
 /* Removes the lock file and lets go (NULL allowed). */
 void hsi_lock_release(hsi_lock *lock);
 
+/* The suffixes of the files a process makes beside OUT for itself (hsi_own_path adds its pid):
+ * its scratch file, a new OUT or OUT.partial being written, salvage's repaired copy of its
+ * input. hsi_lock_clean's table is where each is matched. */
+#define HSI_SUFFIX_SCRATCH ".scratch"
+#define HSI_SUFFIX_NEW ".new"
+#define HSI_SUFFIX_COPY ".new.copy"
+
 /* Removes, from the folder of `out`, what earlier processes on it left when they were killed:
- * scratch files (OUT.scratch, OUT.scratch.<pid>, OUT.scratch.<rank>.<pid>) and unfinished new
- * files (OUT.partial.new.<pid>, OUT.new.<pid>). Only with the lock held. */
+ * scratch files (OUT.scratch, OUT.scratch.<pid>, OUT.scratch.<rank>.<pid>), unfinished new
+ * files (OUT.partial.new.<pid>, OUT.new.<pid>) and salvage's copies (OUT.new.copy.<pid>).
+ * Only with the lock held. */
 void hsi_lock_clean(const char *out);
 
 /* The names this process gives its own files: OUT + suffix + "." + pid (malloc'd). */

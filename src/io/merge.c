@@ -139,7 +139,7 @@ int hs_output_merge(const char *out, const char *const *inputs, size_t n, int fo
     if (!s) s = verify_owned(in, owner, msg, msglen);
     /* written beside the output under this process's name, renamed over it when whole: a
      * replaced output stays as it was until then, and no input is ever removed */
-    char *tmp = s ? NULL : hsi_own_path(out, ".new");
+    char *tmp = s ? NULL : hsi_own_path(out, HSI_SUFFIX_NEW);
     if (!s && tmp == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     if (!s) s = write_merged(tmp, in, owner, msg, msglen);
     if (!s && rename(tmp, out)) {

@@ -65,26 +65,33 @@ void hs_salvage_report_free(hs_salvage_report *rep)
 }
 
 /* What HDF5 cannot open or would loop on, repaired in a copy beside out (malloc'd name; NULL
- * if path needs no repair or the copy fails), the input itself never touched: a file cut
- * short (a full disk, an interrupted copy), which HDF5 refuses as a whole although what lies
- * before the cut may be intact, is padded with zeros to its recorded length (whatever the cut
- * took then fails its checksum); a global heap collection HDF5 would read forever is made
- * free space (the strings in it are lost, and reported so). note receives what was done. */
+ * if path needs no repair or the copy fails), the input itself never touched: a damaged
+ * superblock, which makes HDF5 refuse the whole file although every run behind it may be
+ * intact, is repaired (hsi_h5_superblock_repair: HDF5 then checks each object header it reads
+ * against its own checksum); a file cut short (a full disk, an interrupted copy), which HDF5
+ * refuses as a whole although what lies before the cut may be intact, is padded with zeros to
+ * its recorded length (whatever the cut took then fails its checksum); a global heap
+ * collection HDF5 would read forever is made free space (the strings in it are lost, and
+ * reported so). note receives what was done. */
 static char *private_copy(const char *path, const char *out, char *note, size_t len)
 {
     struct stat sb;
     if (stat(path, &sb) != 0) return NULL;
-    const unsigned long long eof = hsi_h5_recorded_eof(path);
+    unsigned char super[HSI_H5_SUPERBLOCK];
+    unsigned long long eof;
+    const int fixed = hsi_h5_superblock_repair(path, super, &eof);
+    if (!fixed) eof = hsi_h5_recorded_eof(path);
     /* a recorded length far beyond the file is a damaged superblock, not a cut: no padding to it */
     const unsigned long long size = (unsigned long long)sb.st_size;
     const int cut = eof > size && eof <= 64 * size + ((unsigned long long)64 << 20);
     const long long trap = hsi_h5_heap_trap(path, 0);
-    if (!cut && trap < 0) return NULL;
-    char *copy = hsi_own_path(out, ".new.copy");
+    if (!fixed && !cut && trap < 0) return NULL;
+    char *copy = hsi_own_path(out, HSI_SUFFIX_COPY);
     FILE *from = copy ? fopen(path, "rb") : NULL, *to = from ? fopen(copy, "wb") : NULL;
     int ok = to != NULL;
     char buf[65536];
     for (size_t n; ok && (n = fread(buf, 1, sizeof buf, from)) > 0;) ok = fwrite(buf, 1, n, to) == n;
+    if (ok && fixed) ok = fseek(to, 0, SEEK_SET) == 0 && fwrite(super, 1, sizeof super, to) == sizeof super;
     if (to && fclose(to) != 0) ok = 0;
     if (from) fclose(from);
     if (ok && cut) ok = truncate(copy, (off_t)eof) == 0;
@@ -94,14 +101,19 @@ static char *private_copy(const char *path, const char *out, char *note, size_t 
         free(copy);
         return NULL;
     }
-    if (cut)
-        snprintf(note, len, "%s is cut short (%lld of %llu bytes): read from a copy padded to its length", path,
-                 (long long)sb.st_size, eof);
-    else
-        snprintf(note, len,
-                 "%s: its global heap is damaged at byte %lld: read from a copy where that part is "
-                 "dropped",
-                 path, trap);
+    size_t used = 0;
+    note[0] = '\0';
+    if (fixed)
+        used += (size_t)snprintf(note, len, "%s: its superblock is damaged (%s): read from a copy with it repaired",
+                                 path, fixed == 1 ? "one bit, found by its checksum" : "rebuilt");
+    if (cut && used < len)
+        used += (size_t)snprintf(note + used, len - used,
+                                 "%s%s is cut short (%lld of %llu bytes): read from a copy padded to its length",
+                                 used ? "; " : "", path, (long long)sb.st_size, eof);
+    if (trap >= 0 && used < len)
+        snprintf(note + used, len - used,
+                 "%s%s: its global heap is damaged at byte %lld: read from a copy where that part is dropped",
+                 used ? "; " : "", path, trap);
     return copy;
 }
 
@@ -134,7 +146,7 @@ int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_rep
     }
     hsi_scan sc = {0};
     if (!s) s = hsi_results_scan(r, &sc, msg, msglen);
-    char *tmp = s ? NULL : hsi_own_path(out, ".new");
+    char *tmp = s ? NULL : hsi_own_path(out, HSI_SUFFIX_NEW);
     if (!s && tmp == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     if (!s) {
         if (r->config == NULL) {
