@@ -75,7 +75,7 @@ void hs_batch_mpi_finalize(void) { MPI_Finalize(); }
 static char *scratch_of(const char *out, int rank, long pid)
 {
     char suffix[48];
-    snprintf(suffix, sizeof suffix, ".scratch.%d.%ld", rank, pid);
+    snprintf(suffix, sizeof suffix, HSI_SUFFIX_SCRATCH ".%d.%ld", rank, pid);
     return hsi_batch_path(out, suffix);
 }
 
