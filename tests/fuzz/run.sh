@@ -25,6 +25,12 @@ else
   "$exe" run "$work/s.cfg" --shard 0/1 -o "$corpus/seed-shard.h5" --quiet >/dev/null 2>&1
   "$exe" run "$work/s.cfg" -o "$corpus/seed-plain.h5" --quiet >/dev/null 2>&1
   "$exe" run "$work/s.cfg" --only r -o "$corpus/seed-one.h5" --quiet >/dev/null 2>&1
+  # the shard with a damaged superblock, which salvage repairs in its copy: one bit (the root
+  # group's address 0x30 made 0x20) and all 48 bytes zeroed
+  cp "$corpus/seed-shard.h5" "$corpus/seed-super-bit.h5"
+  printf '\x20' | dd of="$corpus/seed-super-bit.h5" bs=1 seek=36 conv=notrunc status=none
+  cp "$corpus/seed-shard.h5" "$corpus/seed-super-zero.h5"
+  dd if=/dev/zero of="$corpus/seed-super-zero.h5" bs=48 count=1 conv=notrunc status=none
   rm -rf "$work"
   dict=()
 fi
