@@ -24,17 +24,9 @@ import re
 import sys
 from collections import defaultdict
 
-# Circles the sources have today, reported but not failed with --allow-known until they are
-# broken up; anything new fails. Each pair shares one private header that declares functions of
-# both files.
-KNOWN = {
-    ("src/io/config.c", "src/io/config_maps.c"),  # config_impl.h: the reader's layers / the maps' reader
-    ("src/io/isolate.c", "src/io/results.c"),  # output_impl.h: the child-process reading / the reader
-    # run_impl.h: run.c's table of steppers names each integrator, each calls back run.c's hsi_run_*
-    ("src/core/integrate_cvode.c", "src/core/run.c"),
-    ("src/core/integrate_exponential.c", "src/core/run.c"),
-    ("src/core/integrate_rk4.c", "src/core/run.c"),
-}
+# Circles allowed with --allow-known while one is being broken up (pairs of .c files); none
+# today: the tree has no circle, and lint fails on any.
+KNOWN = set()
 LAYERS = ("core", "io", "cli")  # each may include only its own headers and those before it
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 IDENT = re.compile(r"[A-Za-z_]\w*")

@@ -2,8 +2,7 @@
 # Static checks of the sources, one PASS or FAIL line each (run by the test suite, suite
 # "lint"): cppcheck finds nothing in src/, tests/ and benchmarks/, every C source is laid
 # out as .clang-format says (apply it with `clang-format -i FILE`), and src/ has no include
-# circle or upward include beyond the known ones (scripts/include_graph.py --allow-known: the
-# known circles are printed, not failed, until they are broken up).
+# circle and no upward include (scripts/include_graph.py).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -26,9 +25,8 @@ else
   echo "FAIL clang-format: ${#unformatted[@]} files differ from .clang-format (clang-format -i FILE): ${unformatted[*]}"
   status=1
 fi
-if out=$(/usr/bin/python3 scripts/include_graph.py --allow-known --quiet 2>&1); then
-  echo "PASS include graph: no new circle, no upward include ($(echo "$out" | tail -n 1))"
-  echo "$out" | grep -v '^ ' | sed '$d' | sed 's/^/  /'
+if out=$(/usr/bin/python3 scripts/include_graph.py --quiet 2>&1); then
+  echo "PASS include graph: no circle, no upward include ($(echo "$out" | tail -n 1))"
 else
   echo "FAIL include graph (scripts/include_graph.py):"
   echo "$out"

@@ -37,6 +37,10 @@ test('integrate', integrate, suite : 'integration', timeout : 900)
 modal_test = executable('test_modal', 'test_modal.c', dependencies : [hydroshell_dep],
   include_directories : include_directories('../src/core'))
 test('modal', modal_test, suite : 'unit')
+# The table of integrators: complete, each under its own name (a private header of src/core/).
+steppers_test = executable('test_steppers', 'test_steppers.c', dependencies : [hydroshell_dep],
+  include_directories : include_directories('../src/core'))
+test('steppers', steppers_test, suite : 'unit')
 
 # Config files, results files, batches (the I/O layer; its private headers for the key table).
 config_test = executable('test_config', 'test_config.c', dependencies : [hydroshell_io_dep],

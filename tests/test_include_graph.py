@@ -3,8 +3,8 @@
 files (each using what the other defines through the other's header) is reported and fails,
 --allow-known too; an include without a use is no circle; a core file including an io header
 and an io file including a cli header are upward includes that fail; a clean tree passes with
-its edge list and module summary; this tree's known circles are found, and pass only with
---allow-known. Prints PASS/FAIL lines.
+its edge list and module summary; this tree has no circle and no upward include. Prints
+PASS/FAIL lines.
 
 Usage: test_include_graph.py"""
 import os
@@ -105,13 +105,8 @@ def main():
               + why(r, out, ok))
 
         r, out = graph("--quiet")
-        ok = r.returncode == 1 and "circle: src/io/config.c <-> src/io/config_maps.c" in out and \
-            "circle: src/io/isolate.c <-> src/io/results.c" in out
-        check(ok, "this tree: the known circles config.c <-> config_maps.c and isolate.c <-> results.c are "
-                  "found, exit 1" + why(r, out, ok))
-        r, out = graph("--quiet", "--allow-known")
-        ok = r.returncode == 0 and "known circle (allowed): src/io/config.c <-> src/io/config_maps.c" in out
-        check(ok, "this tree with --allow-known: the known circles reported as allowed, exit 0" + why(r, out, ok))
+        ok = r.returncode == 0 and "0 circles" in out and "0 upward includes" in out
+        check(ok, "this tree: no circle, no upward include, exit 0" + why(r, out, ok))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print(f"include_graph: {results['passed']} passed, {results['failed']} failed")

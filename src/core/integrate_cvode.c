@@ -242,4 +242,4 @@ static void resolve_cvode(hs_run_options *o, const hs_nondim *nd, const hs_model
     o->rk4_step = 0.0;
 }
 
-const hsi_stepper hsi_stepper_cvode = {.resolve = resolve_cvode, .run = run_cvode};
+const hsi_stepper hsi_stepper_cvode = {.name = "cvode", .resolve = resolve_cvode, .run = run_cvode};

@@ -642,4 +642,4 @@ static int check_exponential(const hs_run_options *o, const hs_nondim *nd, const
 }
 
 const hsi_stepper hsi_stepper_exponential = {
-    .resolve = resolve_exponential, .check = check_exponential, .run = run_exponential};
+    .name = "exponential", .resolve = resolve_exponential, .check = check_exponential, .run = run_exponential};

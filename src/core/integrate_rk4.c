@@ -197,4 +197,4 @@ static int check_rk4(const hs_run_options *o, const hs_nondim *nd, const hs_mode
     return HS_SUCCESS;
 }
 
-const hsi_stepper hsi_stepper_rk4 = {.resolve = resolve_rk4, .check = check_rk4, .run = run_rk4};
+const hsi_stepper hsi_stepper_rk4 = {.name = "rk4", .resolve = resolve_rk4, .check = check_rk4, .run = run_rk4};

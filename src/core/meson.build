@@ -12,6 +12,7 @@ hydroshell_sources = files(
   'names.c',
   'wagner.c',
   'run.c',
+  'run_context.c',
   'integrate_cvode.c',
   'integrate_rk4.c',
   'oscillator.c',

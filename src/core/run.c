@@ -8,12 +8,18 @@
 #include "run_impl.h"
 
 /* The integrators, by their enum value: adding one is a file, a row here and an entry in
- * HS_INTEGRATOR_LIST (names.h). */
+ * HS_INTEGRATOR_LIST (names.h), whose name the stepper carries too (a test holds the table
+ * complete and each row under its own name: hsi_stepper_of). */
 static const hsi_stepper *const steppers[HS_INTEGRATOR_COUNT] = {
     [HS_INTEGRATOR_CVODE] = &hsi_stepper_cvode,
     [HS_INTEGRATOR_RK4] = &hsi_stepper_rk4,
     [HS_INTEGRATOR_EXPONENTIAL] = &hsi_stepper_exponential,
 };
+
+const hsi_stepper *hsi_stepper_of(hs_integrator integrator)
+{
+    return (unsigned)integrator < HS_INTEGRATOR_COUNT ? steppers[integrator] : NULL;
+}
 
 hs_run_options hs_run_options_default(void)
 {
@@ -69,7 +75,7 @@ void hs_run_options_resolve(hs_run_options *o, const hs_nondim *nd, const hs_mod
 /* The checks every integrator shares; the stepper's own follow. */
 static int check_common(const hs_run_options *o, const hs_model_options *mo, const char **f, char *msg, size_t len)
 {
-    if ((unsigned)o->integrator >= HS_INTEGRATOR_COUNT)
+    if (hsi_stepper_of(o->integrator) == NULL)
         return hs_check_fail("integrator", f, msg, len, "unknown integrator %d", (int)o->integrator);
     if ((unsigned)o->method >= HS_METHOD_COUNT)
         return hs_check_fail("method", f, msg, len, "unknown method %d", (int)o->method);
@@ -138,87 +144,6 @@ int hs_run_options_check(const hs_run_options *opt, const hs_nondim *nd, const h
     return s;
 }
 
-int hsi_run_interrupted(hsi_run_ctx *ctx)
-{
-    if (ctx->opt->interrupt && *ctx->opt->interrupt) ctx->interrupted = 1;
-    return ctx->interrupted;
-}
-
-int hsi_run_sample(hsi_run_ctx *ctx, double t, const double *y)
-{
-    ctx->last_sample = t;
-    if (ctx->obs == NULL) return 0;
-    if (hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
-    if (ctx->obs(ctx->obs_ctx, t, y, ctx->m)) {
-        ctx->observer_stopped = 1;
-        return 1;
-    }
-    return 0;
-}
-
-static double snapshot_time(const hsi_run_ctx *ctx)
-{
-    const hs_run_options *o = ctx->opt;
-    return ctx->next_snapshot < o->n_snapshot_times ? o->snapshot_times[ctx->next_snapshot] : (double)HUGE_VAL;
-}
-
-int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y)
-{
-    const int sample = t == ctx->next_sample_grid, snapshot = t == snapshot_time(ctx);
-    if (sample && hsi_run_sample(ctx, t, y)) return 1;
-    if (snapshot && ctx->opt->snapshot_observer) {
-        /* a sample taken here has already put the model at (t, y) */
-        if (!(sample && ctx->obs) && hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
-        if (ctx->opt->snapshot_observer(ctx->obs_ctx, t, y, ctx->m)) {
-            ctx->observer_stopped = 1;
-            return 1;
-        }
-    }
-    if (sample) {
-        /* k * interval rather than repeated addition, so the grid does not drift */
-        ctx->next_sample_grid = (floor(t / ctx->sample_interval + 0.5) + 1.0) * ctx->sample_interval;
-    }
-    while (snapshot_time(ctx) <= t) ctx->next_snapshot++;
-    ctx->next_out = fmin(ctx->next_sample_grid, snapshot_time(ctx));
-    return 0;
-}
-
-void hsi_run_note_gap(hsi_run_ctx *ctx, double lowest)
-{
-    if (lowest < ctx->min_gap) ctx->min_gap = lowest;
-}
-
-void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double t, const double *yt, double *y)
-{
-    static const struct {
-        int root;
-        hs_event_kind kind;
-    } order[] = {{HS_ROOT_BOTTOM, HS_EVENT_BOTTOM},
-                 {HS_ROOT_REVERSAL, HS_EVENT_REVERSAL},
-                 {HS_ROOT_JET, HS_EVENT_JET_BREAKDOWN},
-                 {HS_ROOT_VALIDITY, HS_EVENT_VALIDITY}};
-    if (yt != y) memcpy(y, yt, ctx->n * sizeof *y);
-    hs_event e = {.kind = kind, .t = t};
-    if (found == NULL) {
-        ctx->res->end = e;
-        return;
-    }
-    e.kind = HS_EVENT_NONE;
-    for (size_t i = 0; i < sizeof order / sizeof order[0]; i++)
-        if (found[order[i].root]) {
-            e.kind = order[i].kind;
-            break;
-        }
-    if (hs_model_kinematics(ctx->m, t, y) == HS_SUCCESS) {
-        double xm, H;
-        hs_model_gap_minimum(ctx->m, &xm, &H);
-        if (H < ctx->min_gap) ctx->min_gap = H;
-        e.x = e.kind == HS_EVENT_BOTTOM ? xm : hs_model_flow(ctx->m)->c;
-    }
-    e.theta = e.x / hs_model_nondim(ctx->m)->R;
-    ctx->res->end = e;
-}
-
 /* The paper's regimes (abstract, section 7): the wetting stops (U_c falls through 0) both when
  * the shell "does not enter the water" and when it "penetrates the liquid, but the size of the
  * contact region decreases before the shell reaches the bottom"; what tells them apart is how
@@ -243,28 +168,6 @@ static double wall_now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* The context of a run from the resolved options: the sample grid and snapshot cursor start
- * after t0. */
-static hsi_run_ctx context_for(hs_model *m, const hs_run_options *o, double sample_interval, hs_observer obs,
-                               void *obs_ctx, hs_run_result *res)
-{
-    hsi_run_ctx ctx = {
-        .m = m,
-        .opt = o,
-        .obs = obs,
-        .obs_ctx = obs_ctx,
-        .sample_interval = sample_interval,
-        .next_sample_grid =
-            sample_interval > 0.0 ? (floor(o->t0 / sample_interval) + 1.0) * sample_interval : (double)HUGE_VAL,
-        .n = hs_model_layout(m).size,
-        .res = res,
-        .min_gap = (double)HUGE_VAL,
-    };
-    while (snapshot_time(&ctx) <= o->t0) ctx.next_snapshot++;
-    ctx.next_out = fmin(ctx.next_sample_grid, snapshot_time(&ctx));
-    return ctx;
 }
 
 /* After the stepper: the observer's verdict, the regime, the final sample and the message. */
@@ -298,7 +201,7 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     if (s) return s;
     if (!(sample_interval >= 0.0))
         return hs_error(res->message, sizeof res->message, HS_EINVAL, "sample interval must be >= 0");
-    hsi_run_ctx ctx = context_for(m, o, sample_interval, obs, obs_ctx, res);
+    hsi_run_ctx ctx = hsi_run_context(m, o, sample_interval, obs, obs_ctx, res);
     ctx.work = malloc(ctx.n * sizeof *ctx.work);
     if (ctx.work == NULL) return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
     if (o->y0)

@@ -1,6 +1,6 @@
-/* Shared by the integrators (private): the run context, sampling, the end of a run and the
- * stepper vtable. Every integrator is one file defining one hsi_stepper, listed in the table
- * of run.c under its enum value (names.h). */
+/* Shared by the integrators (private): the run context (run_context.c), sampling, the end of
+ * a run and the stepper vtable. Every integrator is one file defining one hsi_stepper, listed
+ * in the table of run.c under its enum value (names.h). */
 #ifndef HYDROSHELL_RUN_IMPL_H
 #define HYDROSHELL_RUN_IMPL_H
 
@@ -31,6 +31,7 @@ typedef struct hsi_run_ctx {
  * res->message; y receives the final state. run returns HS_SUCCESS when the run was carried
  * out (whatever its ending) or HS_ENOMEM. */
 typedef struct hsi_stepper {
+    const char *name; /* its value of solver.integrator, as HS_INTEGRATOR_LIST names it */
     void (*resolve)(hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo);
     int (*check)(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo, const char **field,
                  char *msg, size_t msglen);
@@ -40,6 +41,14 @@ typedef struct hsi_stepper {
 extern const hsi_stepper hsi_stepper_cvode;
 extern const hsi_stepper hsi_stepper_rk4;
 extern const hsi_stepper hsi_stepper_exponential;
+
+/* The stepper of an integrator (NULL: none, or not an integrator). */
+const hsi_stepper *hsi_stepper_of(hs_integrator integrator);
+
+/* The context of a run from the resolved options: the sample grid and snapshot cursor start
+ * after t0 (ctx.work is the caller's to allocate). */
+hsi_run_ctx hsi_run_context(hs_model *m, const hs_run_options *o, double sample_interval, hs_observer obs,
+                            void *obs_ctx, hs_run_result *res);
 
 /* 1 (and the run marked interrupted) once opt->interrupt is set: every integrator polls it at
  * each step and before each right-hand side, and stops as on a failure when it is 1. */

@@ -301,14 +301,33 @@ static int write_group(hid_t file, const hsi_map_report *rep)
     return s;
 }
 
+/* What /maps/<name>/ may add to the file, reserved before it is written (hsi_h5_reserve): per
+ * point its coordinates and outcomes (doubles) and its run name and regime (strings), per
+ * boundary cell both corners of every axis, and room for the group's own metadata. */
+static unsigned long long map_bytes(const hsi_map_report *rep)
+{
+    const unsigned long long axes = (unsigned long long)(rep->m->n_axes + rep->m->n_over);
+    const unsigned long long cells = rep->result ? rep->result->n_cells : 0;
+    const unsigned long long lines = rep->lines ? hs_map_lines(rep->m) : 0;
+    return rep->n_rec * (8 * (axes + 8) + 2 * HS_NAME_MAX) + cells * 16 * axes + lines * (8 * (axes + 4) + 4 * 64) +
+           ((unsigned long long)128 << 10);
+}
+
 int hsi_map_write(const char *partial, const hsi_map_report *rep, char *msg, size_t msglen)
 {
     hid_t f = hsi_h5_open(partial, 1, msg, msglen);
     if (f < 0) return HS_EINVAL;
     errno = 0;
+    /* a full disk must stop the write before HDF5 starts it (h5util.h) */
+    if (hsi_h5_reserve(f, map_bytes(rep))) {
+        const int s = hsi_h5_fail(msg, msglen, "cannot write the map", partial);
+        H5Fclose(f);
+        return s;
+    }
     const int bad = write_group(f, rep) || H5Fflush(f, H5F_SCOPE_GLOBAL) < 0;
     int s = bad ? hsi_h5_fail(msg, msglen, "cannot write the map", partial) : HS_SUCCESS;
-    if (f >= 0 && H5Fclose(f) < 0 && !s) s = hsi_h5_fail(msg, msglen, "cannot finish the map", partial);
+    if (!bad) hsi_h5_release(f);
+    if (H5Fclose(f) < 0 && !s) s = hsi_h5_fail(msg, msglen, "cannot finish the map", partial);
     return s;
 }
 

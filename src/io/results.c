@@ -96,8 +96,10 @@ static void rehearse_run(void *ctx, size_t i)
 static void rehearse_close(void *ctx)
 {
     rehearsal *h = ctx;
-    char msg[512];
-    if (h->o) hs_output_close(h->o, msg, sizeof msg);
+    if (h->o) {
+        char msg[512];
+        hs_output_close(h->o, msg, sizeof msg);
+    }
     if (h->made) unlink(h->tmp);
 }
 
