@@ -9,13 +9,17 @@ Prints
     headers they reach), resolved as the compiler does (the including file's folder, then
     include/, src/core/, src/io/; a generated header by its `.in` file);
   - the module-level summary: how many includes go from each module to each other, where a
-    module is src/core, src/io, src/cli, and a public header of include/hydroshell/ belongs to
-    core when include/hydroshell/hydroshell.h reaches it, to io when include/hydroshell/io.h
-    does (and hydroshell.h does not), else to the library holding the .c file of its name;
+    module is a folder (src/core, src/cli, and each folder of src/io: io/search, io/study,
+    io/config, io/store, io/batch, io/maps), and a public header of include/hydroshell/ belongs
+    to core when include/hydroshell/hydroshell.h reaches it, else to the module whose files
+    define most of what it declares (io.h, the I/O layer's umbrella, is io);
   - the import circles: two .c files A and B of src/ of which each uses (names) a function or
     object that the other defines and that a header it includes declares (A.c includes B's
     header and B.c includes A's, a header being B's when it declares what B.c defines);
-  - the upward includes: core must not include io's or cli's headers, io must not include cli's.
+  - the includes against the modules' order (RANK): a module includes only its own headers and
+    those of modules below it, core < io/search < io/study < io/config, io/store < io/batch <
+    io/maps < io < cli; an include of a module of the same rank (io/config and io/store) is
+    "sideways", one of a higher rank "upward", and both fail.
 Exits 1 when it finds a circle or an upward include (with --allow-known, one not in KNOWN), else 0.
 --quiet prints the findings only. Standard library only (Debian's /usr/bin/python3)."""
 import argparse
@@ -27,7 +31,13 @@ from collections import defaultdict
 # Circles allowed with --allow-known while one is being broken up (pairs of .c files); none
 # today: the tree has no circle, and lint fails on any.
 KNOWN = set()
-LAYERS = ("core", "io", "cli")  # each may include only its own headers and those before it
+# The modules, each a folder, and their order: a module includes only its own headers and
+# those of modules below it (a lower rank); two of one rank (config, store) include neither
+# the other. io is the I/O layer's umbrella header (io.h), and a file of src/io/ outside the
+# folders.
+RANK = {"core": 0, "io/search": 1, "io/study": 2, "io/config": 3, "io/store": 3, "io/batch": 4, "io/maps": 5,
+        "io": 6, "cli": 7}
+LAYERS = tuple(RANK)
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 IDENT = re.compile(r"[A-Za-z_]\w*")
 
@@ -121,7 +131,10 @@ class Tree:
             for cand in (os.path.normpath(os.path.join(d, name)), os.path.normpath(os.path.join(d, name)) + ".in"):
                 if cand in self.text:
                     return cand
-        return None
+        # a header the build generates from its .in file, included from another folder (the
+        # build folder of the generating one is on the include path)
+        gen = [f for f in self.files if f.endswith(".in") and os.path.basename(f) == name + ".in"]
+        return gen[0] if len(gen) == 1 else None
 
     def reach(self, f):
         """Every header f includes, directly or through other headers."""
@@ -135,23 +148,38 @@ class Tree:
 
     def module(self, f):
         parts = f.split("/")
+        if parts[0] == "src" and len(parts) > 3 and parts[1] == "io":
+            return "io/" + parts[2]
         if parts[0] == "src" and len(parts) > 2:
             return parts[1]
         if f.startswith("include/hydroshell/"):
             top = "include/hydroshell/"
             if f in self.reach(top + "hydroshell.h") | {top + "hydroshell.h"}:
                 return "core"
-            if f in self.reach(top + "io.h") | {top + "io.h"}:
+            if f == top + "io.h":
                 return "io"
+            # the module whose files define most of what it declares
+            defines, declares = self.symbols()
+            votes = defaultdict(int)
+            for c, names in defines.items():
+                n = len(names & declares.get(f, set()))
+                if n and c.startswith("src/"):
+                    votes[self.module(c)] += n
+            if votes:
+                return max(sorted(votes), key=lambda m: votes[m])
             base = os.path.basename(f).split(".")[0]
-            for m in LAYERS:
-                if os.path.join("src", m, base + ".c") in self.text:
-                    return m
+            for c in self.files:
+                if c.startswith("src/") and os.path.basename(c) == base + ".c":
+                    return self.module(c)
+            if f in self.reach(top + "io.h"):
+                return "io"
         return "?"
 
     def symbols(self):
         """Per .c file of src/: the names it defines (not static); per header: the names it
         declares (functions and extern objects)."""
+        if getattr(self, "_symbols", None):
+            return self._symbols
         defines, declares = defaultdict(set), defaultdict(set)
         for f in self.files:
             is_c = f.endswith(".c")
@@ -166,6 +194,7 @@ class Tree:
                     defines[f].add(name)  # an object defined without an initialiser
                 elif not is_c and not static and ("(" in head or "extern" in head.split()):
                     declares[f].add(name)
+        self._symbols = (defines, declares)
         return defines, declares
 
     def uses(self):
@@ -226,10 +255,10 @@ def main(argv):
         a = mods[f]
         for target, _ in t.edges[f]:
             b = mods.get(target)
-            if a in LAYERS and b in LAYERS and LAYERS.index(b) > LAYERS.index(a):
+            if a in RANK and b in RANK and a != b and RANK[b] >= RANK[a]:
                 upward.append((f, target, a, b))
     for f, target, a, b in upward:
-        print(f"upward include: {f} ({a}) includes {target} ({b})")
+        print(f"{'upward' if RANK[b] > RANK[a] else 'sideways'} include: {f} ({a}) includes {target} ({b})")
         failed += 1
 
     dep = t.uses()

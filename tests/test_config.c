@@ -6,11 +6,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "config/units.h"
 #include "config_files.h"
-#include "config_keys.h"
 #include "harness.h"
 #include "hydroshell/io.h"
-#include "units.h"
+#include "study/config_keys.h"
 
 #define PI HS_PI
 

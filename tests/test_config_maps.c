@@ -11,7 +11,7 @@
 #include "config_files.h"
 #include "harness.h"
 #include "hydroshell/io.h"
-#include "hydroshell/maps.h"
+#include "hydroshell/map_spec.h"
 
 static const char *const GOOD =
     "defaults = { shell = { material = \"aluminium\"; }; model = { modes = 12; }; };\n"

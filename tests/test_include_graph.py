@@ -104,6 +104,24 @@ def main():
         check(ok, "core including an io header and io including a cli header: upward includes, exit 1"
               + why(r, out, ok))
 
+        # the folders of src/io: config and store are of one rank, store is below batch
+        folders = dict(HEADERS)
+        folders["src/io/store/family.h"] = "int hsi_lock(int x);\n"
+        folders["src/io/store/family.c"] = '#include "family.h"\nint hsi_lock(int x) { return x; }\n'
+        folders["src/io/batch/batch_impl.h"] = "int hsi_batch(int x);\n"
+        folders["src/io/batch/batch.c"] = '#include "batch_impl.h"\n#include "store/family.h"\n' \
+                                          "int hsi_batch(int x) { return hsi_lock(x); }\n"
+        folders["src/io/config/reader.c"] = '#include "store/family.h"\nint hsi_reader(int x) { return hsi_lock(x); }\n'
+        folders["src/io/store/output.c"] = '#include "batch/batch_impl.h"\nint hsi_out(int x) { return hsi_batch(x); }\n'
+        d = tree(os.path.join(tmp, "folders"), folders)
+        r, out = graph("--root", d, "--quiet")
+        ok = r.returncode == 1 and \
+            "sideways include: src/io/config/reader.c (io/config) includes src/io/store/family.h (io/store)" in out and \
+            "upward include: src/io/store/output.c (io/store) includes src/io/batch/batch_impl.h (io/batch)" in out \
+            and "src/io/batch/batch.c" not in out
+        check(ok, "src/io's folders: config including a store header is sideways, store including a batch one "
+                  "upward, batch including a store one allowed; exit 1" + why(r, out, ok))
+
         r, out = graph("--quiet")
         ok = r.returncode == 0 and "0 circles" in out and "0 upward includes" in out
         check(ok, "this tree: no circle, no upward include, exit 0" + why(r, out, ok))

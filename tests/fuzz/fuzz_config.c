@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "config_impl.h"
+#include "config/config_impl.h"
 #include "hydroshell/io.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);

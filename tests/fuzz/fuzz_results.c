@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "hydroshell/io.h"
-#include "output_impl.h"
+#include "store/output_impl.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

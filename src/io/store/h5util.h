@@ -14,7 +14,7 @@
 #include <hdf5.h>
 #include <stddef.h>
 
-#include "digest.h"
+#include "study/digest.h"
 
 /* Variable-length UTF-8 strings, the type of every string hydroshell writes. */
 hid_t hsi_h5_str_type(void);

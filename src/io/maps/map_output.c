@@ -8,10 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "h5util.h"
 #include "hydroshell/error.h"
 #include "maps_impl.h"
-#include "output_impl.h"
+#include "store/h5util.h"
+#include "store/output_impl.h"
 
 /* ---- the runs' outcomes ---- */
 

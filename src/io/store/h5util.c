@@ -10,8 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "digest.h"
 #include "hydroshell/error.h"
+#include "study/digest.h"
 
 /* Reads are done in pieces of at most this many bytes: a long series need not fit in memory. */
 #define PIECE ((size_t)8 << 20)

@@ -14,7 +14,7 @@
 
 #include "hydroshell/error.h"
 #include "hydroshell/study.h"
-#include "suggest.h"
+#include "study/suggest.h"
 
 const char *const hsi_config_sections[] = {"shell", "water", "impact", "model", "solver", "output", NULL};
 #define NSECTIONS (sizeof hsi_config_sections / sizeof hsi_config_sections[0] - 1)

@@ -11,7 +11,7 @@
 #include "config_maps.h"
 #include "config_reader.h"
 #include "hydroshell/error.h"
-#include "hydroshell/maps.h"
+#include "hydroshell/map_spec.h"
 
 /* Corner runs a map's check may build, at most. */
 #define MAX_CORNER_RUNS 100000

@@ -8,8 +8,8 @@
 #include <stddef.h>
 
 #include "config_include.h"
-#include "config_keys.h"
 #include "hydroshell/study.h"
+#include "study/config_keys.h"
 #include "units.h"
 
 typedef struct hsi_reader hsi_reader;

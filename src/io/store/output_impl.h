@@ -6,9 +6,9 @@
 
 #include <hdf5.h>
 
-#include "digest.h"
 #include "h5util.h"
 #include "hydroshell/output.h"
+#include "study/digest.h"
 
 /* A status of the I/O layer only: a file's identity (program, config) cannot be read, as
  * opposed to one that reads and differs (HS_EINVAL). */

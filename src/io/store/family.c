@@ -1,4 +1,4 @@
-#include "lock.h"
+#include "family.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -24,6 +24,8 @@ static char *joined(const char *a, const char *b)
     if (p) snprintf(p, n, "%s%s", a, b);
     return p;
 }
+
+char *hsi_family_path(const char *path, const char *suffix) { return joined(path, suffix); }
 
 char *hsi_own_path(const char *out, const char *suffix)
 {
@@ -118,10 +120,10 @@ static const struct {
     const char *suffix;
     int groups;
 } leftovers[] = {
-    {HSI_SUFFIX_SCRATCH, 0},        /* a batch's: OUT.scratch of old, .<pid>, .<rank>.<pid> */
-    {".partial" HSI_SUFFIX_NEW, 1}, /* a new OUT.partial being written whole */
-    {HSI_SUFFIX_NEW, 1},            /* merge's and salvage's new OUT */
-    {HSI_SUFFIX_COPY, 1},           /* salvage's repaired copy of its input, as large as it */
+    {HSI_SUFFIX_SCRATCH, 0},                /* a batch's: OUT.scratch of old, .<pid>, .<rank>.<pid> */
+    {HSI_SUFFIX_PARTIAL HSI_SUFFIX_NEW, 1}, /* a new OUT.partial being written whole */
+    {HSI_SUFFIX_NEW, 1},                    /* merge's and salvage's new OUT */
+    {HSI_SUFFIX_COPY, 1},                   /* salvage's repaired copy of its input, as large as it */
 };
 
 void hsi_lock_clean(const char *out)

@@ -49,15 +49,9 @@ int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);
  * way on: salvage, then resume. */
 void hsi_batch_write_hint(char *msg, size_t msglen);
 
-/* path + suffix, malloc'd (NULL when out of memory): OUT.partial, OUT.scratch, ... */
-char *hsi_batch_path(const char *path, const char *suffix);
-
 /* Closes the file and, unless held, renames partial over the output when the batch ended. */
 int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *partial, int held, hs_batch_summary *sum,
                     int status, char *msg, size_t msglen);
-
-/* Renames partial over out: the one moment an earlier complete output is replaced. */
-int hsi_batch_finish(const char *out, const char *partial, char *msg, size_t msglen);
 
 /* A study that is several batches on one output (its runs, then every round of its maps) is
  * one change of that output: the study takes the lock once, before the first batch, and lets

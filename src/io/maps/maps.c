@@ -12,11 +12,12 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "batch_impl.h"
+#include "batch/batch_impl.h"
 #include "hydroshell/error.h"
 #include "hydroshell/maps.h"
-#include "lock.h"
 #include "maps_impl.h"
+#include "store/family.h"
+#include "store/partial.h"
 
 #ifdef HS_HAVE_MPI
 #include <mpi.h>
@@ -355,7 +356,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
     hsi_lock *lock = NULL;
     char *partial = NULL;
     if (!s && held) {
-        partial = hsi_batch_path(opt->output, ".partial");
+        partial = hsi_family_path(opt->output, HSI_SUFFIX_PARTIAL);
         if (partial == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
         if (!s && rank == 0) s = hsi_batch_check_output(opt->output, msg, msglen);
         if (!s && rank == 0) s = hsi_lock_take(opt->output, &lock, msg, msglen);
@@ -377,7 +378,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
         if (chosen[k]) s = run_one(st, &st->maps[k], opt, partial, use_mpi, sum, msg, msglen);
     if (held && rank == 0 && lock) {
         /* the study's end: OUT replaced by the whole new file, or left as it was */
-        if (!s && !sum->partial) s = hsi_batch_finish(opt->output, partial, msg, msglen);
+        if (!s && !sum->partial) s = hsi_partial_finish(opt->output, partial, msg, msglen);
         if (s) sum->partial = 1;
         if (sum->partial) sum->kept = access(opt->output, F_OK) == 0;
         hsi_lock_release(lock);

@@ -9,7 +9,7 @@
 
 #include "batch_impl.h"
 #include "hydroshell/error.h"
-#include "lock.h"
+#include "store/family.h"
 
 int hs_batch_mpi_launched(void)
 {
@@ -82,7 +82,7 @@ static char *scratch_of(const char *out, int rank, long pid)
 {
     char suffix[48];
     snprintf(suffix, sizeof suffix, HSI_SUFFIX_SCRATCH ".%d.%ld", rank, pid);
-    return hsi_batch_path(out, suffix);
+    return hsi_family_path(out, suffix);
 }
 
 static void wire_to_info(const wire *w, const hs_case *c, hs_batch_run_info *info)
@@ -193,7 +193,7 @@ static void relay_progress(void *ctx, const hs_progress *p)
 static int run_coordinator(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, int held,
                            hs_batch_summary *sum, int size, char *msg, size_t msglen)
 {
-    char *partial = hsi_batch_path(opt->output, ".partial");
+    char *partial = hsi_family_path(opt->output, HSI_SUFFIX_PARTIAL);
     coordinator c = {.opt = opt, .sel = sel, .active = size - 1, .msg = msg, .msglen = msglen};
     /* rank 0 holds the lock for the whole job, taken before any file is touched; the workers
      * create their scratch files only after the broadcast below */

@@ -7,8 +7,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "family.h"
 #include "hydroshell/error.h"
-#include "lock.h"
 #include "output_impl.h"
 
 /* Opens the inputs and checks that they are distinct shards of one batch: written with

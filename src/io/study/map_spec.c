@@ -6,7 +6,7 @@
 
 #include "config_keys.h"
 #include "hydroshell/error.h"
-#include "hydroshell/maps.h"
+#include "hydroshell/map_spec.h"
 
 HS_NAMES_DEFINE(hs_map_kind, hs_map_kind, HS_MAP_KIND_LIST, HS_MAP_KIND_COUNT, "map kind")
 

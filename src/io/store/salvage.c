@@ -9,8 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "family.h"
 #include "hydroshell/error.h"
-#include "lock.h"
 #include "output_impl.h"
 
 static int in_table(const char *const *names, size_t n, const char *name)

@@ -12,11 +12,11 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "digest.h"
 #include "git_commit.h"
 #include "hydroshell/error.h"
 #include "hydroshell/version.h"
 #include "output_impl.h"
+#include "study/digest.h"
 
 HS_NAMES_DEFINE(hs_run_status, hs_run_status, HS_RUN_STATUS_LIST, HS_RUN_STATUS_COUNT, "run status")
 

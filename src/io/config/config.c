@@ -12,13 +12,13 @@
 
 #include "config_impl.h"
 #include "config_include.h"
-#include "config_keys.h"
 #include "config_maps.h"
 #include "config_reader.h"
-#include "digest.h"
 #include "hydroshell/error.h"
 #include "hydroshell/study.h"
-#include "suggest.h"
+#include "study/config_keys.h"
+#include "study/digest.h"
+#include "study/suggest.h"
 #include "units.h"
 
 #define MAX_AXES 8
