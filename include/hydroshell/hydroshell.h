@@ -1,19 +1,8 @@
 /* hydroshell: impact of an elastic circular cylindrical shell on a thin layer of water
- * (Korobkin's thin-layer model coupled to a normal-mode ring). One header for the physics core,
- * libhydroshell; the I/O layer (config files, results files, batches) has its own, io.h.
- *
- *   error.h       status codes and the validators' conventions
- *   names.h       every set of names (structures, motions, integrators, events, regimes, ...)
- *   params.h      SI inputs, material presets, nondimensional parameters
- *   shell.h       the ring in vacuo: stiffness blocks and frequencies (eqs 23-24)
- *   jetroot.h     the jet root: conservation laws (11)-(15)
- *   quadrature.h  Gauss-Legendre rules
- *   model.h       one right-hand side of eqs (25)-(28) and the derived flow quantities
- *   strain.h      strains and centre position (section 7, corrected)
- *   jacobian.h    sparse Jacobian for KLU
- *   run.h         a whole impact: CVODE or RK4, events, regimes
- *   version.h     the release
- */
+ * (Korobkin's thin-layer model coupled to a normal-mode ring). The physics core's one header
+ * (libhydroshell): a program includes this and has every header of the core, each of which
+ * says what it holds, so that a header added or split in the core changes no program. The I/O
+ * layer has its own, io.h. */
 #ifndef HYDROSHELL_H
 #define HYDROSHELL_H
 

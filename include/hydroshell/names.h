@@ -1,7 +1,7 @@
 /* Every set of names hydroshell reads or writes (config values, results attributes, messages),
  * each written once as an X-macro list X(ENUMERATOR, "name") from which the enum, the name
- * function and the parser are generated, so that the config reader, the results file, the
- * command line and the MPI wire all spell a value alike.
+ * function and the parser are generated, so that a value is spelt alike wherever it is read or
+ * written, and a value added in one place is known everywhere.
  *
  * For a list HS_FOO_LIST of type hs_foo this header gives
  *     typedef enum hs_foo { ..., HS_FOO_COUNT } hs_foo;

@@ -4,7 +4,8 @@
  * copied into the results file only when it ends, followed by a flush. The results file is
  * therefore modified only in two short windows per run (marking it "running", committing it),
  * and a batch killed at any other moment leaves it consistent, every completed run readable.
- * A file is created under a temporary name and renamed when whole. Every dataset is checked on
+ * A file changes only as OUT.partial, made whole before it is given that name, and replaces OUT
+ * when the work on it has ended (docs/output.md, "Crash safety"). Every dataset is checked on
  * reading (Fletcher32 on chunked data, the 1.8 format's metadata checksums on the rest, digests
  * of their own on the strings), and a reader verifies a run before it trusts it.
  */

@@ -1,6 +1,7 @@
-/* Shared by the results-file modules (private): output.c (the file a batch writes),
- * run_writer.c (one run's scratch file), results.c (reading, verifying, scanning), merge.c
- * and salvage.c (new files from the readable runs of others). */
+/* The store's own view of a results file (private): the members of hs_output and hs_results,
+ * which only the store's modules read (the batch and the maps' writer call functions declared
+ * here, never a member), so that what is checked before a file is trusted is checked in one
+ * place. */
 #ifndef HYDROSHELL_OUTPUT_IMPL_H
 #define HYDROSHELL_OUTPUT_IMPL_H
 
