@@ -64,15 +64,39 @@ int hs_output_update_table(hs_output *o, char *msg, size_t msglen);
 /* Empties /runs/<name> and marks it "running"; flushed. */
 int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen);
 
-/* What a run records at one sample time (SI). */
+/* The series a run records, one row each, in the order of the file (docs/output.md): a
+ * member of hs_sample and the dataset /runs/<name>/series/<member> with its units. The scalars
+ * first: X(member, units); holding_force (downward) is written for the imposed speed only. */
+#define HS_SERIES_SCALARS(X)   \
+    X(time, "s")               \
+    X(time_nd, "1")            \
+    X(contact_half_width, "m") \
+    X(wetting_speed, "m/s")    \
+    X(contact_pressure, "Pa")  \
+    X(jet_thickness, "m")      \
+    X(centre_pressure, "Pa")   \
+    X(centre_position, "m")    \
+    X(lowest_position, "m")    \
+    X(lowest_x, "m")           \
+    X(force, "N/m")            \
+    X(holding_force, "N/m")
+/* Then the vectors, the elastic shell's only: X(member, units, the scale of its second
+ * dimension): a value per probe (probe_angle), per mode a_0..a_N (mode_a) or b_1..b_N (mode_b). */
+#define HS_SERIES_VECTORS(X)               \
+    X(strain_inner, "1", "probe_angle")    \
+    X(strain_outer, "1", "probe_angle")    \
+    X(strain_membrane, "1", "probe_angle") \
+    X(modal_a, "m", "mode_a")              \
+    X(modal_b, "m", "mode_b")
+
+/* What a run records at one sample time (SI): one member per series. */
 typedef struct hs_sample {
-    double time, time_nd;
-    double contact_half_width, wetting_speed, contact_pressure, jet_thickness;
-    double centre_pressure, centre_position, lowest_position, lowest_x, force;
-    double holding_force;                                        /* N/m, downward; written for the imposed speed only */
-    const double *strain_inner, *strain_outer, *strain_membrane; /* [n_probes] */
-    const double *modal_a;                                       /* [modes + 1] (m) */
-    const double *modal_b;                                       /* [modes] (m) */
+#define HS_SAMPLE_SCALAR(member, units) double member;
+#define HS_SAMPLE_VECTOR(member, units, scale) const double *member;
+    HS_SERIES_SCALARS(HS_SAMPLE_SCALAR)
+    HS_SERIES_VECTORS(HS_SAMPLE_VECTOR)
+#undef HS_SAMPLE_SCALAR
+#undef HS_SAMPLE_VECTOR
 } hs_sample;
 
 typedef struct hs_run_writer hs_run_writer;

@@ -90,7 +90,15 @@ int hsi_output_rebuild(const hs_results *r, const hsi_scan *sc, const char *path
 
 /* The series of a run (run_writer.c): each a dataset of /runs/<name>/series with units, 1-D in
  * time or 2-D with `scale` (probe_angle, mode_a, mode_b) the scale of its second dimension. */
-#define HSI_SERIES_COUNT 17
+enum {
+#define HSI_SERIES_SCALAR(member, units) HSI_SERIES_##member,
+#define HSI_SERIES_VECTOR(member, units, scale) HSI_SERIES_##member,
+    HS_SERIES_SCALARS(HSI_SERIES_SCALAR) HSI_SERIES_SCALARS,
+    HSI_SERIES_VECTORS_FROM = HSI_SERIES_SCALARS - 1,
+    HS_SERIES_VECTORS(HSI_SERIES_VECTOR) HSI_SERIES_COUNT
+#undef HSI_SERIES_SCALAR
+#undef HSI_SERIES_VECTOR
+};
 typedef struct hsi_series_column {
     const char *name, *units, *scale;
 } hsi_series_column;

@@ -11,30 +11,17 @@
 
 #define CHUNK 256
 
-enum { C_TIME, C_TIME_ND, C_C, C_CDOT, C_PC, C_HJ, C_P0, C_CENTRE, C_LOW, C_LOWX, C_FORCE, C_HOLD, NSCALAR };
-enum { C_EIN = NSCALAR, C_EOUT, C_EMEM, C_A, C_B, NCOL };
+#define NSCALAR HSI_SERIES_SCALARS
+#define NCOL HSI_SERIES_COUNT
 
-/* The series of a run, in the order of the enum above (and of hs_sample). */
+/* The series of a run, from their one list (output.h). */
 const hsi_series_column hsi_series[HSI_SERIES_COUNT] = {
-    [C_TIME] = {"time", "s", NULL},
-    [C_TIME_ND] = {"time_nd", "1", NULL},
-    [C_C] = {"contact_half_width", "m", NULL},
-    [C_CDOT] = {"wetting_speed", "m/s", NULL},
-    [C_PC] = {"contact_pressure", "Pa", NULL},
-    [C_HJ] = {"jet_thickness", "m", NULL},
-    [C_P0] = {"centre_pressure", "Pa", NULL},
-    [C_CENTRE] = {"centre_position", "m", NULL},
-    [C_LOW] = {"lowest_position", "m", NULL},
-    [C_LOWX] = {"lowest_x", "m", NULL},
-    [C_FORCE] = {"force", "N/m", NULL},
-    [C_HOLD] = {"holding_force", "N/m", NULL},
-    [C_EIN] = {"strain_inner", "1", "probe_angle"},
-    [C_EOUT] = {"strain_outer", "1", "probe_angle"},
-    [C_EMEM] = {"strain_membrane", "1", "probe_angle"},
-    [C_A] = {"modal_a", "m", "mode_a"},
-    [C_B] = {"modal_b", "m", "mode_b"},
+#define SCALAR_ROW(member, units) [HSI_SERIES_##member] = {#member, units, NULL},
+#define VECTOR_ROW(member, units, scale) [HSI_SERIES_##member] = {#member, units, scale},
+    HS_SERIES_SCALARS(SCALAR_ROW) HS_SERIES_VECTORS(VECTOR_ROW)
+#undef SCALAR_ROW
+#undef VECTOR_ROW
 };
-_Static_assert(NCOL == HSI_SERIES_COUNT, "one entry per series");
 
 typedef struct column {
     const char *name, *units;
@@ -151,9 +138,9 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
     if (!s) s = (w->series = H5Gcreate2(w->file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0;
     for (int i = 0; i < w->ncol && !s; i++) {
         /* strains with no probes are skipped: an empty second dimension helps nobody */
-        if (i >= C_EIN && i <= C_EMEM && c->n_probes == 0) continue;
+        if (hsi_series[i].scale && strcmp(hsi_series[i].scale, "probe_angle") == 0 && c->n_probes == 0) continue;
         /* the holding force exists only where a force holds the speed */
-        if (i == C_HOLD && !(elastic && c->model.motion == HS_MOTION_CONSTANT_VELOCITY)) continue;
+        if (i == HSI_SERIES_holding_force && !(elastic && c->model.motion == HS_MOTION_CONSTANT_VELOCITY)) continue;
         w->col[i].ds = extendable(w->series, w->col[i].name, w->col[i].width, CHUNK);
         s = w->col[i].ds < 0 || hsi_h5_attr_str(w->col[i].ds, "units", w->col[i].units);
     }
@@ -194,13 +181,14 @@ int hs_run_writer_sample(hs_run_writer *w, const hs_sample *s)
 {
     if (!(s->time > w->last_t)) return HS_SUCCESS;
     w->last_t = s->time;
-    const double scalars[NSCALAR] = {
-        s->time,          s->time_nd,         s->contact_half_width, s->wetting_speed,   s->contact_pressure,
-        s->jet_thickness, s->centre_pressure, s->centre_position,    s->lowest_position, s->lowest_x,
-        s->force,         s->holding_force};
+#define SCALAR_VALUE(member, units) s->member,
+#define VECTOR_VALUE(member, units, scale) s->member,
+    const double scalars[NSCALAR] = {HS_SERIES_SCALARS(SCALAR_VALUE)};
     for (int i = 0; i < NSCALAR; i++) w->col[i].buf[w->fill] = scalars[i];
     if (w->ncol == NCOL) {
-        const double *vec[5] = {s->strain_inner, s->strain_outer, s->strain_membrane, s->modal_a, s->modal_b};
+        const double *vec[NCOL - NSCALAR] = {HS_SERIES_VECTORS(VECTOR_VALUE)};
+#undef SCALAR_VALUE
+#undef VECTOR_VALUE
         for (int i = NSCALAR; i < NCOL; i++)
             if (w->col[i].width)
                 memcpy(w->col[i].buf + w->fill * w->col[i].width, vec[i - NSCALAR], w->col[i].width * sizeof(double));
