@@ -426,6 +426,26 @@ def safety(d):
     check(r.returncode == 0 and same(ref, whole(out) or {}) and not os.path.exists(out + ".partial"),
           "... and --resume of it ends with the straight run's file" + (": " + r.stderr.strip()[-200:] if r.returncode else ""))
 
+    # a map's run damaged in a finished file (one byte of its data): --resume computes it
+    # again, in its place in the run table
+    out = os.path.join(base, "damaged.h5")
+    shutil.copy(straight, out)
+    with h5py.File(straight, "r") as f:
+        order = [s(n) for n in f["run_table"][()]]
+        victim = order[len(order) // 2]
+        info = f["runs"][victim]["series"]["time"].id.get_chunk_info(0)
+    with open(out, "r+b") as fh:
+        fh.seek(info.byte_offset + info.size // 2)
+        b = fh.read(1)
+        fh.seek(info.byte_offset + info.size // 2)
+        fh.write(bytes([b[0] ^ 0xFF]))
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    with h5py.File(out, "r") as f:
+        after = [s(n) for n in f["run_table"][()]]
+    check(r.returncode == 0 and victim in r.stderr and same(ref, whole(out) or {}) and after == order,
+          f"the map's run {victim} damaged: --resume computes it again, in its place ({after.index(victim) if victim in after else None} "
+          f"of {len(order)}), to the straight run's file" + (": " + r.stderr.strip()[-200:] if r.returncode else ""))
+
     # random SIGKILLs of the study, each resumed
     rng = random.Random(7)
     trials = 8

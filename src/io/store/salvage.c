@@ -35,13 +35,16 @@ int hsi_output_rebuild(const hs_results *r, const hsi_scan *sc, const char *path
     if (out) *out = NULL;
     hs_output *o = NULL;
     int s = hs_output_create(path, st, names, n, shard, &o, msg, msglen);
-    /* in the file's order: the good runs copied, the others of the table declared again (a
-     * name a damaged listing made up, outside the table, holds nothing to keep) */
+    /* in the file's order: the good runs copied, the others of the table declared again, in
+     * their place (a name a damaged listing made up, in neither the new table nor the file's
+     * own, holds nothing to keep; a map's run is in the file's table, not the batch's, and
+     * declared at the end of the file by its round it would leave the straight run's order) */
+    const char *const *had = (const char *const *)r->table;
     for (size_t i = 0; !s && i < sc->n; i++) {
         const hsi_scan_run *x = &sc->runs[i];
         if (x->state == HSI_RUN_GOOD)
             s = hsi_output_copy_run(o, r->runs, x->name, msg, msglen);
-        else if (run_name(x->name) && in_table(names, n, x->name))
+        else if (run_name(x->name) && (in_table(names, n, x->name) || (had && in_table(had, r->n_table, x->name))))
             s = hs_output_run_declare(o, x->name, msg, msglen);
     }
     for (size_t i = 0; !s && i < n; i++)
