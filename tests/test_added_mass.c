@@ -1,5 +1,10 @@
-/* The added-mass matrix S. diag(1/2, 1, ...) S is symmetric and positive
- * semi-definite; S from the cosine moments equals S by direct quadrature of eq (22). */
+/* The added-mass matrix S. diag(1/2, 1, ...) S is symmetric and positive semi-definite (in
+ * exact arithmetic definite, a Gram matrix of independent functions, but at 21 modes on a
+ * narrow wetted region nearly singular, so only semi-definiteness is asserted); the
+ * water-loaded mass M = W^-1 + gamma G that the right-hand side factorises is positive
+ * definite (its Cholesky factorisation, done here independently, has positive pivots); S from
+ * the cosine moments equals S by direct quadrature of eq (22). */
+#include <math.h>
 #include <stdlib.h>
 
 #include "harness.h"
@@ -50,8 +55,31 @@ int main(void)
             worst = fmin(worst, q / norm);
         }
         ht_check(&t, worst >= -1e-14 * scale, "c = %.1f: x^T diag(1/2,1,...) S x >= 0 (min %.2g)", c, worst);
-        /* positive definite in fact on a nonempty wetted region: Gram matrix of independent
-         * functions; the rhs's Cholesky relies on it */
+        /* the matrix the rhs's Cholesky solves: definite, with a margin a factorisation in
+         * double sees (the smallest pivot against the largest diagonal entry) */
+        double *M = calloc((size_t)(nm * nm), sizeof *M);
+        if (M == NULL) return 2;
+        const int got = hs_model_mass(m, M);
+        double dmax = 0.0, pmin = HUGE_VAL;
+        for (int i = 0; i < nm; i++) dmax = fmax(dmax, M[i * nm + i]);
+        for (int j = 0; !got && j < nm; j++) {
+            double d = M[j * nm + j];
+            for (int k = 0; k < j; k++) d -= M[j * nm + k] * M[j * nm + k];
+            pmin = fmin(pmin, d);
+            if (!(d > 0.0)) break;
+            const double r = sqrt(d);
+            M[j * nm + j] = r;
+            for (int i = j + 1; i < nm; i++) {
+                double v = M[i * nm + j];
+                for (int k = 0; k < j; k++) v -= M[i * nm + k] * M[j * nm + k];
+                M[i * nm + j] = v / r;
+            }
+        }
+        ht_check(&t, got == 0 && pmin > 1e-10 * dmax,
+                 "c = %.1f: the water-loaded mass W^-1 + gamma G positive definite (smallest Cholesky pivot %.3g of "
+                 "the largest diagonal %.3g)",
+                 c, pmin, dmax);
+        free(M);
     }
     free(y);
     free(S);

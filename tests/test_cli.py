@@ -6,6 +6,7 @@ same numbers as a straight run; SIGTERM marks the current run interrupted (exit 
 disk (a file-size limit) gives a clear error. Prints PASS/FAIL lines.
 
 Usage: test_cli.py HYDROSHELL"""
+import functools
 import os
 import signal
 import subprocess
@@ -16,18 +17,14 @@ import time
 import h5py
 import numpy as np
 
+import hstest
+from hstest import check, results, write
+
 EXE = os.path.abspath(sys.argv[1])
-results = {"passed": 0, "failed": 0}
 
 
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what)
-    results["passed" if ok else "failed"] += 1
-    return ok
 
-
-def run(*args, cwd=None, **kw):
-    return subprocess.run([EXE, *args], capture_output=True, text=True, cwd=cwd, timeout=600, **kw)
+run = functools.partial(hstest.run, EXE, timeout=600)
 
 
 # CVODE with KLU named: the signal tests below time their signals to its runs (about 0.3 s each)
@@ -52,12 +49,6 @@ defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; }; };
 runs = ( { name = "ok"; }, { name = "bad"; solver = { max_steps = 2; }; } );
 """
 
-
-def write(d, name, text):
-    p = os.path.join(d, name)
-    with open(p, "w") as f:
-        f.write(text)
-    return p
 
 
 def statuses(path):

@@ -13,14 +13,10 @@ import subprocess
 import sys
 import tempfile
 
+from hstest import check, results
+
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts", "include_graph.py")
-results = {"passed": 0, "failed": 0}
 
-
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    results["passed" if ok else "failed"] += 1
-    return ok
 
 
 def tree(d, files):

@@ -18,6 +18,7 @@ end_time = 0.999 h'/V. With --real, the steel shell's threshold thickness (15 mo
 V 3.5 m/s) by bisection and by the secant method against a uniform sweep at 0.01 mm.
 
 Usage: test_maps.py HYDROSHELL [--real]"""
+import functools
 import os
 import random
 import shutil
@@ -31,9 +32,11 @@ import time
 import h5py
 import numpy as np
 
+import hstest
+from hstest import check, results, write
+
 EXE = os.path.abspath(sys.argv[1])
 REAL = "--real" in sys.argv[2:]
-results = {"passed": 0, "failed": 0}
 
 RIGID = """
 defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; };
@@ -90,21 +93,9 @@ maps = (
 """
 
 
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what)
-    results["passed" if ok else "failed"] += 1
-    return ok
 
+run = functools.partial(hstest.run, EXE)
 
-def run(*args, **kw):
-    return subprocess.run([EXE, *args], capture_output=True, text=True, timeout=900, **kw)
-
-
-def write(d, name, text):
-    p = os.path.join(d, name)
-    with open(p, "w") as f:
-        f.write(text)
-    return p
 
 
 def s(v):

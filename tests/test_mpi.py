@@ -14,11 +14,11 @@ import time
 import h5py
 
 from h5content import runs_content, same
+from hstest import check, results
 
 EXE = os.path.abspath(sys.argv[1])
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
-results = {"passed": 0, "failed": 0}
 
 # Costs from 0.01 s (rigid) to about 1 s (30 modes, thin wall): the dynamic schedule matters.
 STUDY = """
@@ -35,11 +35,6 @@ runs = (
 sweeps = ( { name = "h0"; vary = "shell.thickness"; values = ["3 mm", "4 mm", "5.1 mm"]; } );
 """
 
-
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what)
-    results["passed" if ok else "failed"] += 1
-    return ok
 
 
 def hydro(*args, mpi=0, **kw):

@@ -27,6 +27,8 @@ import tempfile
 import h5py
 import numpy as np
 
+from hstest import check, results, write
+
 ap = argparse.ArgumentParser()
 ap.add_argument("exe")
 ap.add_argument("--mutants", type=int, default=80, help="bit-flipped copies of a small results file")
@@ -34,7 +36,6 @@ ap.add_argument("--seed", type=int, default=20251224)
 ARGS = ap.parse_args()
 EXE = os.path.abspath(ARGS.exe)
 PLOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "plot")
-results = {"passed": 0, "failed": 0}
 # HDF5 leaks a few blocks of its own on its error paths through damaged files (tests/lsan.supp)
 SUPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lsan.supp")
 os.environ["LSAN_OPTIONS"] = (os.environ.get("LSAN_OPTIONS", "") + f":suppressions={SUPP}").lstrip(":")
@@ -95,17 +96,6 @@ sweeps = ( { name = "h"; vary = "shell.thickness"; values = ["2 mm", "3 mm", "4 
 """
 
 
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what)
-    results["passed" if ok else "failed"] += 1
-    return ok
-
-
-def write(d, name, text):
-    p = os.path.join(d, name)
-    with open(p, "w") as f:
-        f.write(text)
-    return p
 
 
 def simulate(d, name, text):
@@ -207,6 +197,7 @@ def mutants(tmp, env):
     alone = os.path.join(d, "tools", "plot")
     os.makedirs(os.path.dirname(alone))
     shutil.copy(PLOT, alone)
+    shutil.copy(os.path.join(os.path.dirname(PLOT), "hsresults.py"), os.path.dirname(alone))
     env_alone = {k: v for k, v in env.items() if k != "HYDROSHELL"}
     env_alone["PATH"] = os.pathsep.join(p for p in env.get("PATH", "").split(os.pathsep)
                                         if p and not os.path.exists(os.path.join(p, "hydroshell")))

@@ -37,6 +37,7 @@ failing machine against the real command and checks what is left on disk:
 Usage: test_reliability.py HYDROSHELL [--kills N] [--salvage-kills N] [--mutants N] [--seed S]
 Prints PASS/FAIL lines; the counts of the trials at the end."""
 import argparse
+import functools
 import hashlib
 import os
 import random
@@ -52,6 +53,8 @@ import time
 import h5py
 
 from h5content import runs_content, same
+import hstest
+from hstest import check, results, write
 
 ap = argparse.ArgumentParser()
 ap.add_argument("exe")
@@ -65,7 +68,6 @@ ap.add_argument("--seed", type=int, default=20240613)
 ap.add_argument("--only", default="", help="comma-separated sections")
 ARGS = ap.parse_args()
 EXE = os.path.abspath(ARGS.exe)
-results = {"passed": 0, "failed": 0}
 counts = {}
 # under AddressSanitizer the model runs several times slower: timings scale, counts stay
 SANITIZED = b"libasan" in subprocess.run(["ldd", EXE], capture_output=True).stdout
@@ -78,22 +80,9 @@ SUPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lsan.supp")
 os.environ["LSAN_OPTIONS"] = (os.environ.get("LSAN_OPTIONS", "") + f":suppressions={SUPP}").lstrip(":")
 
 
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    results["passed" if ok else "failed"] += 1
-    return ok
 
+run = functools.partial(hstest.run, EXE, timeout=600)
 
-def run(*args, cwd=None, timeout=600, **kw):
-    return subprocess.run([EXE, *args], capture_output=True, text=True, errors="replace", cwd=cwd, timeout=timeout, **kw)
-
-
-def write(d, name, text):
-    p = os.path.join(d, name)
-    os.makedirs(os.path.dirname(p), exist_ok=True)
-    with open(p, "w") as f:
-        f.write(text)
-    return p
 
 
 def digest(path):
