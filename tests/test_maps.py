@@ -437,6 +437,48 @@ def safety(d):
           f"the map's run {victim} damaged: --resume computes it again, in its place ({after.index(victim) if victim in after else None} "
           f"of {len(order)}), to the straight run's file" + (": " + r.stderr.strip()[-200:] if r.returncode else ""))
 
+    # byte-flipped copies of the finished file: --resume ends with the straight run's file, or
+    # refuses without a signal and changing nothing; where it names salvage, salvage and a
+    # resume of what it saved end with the straight run's file
+    rng = random.Random(11)
+    size = os.path.getsize(straight)
+    bad, tally = [], {"resumed": 0, "salvaged": 0, "refused": 0}
+    for i in range(10):
+        out = os.path.join(base, f"mut{i}.h5")
+        shutil.copy(straight, out)
+        # half in the first 64 KiB (the root, the run table, /runs' index), half anywhere
+        at = rng.randrange(0, min(size, 65536)) if i % 2 == 0 else rng.randrange(0, size)
+        with open(out, "r+b") as fh:
+            fh.seek(at)
+            b = fh.read(1)
+            fh.seek(at)
+            fh.write(bytes([b[0] ^ (1 << rng.randrange(8))]))
+        before = file_bytes(out)
+        r = run("run", cfg, "-o", out, "--resume", "--quiet")
+        if r.returncode < 0 or r.returncode > 128:
+            bad.append(f"byte {at}: resume exit {r.returncode}")
+        elif r.returncode == 0:
+            if same(ref, whole(out) or {}):
+                tally["resumed"] += 1
+            else:
+                bad.append(f"byte {at}: resumed to other data")
+        elif file_bytes(out) != before:
+            bad.append(f"byte {at}: a refused resume changed the file")
+        elif "salvage" in r.stderr:
+            sal = os.path.join(base, f"mut{i}.salvaged.h5")
+            rs = run("salvage", out, sal)
+            rr = run("run", cfg, "-o", sal, "--resume", "--quiet") if rs.returncode == 0 else rs
+            if rr.returncode == 0 and same(ref, whole(sal) or {}):
+                tally["salvaged"] += 1
+            else:
+                bad.append(f"byte {at}: salvage and resume: exit {rs.returncode}/{rr.returncode} {rr.stderr.strip()[-120:]}")
+        else:
+            tally["refused"] += 1
+        for name in os.listdir(base):
+            if name.startswith(f"mut{i}."):
+                os.unlink(os.path.join(base, name))
+    check(not bad, f"10 byte-flipped copies of the map study's file: {tally} {bad[:2]}")
+
     # random SIGKILLs of the study, each resumed
     rng = random.Random(7)
     trials = 8

@@ -494,14 +494,16 @@ def mutants(d, n, legacy=False):
                 # the way out it names: salvage what reads, then resume the salvaged file
                 sal = os.path.join(base, f"res{i}.salvaged.h5")
                 r = run("salvage", m, sal, timeout=120)
-                if signalled(r.returncode):
-                    bad.append(f"salvage exit {r.returncode}")
-                elif r.returncode == 0:
+                if r.returncode != 0:
+                    # every path counts: the way out the refusal named must work
+                    bad.append(f"salvage, which the refusal names, exit {r.returncode}: {r.stderr.strip()[-160:]}")
+                else:
                     r = run("run", cfg, "--shard", "0/1", "-o", sal, "--resume", "--quiet", timeout=300)
                     if r.returncode == 0 and same(ref, content(sal), quiet=True):
                         tally["salvaged_then_resumed"] += 1
-                    elif signalled(r.returncode) or r.returncode == 0:
-                        bad.append(f"resume of the salvaged file: exit {r.returncode}, data differ")
+                    else:
+                        bad.append(f"resume of the salvaged file: exit {r.returncode}, "
+                                   f"{'data differ' if r.returncode == 0 else r.stderr.strip()[-160:]}")
         if bad:
             tally["signal"] += any("exit" in b for b in bad)
             check(False, f"mutant {i} ({kind}): " + "; ".join(bad))
