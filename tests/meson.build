@@ -60,7 +60,7 @@ test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite 
 # Maps on real runs: the rigid circle's closed-form boundary, thresholds against uniform sweeps,
 # /maps in the file, info, --only/--shard, SIGKILL and --resume, mpirun (the cli suite, so under
 # the sanitizers too); the steel threshold against a 0.01 mm sweep (integration: release only).
-test('maps', system_python, args : [files('test_maps.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+test('maps', system_python, args : [files('test_maps.py'), hydroshell_exe], suite : 'cli', timeout : 1500)
 test('maps_steel', system_python, args : [files('test_maps.py'), hydroshell_exe, '--real'], suite : 'integration',
   timeout : 900)
 # No data lost: locking, replacement, damaged files, signals, random kills (bounded counts here;

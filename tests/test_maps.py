@@ -347,6 +347,8 @@ def file_bytes(path):
 
 
 def safety(d):
+    # under AddressSanitizer every run costs several times more: fewer random trials there
+    sanitized = b"libasan" in subprocess.run(["ldd", EXE], capture_output=True).stdout
     base = os.path.join(d, "safety")
     os.makedirs(base)
     cfg = write(base, "study.cfg", STUDY)
@@ -443,7 +445,8 @@ def safety(d):
     rng = random.Random(11)
     size = os.path.getsize(straight)
     bad, tally = [], {"resumed": 0, "salvaged": 0, "refused": 0}
-    for i in range(10):
+    mutants = 4 if sanitized else 10
+    for i in range(mutants):
         out = os.path.join(base, f"mut{i}.h5")
         shutil.copy(straight, out)
         # half in the first 64 KiB (the root, the run table, /runs' index), half anywhere
@@ -477,11 +480,11 @@ def safety(d):
         for name in os.listdir(base):
             if name.startswith(f"mut{i}."):
                 os.unlink(os.path.join(base, name))
-    check(not bad, f"10 byte-flipped copies of the map study's file: {tally} {bad[:2]}")
+    check(not bad, f"{mutants} byte-flipped copies of the map study's file: {tally} {bad[:2]}")
 
     # random SIGKILLs of the study, each resumed
     rng = random.Random(7)
-    trials = 8
+    trials = 4 if sanitized else 8
     bad = []
     for i in range(trials):
         out = os.path.join(base, f"kill{i}.h5")
@@ -503,7 +506,7 @@ def safety(d):
     # exit, and --resume without the limit ends with the straight run's file
     size = os.path.getsize(straight)
     bad = []
-    limits = [size - k * 4096 for k in (1, 3, 9)]
+    limits = [size - k * 4096 for k in ((3,) if sanitized else (1, 3, 9))]
     for i, lim in enumerate(limits):
         out = os.path.join(base, f"fsize{i}.h5")
         r = subprocess.run(["bash", "-c", f"ulimit -f {lim // 1024}; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"],
