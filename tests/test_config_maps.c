@@ -138,6 +138,12 @@ static void errors(ht *t)
         MAP("  { name = \"m\"; map = ( { key = \"water.depth\"; from = 0.01; to = 0.1; steps = 3; spacing = \"log\";\n"
             "    resolution = 0.001; } ); }"),
         4, "linear axis", NULL);
+    /* the sweeps' reader's rule, the same function: before, a map's non-string spacing was
+     * taken silently as linear */
+    expect_error(t, "a map axis's spacing not a string",
+                 MAP("  { name = \"m\"; levels = 1;\n"
+                     "    map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; spacing = 1; } ); }"),
+                 4, "`spacing`", "not an integer");
     expect_error(
         t, "an unknown regime",
         MAP("  { name = \"m\"; levels = 1; map = ( { key = \"water.depth\"; from = 0.01; to = 0.02; steps = 2; } );\n"

@@ -158,19 +158,7 @@ static int read_axis(hsi_reader *r, axis *a, const config_setting_t *g, const ch
         return hsi_config_fail(r, steps, "`steps` = %lld must lie in [1, %d] (the most runs a config may describe)",
                                steps_v, HS_RUNS_MAX);
     a->n = (int)steps_v;
-    const config_setting_t *sp = config_setting_get_member(g, "spacing");
-    if (sp && config_setting_type(sp) != CONFIG_TYPE_STRING)
-        return hsi_config_fail(r, sp, "`spacing` is \"linear\" or \"log\", not %s", hsi_config_type_name(sp));
-    const char *spacing;
-    if (config_setting_lookup_string(g, "spacing", &spacing)) {
-        if (strcmp(spacing, "log") == 0)
-            a->log = 1;
-        else if (strcmp(spacing, "linear") != 0)
-            return hsi_config_fail(r, config_setting_get_member(g, "spacing"), "`spacing` is \"linear\" or \"log\"");
-        if (a->log && !(a->from > 0.0 && a->to > 0.0))
-            return hsi_config_fail(r, from, "a log range needs positive `from` and `to`");
-    }
-    return HS_SUCCESS;
+    return hsi_config_spacing(r, g, a->from, a->to, from, &a->log);
 }
 
 static double axis_value(const axis *a, int i)

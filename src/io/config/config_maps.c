@@ -108,15 +108,7 @@ static int read_range(hsi_reader *r, const hsi_key *k, const config_setting_t *g
         a->n = config_setting_get_int(steps);
         if (a->n < n_min || a->n > 100000) return hsi_config_fail(r, steps, "`steps` must lie in [%d, 100000]", n_min);
     }
-    const char *spacing;
-    if (config_setting_lookup_string(g, "spacing", &spacing)) {
-        if (strcmp(spacing, "log") == 0)
-            a->log = 1;
-        else if (strcmp(spacing, "linear") != 0)
-            return hsi_config_fail(r, config_setting_get_member(g, "spacing"), "`spacing` is \"linear\" or \"log\"");
-        if (a->log && !(a->from > 0.0 && a->to > 0.0))
-            return hsi_config_fail(r, w->from, "a log range needs positive `from` and `to`");
-    }
+    if (hsi_config_spacing(r, g, a->from, a->to, w->from, &a->log)) return HS_EINVAL;
     if (k->type == HSI_KEY_INT)
         for (int i = 0; i < a->n; i++) {
             const double v = hs_map_axis_value(a, i);

@@ -336,3 +336,20 @@ void hsi_config_fill_material(hsi_builder *b)
     if (!b->line[key_index(hsi_key_find("shell.poisson_ratio"))]) c->params.poisson_ratio = mat->poisson_ratio;
     if (!b->line[key_index(hsi_key_find("shell.density"))]) c->params.shell_density = mat->density;
 }
+
+int hsi_config_spacing(hsi_reader *r, const config_setting_t *g, double from, double to,
+                       const config_setting_t *from_at, int *log)
+{
+    const config_setting_t *sp = config_setting_get_member(g, "spacing");
+    if (sp == NULL) return HS_SUCCESS;
+    if (config_setting_type(sp) != CONFIG_TYPE_STRING)
+        return hsi_config_fail(r, sp, "`spacing` is \"linear\" or \"log\", not %s", hsi_config_type_name(sp));
+    const char *spacing = config_setting_get_string(sp);
+    if (strcmp(spacing, "log") == 0)
+        *log = 1;
+    else if (strcmp(spacing, "linear") != 0)
+        return hsi_config_fail(r, sp, "`spacing` is \"linear\" or \"log\"");
+    if (*log && !(from > 0.0 && to > 0.0))
+        return hsi_config_fail(r, from_at, "a log range needs positive `from` and `to`");
+    return HS_SUCCESS;
+}

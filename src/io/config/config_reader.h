@@ -53,6 +53,10 @@ int hsi_config_unknown_key(hsi_reader *r, const config_setting_t *s, const char 
 /* A real in key k's SI unit (a bare number, or a string with a unit), range-checked where the
  * reader owns the key. */
 int hsi_config_real(hsi_reader *r, const hsi_key *k, const config_setting_t *s, double *v);
+/* The `spacing` of a range in group g (a sweep's axis, a map's): "linear" (also when absent)
+ * or "log" (*log 1), which needs a positive from and to (a refusal at from_at). */
+int hsi_config_spacing(hsi_reader *r, const config_setting_t *g, double from, double to,
+                       const config_setting_t *from_at, int *log);
 /* Key k set from setting s (any type the key takes), noted as set there. */
 int hsi_config_value(hsi_reader *r, hsi_builder *b, const hsi_key *k, const config_setting_t *s);
 /* Notes that key k was set at `at`, the latest of the case's settings. */
