@@ -18,6 +18,22 @@ static inline hs_nondim steel_nondim(int modes)
     return nd;
 }
 
+/* The paper's shell of material preset `material` (its E, nu and density, hs_material_find),
+ * wall h0, layer depth, impact speed V (SI) and `modes` modes, otherwise the steel default's. */
+static inline hs_params material_params(const char *material, double h0, double depth, double V, int modes)
+{
+    hs_params p = hs_params_steel_default();
+    const hs_material *mat = hs_material_find(material);
+    p.youngs_modulus = mat->youngs_modulus;
+    p.poisson_ratio = mat->poisson_ratio;
+    p.shell_density = mat->density;
+    p.thickness = h0;
+    p.depth = depth;
+    p.velocity = V;
+    p.modes = modes;
+    return p;
+}
+
 /* Fills y with a deformed, descending shell wetted up to c (c/R <= 0.6): a_1 = b_1 near half
  * the circle's sag d at c, a_1' = b_1' near -1, the other coefficients random, of size d/10 and
  * decaying with n, so that H > 0 on [0, c] and H_c > 1. */

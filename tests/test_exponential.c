@@ -8,6 +8,7 @@
 #include "harness.h"
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/study.h"
+#include "states.h"
 
 #define MAXS 8192
 
@@ -61,20 +62,6 @@ static outcome run(const hs_params *p, double gamma_scale, hs_model_options mo, 
     hs_run(m, &o, dt, s ? record : NULL, s, out.y_end, &out.r);
     hs_model_free(m);
     return out;
-}
-
-static hs_params gfp(double h0, double depth, double V, int modes)
-{
-    hs_params p = hs_params_steel_default();
-    const hs_material *g = hs_material_find("gfp");
-    p.youngs_modulus = g->youngs_modulus;
-    p.poisson_ratio = g->poisson_ratio;
-    p.shell_density = g->density;
-    p.thickness = h0;
-    p.depth = depth;
-    p.velocity = V;
-    p.modes = modes;
-    return p;
 }
 
 static hs_run_options expo(void)
@@ -372,7 +359,7 @@ int main(int argc, char **argv)
     test_rigid_and_imposed(&t);
     const hs_params steel = hs_params_steel_default();
     test_against_cvode(&t, "steel 5.1 mm, 15 modes", &steel, 1e-3);
-    const hs_params g50 = gfp(2e-3, 0.01, 1.5, 50);
+    const hs_params g50 = material_params("gfp", 2e-3, 0.01, 1.5, 50);
     test_against_cvode(&t, "gfp 2 mm, h' 10 mm, V 1.5 m/s, 50 modes", &g50, 2e-3);
     if (argc > 1) {
         /* the steel studies, the rigid circle and the paper's no-entry case: 27 of the 83 runs,

@@ -6,6 +6,7 @@
 
 #include "harness.h"
 #include "hydroshell/hydroshell.h"
+#include "states.h"
 
 #define MAXS 4096
 
@@ -68,19 +69,6 @@ static double series_err(const double *a, const double *b, int n)
         s = fmax(s, fabs(b[i]));
     }
     return e / s;
-}
-
-static hs_params gfp(double h0, double depth, double V, int modes)
-{
-    hs_params p = hs_params_steel_default();
-    const hs_material *g = hs_material_find("gfp");
-    p.youngs_modulus = g->youngs_modulus;
-    p.shell_density = g->density;
-    p.thickness = h0;
-    p.depth = depth;
-    p.velocity = V;
-    p.modes = modes;
-    return p;
 }
 
 /* max over the samples of |a - b| (absolute: the Richardson differences of the RK4 test) */
@@ -409,7 +397,8 @@ static void gfp_50_modes(ht *t)
     o.atol_displacement = 1e-9;
     o.atol_velocity = 1e-8;
     o.atol_contact = 1e-8;
-    const hs_params p50 = gfp(2e-3, 0.01, 1.5, 50), p35 = gfp(2e-3, 0.01, 1.5, 35);
+    const hs_params p50 = material_params("gfp", 2e-3, 0.01, 1.5, 50),
+                    p35 = material_params("gfp", 2e-3, 0.01, 1.5, 35);
     hs_run_result r50 = run(&p50, el, o, 0.0, NULL, NULL);
     hs_run_result r35 = run(&p35, el, o, 0.0, NULL, NULL);
     ht_check(t, r50.end.kind != HS_EVENT_FAILURE && r50.end.kind != HS_EVENT_END_TIME,
@@ -457,7 +446,7 @@ static void regimes_of_the_paper(ht *t)
      * water": the wetting stops at 24.0 ms (c' = 94 mm) with the lowest point never deeper
      * than 0.17 h'. The label no_entry rests on the entry_depth convention (docs/integration.md),
      * so this agrees with the paper only for entry_depth above 0.167 h'. */
-    const hs_params g1 = gfp(1e-3, 0.01, 3.5, 30);
+    const hs_params g1 = material_params("gfp", 1e-3, 0.01, 3.5, 30);
     r = run(&g1, el, o, 0.0, NULL, NULL);
     ht_check(t, r.regime == HS_REGIME_NO_ENTRY && r.end.kind == HS_EVENT_REVERSAL && 1.0 - r.min_gap < 0.2,
              "gfp 1 mm, V 3.5: %s (%s) at %.2f ms, deepest penetration %.3f h' (paper: does not enter)",
@@ -468,7 +457,7 @@ static void regimes_of_the_paper(ht *t)
      * label matches the paper: the features it describes (a late fast descent, the lowest point
      * rising, a local maximum at theta = 0) do not occur (docs/validation.md, Fig. 14); this
      * asserts the label, which an earlier note counted as agreement. */
-    const hs_params g2 = gfp(2e-3, 0.025, 0.7, 20);
+    const hs_params g2 = material_params("gfp", 2e-3, 0.025, 0.7, 20);
     r = run(&g2, el, o, 0.0, NULL, NULL);
     ht_check(t, r.regime == HS_REGIME_REFLECTION && 1.0 - r.min_gap > o.entry_depth,
              "gfp 2 mm, h' 25 mm, V 0.7: %s at %.1f ms, deepest penetration %.3f h' (paper: reflection)",

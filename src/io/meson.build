@@ -10,7 +10,7 @@ io_sources = {
   'config' : ['units.c', 'config_include.c', 'config_reader.c', 'config.c', 'config_maps.c'],
   'store' : ['h5util.c', 'output.c', 'run_writer.c', 'results.c', 'isolate.c', 'merge.c', 'salvage.c', 'family.c', 'partial.c'],
   'batch' : ['batch.c', 'batch_mpi.c'],
-  'maps' : ['map_output.c', 'maps.c'],
+  'maps' : ['map_output.c', 'maps.c', 'study_run.c'],
 }
 io_files = []
 foreach dir, names : io_sources

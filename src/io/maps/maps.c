@@ -3,21 +3,17 @@
  * file (with --resume's semantics, so runs an interrupted attempt completed are not run again),
  * and the answers are read back from the file: on rank 0 under MPI, handed to every rank, so
  * that every rank takes the same decisions and the next round is the same batch everywhere.
- * A study with maps is one change of its output (batch_impl.h, hsi_batch_run_held): the lock
- * is held from the study's runs to the last map's group, every batch and the maps' groups go
- * into OUT.partial, and OUT is replaced only when the last map has been written. */
+ * Every round is a batch held in OUT.partial (batch_impl.h, hsi_batch_run_held): the study
+ * (study_run.c) holds the lock from its runs to its last map's group. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "batch/batch_impl.h"
 #include "hydroshell/error.h"
 #include "hydroshell/maps.h"
 #include "maps_impl.h"
-#include "store/family.h"
-#include "store/partial.h"
 
 #ifdef HS_HAVE_MPI
 #include <mpi.h>
@@ -41,17 +37,18 @@ typedef struct driver {
     unsigned *ends; /* threshold: per line, bit e set when end e ended in a wetting reversal */
 } driver;
 
-/* Rank 0's bytes to every rank (MPI), nothing otherwise. */
-static void share(const driver *dv, void *buf, size_t bytes)
+void hsi_maps_share(int use_mpi, void *buf, size_t bytes)
 {
 #ifdef HS_HAVE_MPI
-    if (dv->use_mpi && bytes > 0) MPI_Bcast(buf, (int)bytes, MPI_BYTE, 0, MPI_COMM_WORLD);
+    if (use_mpi && bytes > 0) MPI_Bcast(buf, (int)bytes, MPI_BYTE, 0, MPI_COMM_WORLD);
 #else
-    (void)dv, (void)buf, (void)bytes;
+    (void)use_mpi, (void)buf, (void)bytes;
 #endif
 }
 
-static int rank_of(int use_mpi)
+static void share(const driver *dv, void *buf, size_t bytes) { hsi_maps_share(dv->use_mpi, buf, bytes); }
+
+int hsi_maps_rank(int use_mpi)
 {
     int rank = 0;
 #ifdef HS_HAVE_MPI
@@ -296,100 +293,19 @@ static int run_adaptive(driver *dv)
     return s == MAP_INTERRUPTED ? HS_SUCCESS : s;
 }
 
-static int run_one(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, const char *partial,
-                   int use_mpi, hs_batch_summary *sum, char *msg, size_t msglen)
+int hsi_map_run(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, const char *partial, int use_mpi,
+                hs_batch_summary *sum, char *msg, size_t msglen)
 {
     driver dv = {.st = st,
                  .m = m,
                  .opt = opt,
                  .partial = partial,
                  .use_mpi = use_mpi,
-                 .rank = rank_of(use_mpi),
+                 .rank = hsi_maps_rank(use_mpi),
                  .sum = sum,
                  .msg = msg,
                  .msglen = msglen};
     const int s = m->kind == HS_MAP_THRESHOLD ? run_threshold(&dv) : run_adaptive(&dv);
     free(dv.rec), free(dv.line_rec), free(dv.ends);
-    return s;
-}
-
-int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, hs_batch_summary *sum, char *msg,
-                 size_t msglen)
-{
-    memset(sum, 0, sizeof *sum);
-    /* --only: names of runs go to the batch, names of maps select maps */
-    const char **only = calloc(opt->n_only + 1, sizeof *only);
-    char *chosen = calloc(st->n_maps + 1, 1);
-    if (only == NULL || chosen == NULL) {
-        free(only), free(chosen);
-        return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    }
-    size_t n_only = 0, n_chosen = 0;
-    for (size_t j = 0; j < opt->n_only; j++) {
-        size_t k = 0;
-        while (k < st->n_maps && strcmp(st->maps[k].name, opt->only[j]) != 0) k++;
-        if (k < st->n_maps)
-            n_chosen += !chosen[k], chosen[k] = 1;
-        else
-            only[n_only++] = opt->only[j];
-    }
-    if (opt->n_only == 0)
-        for (size_t k = 0; k < st->n_maps; k++) chosen[k] = 1, n_chosen++;
-    int s = HS_SUCCESS;
-    /* every refusal a map's definition can meet, before any file is touched (the config reader
-     * made the same; a caller may have built the spec itself) */
-    for (size_t k = 0; !s && k < st->n_maps; k++)
-        if (chosen[k]) s = hs_map_spec_check(&st->maps[k], NULL, NULL, msg, msglen);
-    if (!s && n_chosen > 0 && opt->shard_count > 0)
-        s = hs_error(
-            msg, msglen, HS_EINVAL,
-            "--shard: maps cannot be sharded (each level's runs follow from the last's); run them whole (under "
-            "mpirun to spread them), or leave them out with --only");
-    hs_study runs = *st;
-    hs_batch_options ro = *opt;
-    ro.only = only, ro.n_only = n_only;
-    if (opt->n_only > 0 && n_only == 0) runs.n = 0; /* maps only */
-    /* with maps, the study's one change of its output begins: the lock, taken by rank 0 */
-    const int held = n_chosen > 0;
-    const int rank = rank_of(use_mpi);
-    driver dv = {.use_mpi = use_mpi, .rank = rank};
-    hsi_lock *lock = NULL;
-    char *partial = NULL;
-    if (!s && held) {
-        partial = hsi_family_path(opt->output, HSI_SUFFIX_PARTIAL);
-        if (partial == NULL) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-        if (!s && rank == 0) s = hsi_batch_check_output(opt->output, msg, msglen);
-        if (!s && rank == 0) s = hsi_lock_take(opt->output, &lock, msg, msglen);
-        if (!s && rank == 0) hsi_lock_clean(opt->output);
-        int ok = s;
-        share(&dv, &ok, sizeof ok);
-        if (ok && !s) s = hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
-    }
-    if (!s)
-        s = use_mpi ? hsi_batch_run_mpi_held(&runs, &ro, held, sum, msg, msglen)
-                    : hsi_batch_run_held(&runs, &ro, held, sum, msg, msglen);
-    /* every rank must know whether the runs' batch ended before the maps begin */
-    if (!s && use_mpi) {
-        int partial_left = sum->partial;
-        share(&dv, &partial_left, sizeof partial_left);
-        sum->partial = partial_left;
-    }
-    for (size_t k = 0; !s && !sum->partial && k < st->n_maps; k++)
-        if (chosen[k]) s = run_one(st, &st->maps[k], opt, partial, use_mpi, sum, msg, msglen);
-    if (held && rank == 0 && lock) {
-        /* the study's end: OUT replaced by the whole new file, or left as it was */
-        if (!s && !sum->partial) s = hsi_partial_finish(opt->output, partial, msg, msglen);
-        if (s) sum->partial = 1;
-        if (sum->partial) sum->kept = access(opt->output, F_OK) == 0;
-        hsi_lock_release(lock);
-    }
-    if (held && use_mpi) {
-        int all[2] = {s, sum->partial};
-        share(&dv, all, sizeof all);
-        if (rank != 0 && all[0] && !s) hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
-        s = all[0], sum->partial = all[1];
-    }
-    free(partial);
-    free(only), free(chosen);
     return s;
 }

@@ -50,6 +50,15 @@ typedef struct hsi_map_report {
     long next_level_runs;        /* map, capped: what the level not started needs */
 } hsi_map_report;
 
+/* Map m of study st, every round one batch held in OUT.partial (the study holds the lock), and
+ * its group written there when it ends (maps.c). HS_SUCCESS also when a round was interrupted
+ * (sum->partial then says so). */
+int hsi_map_run(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, const char *partial, int use_mpi,
+                hs_batch_summary *sum, char *msg, size_t msglen);
+/* Rank 0's bytes to every rank (under MPI; nothing otherwise), and this process's rank. */
+void hsi_maps_share(int use_mpi, void *buf, size_t bytes);
+int hsi_maps_rank(int use_mpi);
+
 /* Writes /maps/<name>/ of report into OUT.partial (replacing an earlier one), with OUT's lock
  * held by the study (maps.c). */
 int hsi_map_write(const char *partial, const hsi_map_report *rep, char *msg, size_t msglen);

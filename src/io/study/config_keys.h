@@ -1,6 +1,7 @@
-/* The keys a config file may set (private to the config reader): one table, from which the
- * reader parses, stores, checks and suggests near misses, and docs/config.md is kept honest
- * (test `config` checks that every key is documented).
+/* The keys a config file may set (private to the I/O layer): one table, part of the study's
+ * data model, from which the config reader parses, stores, checks and suggests near misses, a
+ * map learns what its axes may vary, and docs/config.md is kept honest (test `config` checks
+ * that every key is documented).
  *
  * A key's value is checked once, by the module that owns it: keys naming a `field` (a member of
  * hs_params, hs_model_options or hs_run_options, error.h) are judged by that struct's check
