@@ -66,6 +66,8 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
     if (!s)
         s = use_mpi ? hsi_batch_run_mpi_held(&runs, &ro, held, sum, msg, msglen)
                     : hsi_batch_run_held(&runs, &ro, held, sum, msg, msglen);
+    /* from here on OUT.partial is this study's: a map that fails leaves it for --resume */
+    const int ours = !s;
     /* every rank must know whether the runs' batch ended before the maps begin */
     if (!s && use_mpi) {
         int partial_left = sum->partial;
@@ -77,7 +79,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
     if (held && rank == 0 && lock) {
         /* the study's end: OUT replaced by the whole new file, or left as it was */
         if (!s && !sum->partial) s = hsi_partial_finish(opt->output, partial, msg, msglen);
-        if (s) sum->partial = 1;
+        if (s && ours) sum->partial = 1;
         if (sum->partial) sum->kept = access(opt->output, F_OK) == 0;
         hsi_lock_release(lock);
     }
