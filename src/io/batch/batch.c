@@ -10,8 +10,8 @@
 #include "hydroshell/hydroshell.h"
 #include "hydroshell/output.h"
 #include "store/family.h"
-#include "store/output_impl.h"
 #include "store/partial.h"
+#include "store/store.h"
 #include "study/suggest.h"
 
 /* What the observer needs to turn the model's point into a sample. */

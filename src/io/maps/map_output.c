@@ -11,7 +11,7 @@
 #include "hydroshell/error.h"
 #include "maps_impl.h"
 #include "store/h5util.h"
-#include "store/output_impl.h"
+#include "store/store.h"
 
 /* ---- the runs' outcomes ---- */
 

@@ -151,6 +151,24 @@ int hs_output_create(const char *path, const hs_study *study, const char *const 
     return HS_SUCCESS;
 }
 
+int hsi_output_read_includes(hid_t f, char ***paths, char ***texts, size_t *n)
+{
+    *paths = *texts = NULL, *n = 0;
+    if (H5Lexists(f, "config_includes", H5P_DEFAULT) <= 0) return 0;
+    size_t np = 0, nt = 0;
+    hid_t g = H5Gopen2(f, "config_includes", H5P_DEFAULT);
+    char **p = g < 0 ? NULL : hsi_h5_read_names(g, "path", &np);
+    char **t = g < 0 ? NULL : hsi_h5_read_names(g, "text", &nt);
+    if (g >= 0) H5Gclose(g);
+    if (p == NULL || t == NULL || np != nt) {
+        hsi_h5_free_names(p, np);
+        hsi_h5_free_names(t, nt);
+        return -1;
+    }
+    *paths = p, *texts = t, *n = np;
+    return 0;
+}
+
 /* The texts the file was written from: /config and the included files' (n 0 when none). */
 typedef struct stored_config {
     char *text;
@@ -177,20 +195,8 @@ static int stored_read(hid_t f, stored_config *c, char *why, size_t len)
         hsi_h5_read_attr_str(d, "digest", c->digest, sizeof c->digest);
         H5Dclose(d);
     }
-    if (H5Lexists(f, "config_includes", H5P_DEFAULT) > 0) {
-        size_t np = 0, nt = 0;
-        hid_t g = H5Gopen2(f, "config_includes", H5P_DEFAULT);
-        c->paths = g < 0 ? NULL : hsi_h5_read_names(g, "path", &np);
-        c->texts = g < 0 ? NULL : hsi_h5_read_names(g, "text", &nt);
-        if (g >= 0) H5Gclose(g);
-        if (c->paths == NULL || c->texts == NULL || np != nt) {
-            hsi_h5_free_names(c->paths, np);
-            hsi_h5_free_names(c->texts, nt);
-            c->paths = c->texts = NULL;
-            return hs_error(why, len, HS_EINVAL, "its /config_includes cannot be read");
-        }
-        c->n = np;
-    }
+    if (hsi_output_read_includes(f, &c->paths, &c->texts, &c->n))
+        return hs_error(why, len, HS_EINVAL, "its /config_includes cannot be read");
     if (c->digest[0]) {
         char have[32];
         hs_study_texts_digest(c->text, c->n, c->texts, have);

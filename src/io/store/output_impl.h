@@ -9,6 +9,7 @@
 
 #include "h5util.h"
 #include "hydroshell/output.h"
+#include "store.h"
 #include "study/digest.h"
 
 /* A status of the I/O layer only: a file's identity (program, config) cannot be read, as
@@ -69,9 +70,9 @@ void hsi_scan_names(const hsi_scan *sc, hsi_run_state state, char *out, size_t l
 int hsi_output_identity(hid_t f, const char *path, const hs_study *st, const char *const *names, size_t n,
                         const char *shard, char *msg, size_t msglen);
 
-/* Flushes the file; renames it (open) to `to`, keeping the handle. */
-int hsi_output_flush(hs_output *o, char *msg, size_t msglen);
-int hsi_output_rename(hs_output *o, const char *to, char *msg, size_t msglen);
+/* The included files' paths and texts of file f (/config_includes; none: *n 0): 0, or -1 when
+ * they cannot be read (nothing allocated then). */
+int hsi_output_read_includes(hid_t f, char ***paths, char ***texts, size_t *n);
 
 /* The digest of every variable-length string attribute of the run group `run` and of the
  * objects below it (not of `digest` itself), in name order: written last when a run is
@@ -107,9 +108,5 @@ extern const hsi_series_column hsi_series[HSI_SERIES_COUNT];
 /* Makes the dimension scales of a run group (time, probe_angle, mode_a/b, point) and attaches
  * them to its series and snapshots. */
 int hsi_output_scales(hid_t run);
-
-/* The names of the links of group g in creation order (NULL-terminated, malloc'd; NULL when out
- * of memory or unreadable), freed with hsi_h5_free_names(v, n). */
-char **hsi_output_links(hid_t g, H5_index_t order, size_t *n);
 
 #endif

@@ -37,15 +37,9 @@ static void missing(hs_results *r, const char *what)
 /* The included files' texts (none when the config includes nothing). */
 static void read_includes(hs_results *r)
 {
-    if (H5Lexists(r->file, "config_includes", H5P_DEFAULT) <= 0) return;
-    hid_t g = H5Gopen2(r->file, "config_includes", H5P_DEFAULT);
-    size_t np = 0, nt = 0;
-    char **p = g < 0 ? NULL : hsi_h5_read_names(g, "path", &np);
-    char **t = g < 0 ? NULL : hsi_h5_read_names(g, "text", &nt);
-    if (g >= 0) H5Gclose(g);
-    if (p == NULL || t == NULL || np != nt) {
-        hsi_h5_free_names(p, np);
-        hsi_h5_free_names(t, nt);
+    char **p = NULL, **t = NULL;
+    size_t np = 0;
+    if (hsi_output_read_includes(r->file, &p, &t, &np)) {
         missing(r, "its /config_includes cannot be read");
         free(r->config);
         r->config = NULL; /* a config without its includes is no identity */
