@@ -482,10 +482,12 @@ def safety(d):
                 os.unlink(os.path.join(base, name))
     check(not bad, f"{mutants} byte-flipped copies of the map study's file: {tally} {bad[:2]}")
 
-    # random SIGKILLs of the study, each resumed
+    # random SIGKILLs of the study, each resumed; a kill while HDF5 has recorded a file end the
+    # file has not reached yet leaves it cut short, which --resume refuses naming salvage:
+    # salvage and a resume of what it saved must then end with the straight run's file
     rng = random.Random(7)
     trials = 4 if sanitized else 8
-    bad = []
+    bad, tally = [], {"resumed": 0, "salvaged": 0}
     for i in range(trials):
         out = os.path.join(base, f"kill{i}.h5")
         p = subprocess.Popen([EXE, "run", cfg, "-o", out, "--quiet"], stdout=subprocess.DEVNULL,
@@ -495,12 +497,23 @@ def safety(d):
         p.kill()
         p.wait()
         r = run("run", cfg, "-o", out, "--resume", "--quiet")
-        if not (r.returncode == 0 and same(ref, whole(out) or {})):
-            bad.append(f"{delay:.2f} s: exit {r.returncode} {r.stderr.strip()[-150:]}")
+        if r.returncode == 0 and same(ref, whole(out) or {}):
+            tally["resumed"] += 1
+        elif r.returncode == 1 and "cut short" in r.stderr and "salvage" in r.stderr:
+            sal = os.path.join(base, f"kill{i}.salvaged.h5")
+            rs = run("salvage", out + ".partial", sal)
+            rr = run("run", cfg, "-o", sal, "--resume", "--quiet") if rs.returncode == 0 else rs
+            if rr.returncode == 0 and same(ref, whole(sal) or {}):
+                tally["salvaged"] += 1
+            else:
+                bad.append(f"{delay:.2f} s: salvage {rs.returncode}, resume {rr.returncode} {rr.stderr.strip()[-150:]}")
+        else:
+            bad.append(f"{delay:.2f} s: exit {r.returncode} {r.stderr.strip()[:300]}")
         for name in os.listdir(base):
             if name.startswith(f"kill{i}."):
                 os.unlink(os.path.join(base, name))
-    check(not bad, f"{trials} random SIGKILLs of the map study: each resumed to the straight run's file {bad[:2]}")
+    check(not bad, f"{trials} random SIGKILLs of the map study: each resumed, or salvaged and resumed, to the "
+          f"straight run's file: {tally} {bad[:2]}")
 
     # a file-size limit met while the map's group is written (the runs all fit): no signal
     # exit, and --resume without the limit ends with the straight run's file
