@@ -143,7 +143,9 @@ def ref_name(r, f):
     if not r:
         return None
     try:
-        return f[r].name
+        # HDF5's name of a referenced object is a search of the file (25 ms each, most of the
+        # time of a comparison): the walk's table of object addresses is the same answer
+        return PATHS[f.id][h5py.h5o.get_info(f[r].id).addr]
     except Exception as e:  # a dangling reference is a finding, not a crash
         return f"<unresolvable reference: {e}>"
 
@@ -195,9 +197,16 @@ def diff(x, y, fx, fy):
     return f"{int(ne.sum())} of {x.size} values differ{where}: {x[i]!r} != {y[i]!r}"
 
 
+PATHS = {}
+
+
 def objects(f):
     out = {"/": f}
     f.visititems(lambda name, obj: out.__setitem__("/" + name, obj))
+    # the first path in name order, as HDF5 would name an object with several
+    paths = PATHS.setdefault(f.id, {})
+    for path in sorted(out, reverse=True):
+        paths[h5py.h5o.get_info(out[path].id).addr] = path
     return out
 
 
