@@ -346,6 +346,16 @@ def file_bytes(path):
         return None
 
 
+def salvaged(cfg, damaged, sal, ref):
+    """`salvage DAMAGED SAL` then `run --resume` of SAL: (True, "") when that ends with the
+    straight run's data ref, else (False, why)."""
+    rs = run("salvage", damaged, sal)
+    rr = run("run", cfg, "-o", sal, "--resume", "--quiet") if rs.returncode == 0 else rs
+    if rr.returncode == 0 and same(ref, whole(sal) or {}):
+        return True, ""
+    return False, f"salvage {rs.returncode}, resume {rr.returncode} {rr.stderr.strip()[-150:]}"
+
+
 def safety(d):
     # under AddressSanitizer every run costs several times more: fewer random trials there
     sanitized = b"libasan" in subprocess.run(["ldd", EXE], capture_output=True).stdout
@@ -468,13 +478,11 @@ def safety(d):
         elif file_bytes(out) != before:
             bad.append(f"byte {at}: a refused resume changed the file")
         elif "salvage" in r.stderr:
-            sal = os.path.join(base, f"mut{i}.salvaged.h5")
-            rs = run("salvage", out, sal)
-            rr = run("run", cfg, "-o", sal, "--resume", "--quiet") if rs.returncode == 0 else rs
-            if rr.returncode == 0 and same(ref, whole(sal) or {}):
+            ok, why = salvaged(cfg, out, os.path.join(base, f"mut{i}.salvaged.h5"), ref)
+            if ok:
                 tally["salvaged"] += 1
             else:
-                bad.append(f"byte {at}: salvage and resume: exit {rs.returncode}/{rr.returncode} {rr.stderr.strip()[-120:]}")
+                bad.append(f"byte {at}: {why}")
         else:
             tally["refused"] += 1
         for name in os.listdir(base):
@@ -500,13 +508,11 @@ def safety(d):
         if r.returncode == 0 and same(ref, whole(out) or {}):
             tally["resumed"] += 1
         elif r.returncode == 1 and "cut short" in r.stderr and "salvage" in r.stderr:
-            sal = os.path.join(base, f"kill{i}.salvaged.h5")
-            rs = run("salvage", out + ".partial", sal)
-            rr = run("run", cfg, "-o", sal, "--resume", "--quiet") if rs.returncode == 0 else rs
-            if rr.returncode == 0 and same(ref, whole(sal) or {}):
+            ok, why = salvaged(cfg, out + ".partial", os.path.join(base, f"kill{i}.salvaged.h5"), ref)
+            if ok:
                 tally["salvaged"] += 1
             else:
-                bad.append(f"{delay:.2f} s: salvage {rs.returncode}, resume {rr.returncode} {rr.stderr.strip()[-150:]}")
+                bad.append(f"{delay:.2f} s: {why}")
         else:
             bad.append(f"{delay:.2f} s: exit {r.returncode} {r.stderr.strip()[:300]}")
         for name in os.listdir(base):

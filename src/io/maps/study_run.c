@@ -3,7 +3,6 @@
  * group, OUT.partial renamed over OUT once, at the end (store/partial.h). */
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "batch/batch_impl.h"
 #include "hydroshell/error.h"
@@ -80,7 +79,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
         /* the study's end: OUT replaced by the whole new file, or left as it was */
         if (!s && !sum->partial) s = hsi_partial_finish(opt->output, partial, msg, msglen);
         if (s && ours) sum->partial = 1;
-        if (sum->partial) sum->kept = access(opt->output, F_OK) == 0;
+        if (sum->partial) sum->kept = hsi_partial_exists(opt->output);
         hsi_lock_release(lock);
     }
     if (held && use_mpi) {

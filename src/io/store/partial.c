@@ -17,8 +17,6 @@
 #include "hydroshell/error.h"
 #include "output_impl.h"
 
-static int exists(const char *path) { return hsi_partial_exists(path); }
-
 /* A path the batch may create, rename over or replace: absent or a regular file. */
 static int regular_or_absent(const char *path, char *msg, size_t msglen)
 {
@@ -66,7 +64,7 @@ static int create_partial(const hsi_partial_req *q, hs_output **o, char *msg, si
 static char *damaged_name(const char *src)
 {
     char *p = hsi_family_path(src, HSI_SUFFIX_DAMAGED);
-    for (int k = 1; p && exists(p) && k < 1000; k++) {
+    for (int k = 1; p && hsi_partial_exists(p) && k < 1000; k++) {
         free(p);
         char suffix[32];
         snprintf(suffix, sizeof suffix, HSI_SUFFIX_DAMAGED ".%d", k);
@@ -197,7 +195,7 @@ int hsi_partial_open(const hsi_partial_req *q, hs_output **o, char *notice, size
     int s = regular_or_absent(out, msg, msglen);
     if (!s) s = regular_or_absent(partial, msg, msglen);
     if (s) return s;
-    const char *src = exists(partial) ? partial : exists(out) ? out : NULL;
+    const char *src = hsi_partial_exists(partial) ? partial : hsi_partial_exists(out) ? out : NULL;
     if (q->resume && src) return resume_from(q, src, o, notice, nlen, msg, msglen);
     if (src && !q->force)
         return hs_error(msg, msglen, HS_EINVAL,
