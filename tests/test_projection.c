@@ -71,6 +71,12 @@ int main(void)
             pscale = fmax(pscale, fabs(pgrid[i]));
         }
         ht_check(&t, perr <= 1e-9 * pscale, "c = %.2f: p(x) matches eq (10) on the grid (rel %.2g)", c, perr / pscale);
+        /* p(0) is summed on the model's node tables, p(x > 0) by libm at each node of [x, c]:
+         * two computations, and p is even and smooth, so they meet as x -> 0 (p - p(0) = O(x^2)) */
+        double p0, ptiny;
+        hs_model_pressure(m, 0.0, &p0);
+        hs_model_pressure(m, 1e-9 * c, &ptiny);
+        ht_close(&t, p0, ptiny, 1e-12, pscale, "p(0) on the node tables = p(1e-9 c) by libm");
         double pneg, ppos;
         hs_model_pressure(m, -0.5 * c, &pneg);
         hs_model_pressure(m, 0.5 * c, &ppos);

@@ -751,6 +751,33 @@ static double wagner_pressure(const hs_model *m, double x)
     return -acc - m->flow.c_dot * vel;
 }
 
+/* int_0^c u_t, eq (10) at the centre: the rule on [0, c] is the model's own, so H, U, f_t and
+ * the sine tables of the current point serve, where the general path below pays a libm
+ * sincos and an N-term sum per node (the centre pressure is taken at every sample). */
+static double centre_integral(const hs_model *m)
+{
+    const size_t Q = (size_t)m->Q, nq = m->nq;
+    const double R = m->nd.R;
+    const double a0 = m->opt.structure == HS_STRUCTURE_ELASTIC ? 0.5 * m->acc[0] : m->rzdd;
+    /* int U(a'')/H = -a0 int xi/H - R sum_n (a_n''/n) int sin(n xi/R)/H */
+    double integral = 0.0;
+    for (size_t q = 0; q < Q; q++) {
+        const double ih = m->invH[q];
+        integral -= m->om[q] * (a0 * m->xi[q] * ih + m->U[q] * m->ft[q] * ih * ih);
+    }
+    if (m->opt.structure == HS_STRUCTURE_ELASTIC)
+        for (size_t n = 1; n < m->nm; n++) {
+            const double *sn = m->stab + n * nq;
+            double s[4] = {0.0, 0.0, 0.0, 0.0};
+            size_t q = 0;
+            for (; q + 4 <= Q; q += 4)
+                for (size_t j = 0; j < 4; j++) s[j] += m->om[q + j] * m->invH[q + j] * sn[q + j];
+            for (; q < Q; q++) s[0] += m->om[q] * m->invH[q] * sn[q];
+            integral -= R * m->acc[n] * m->rinv[n] * ((s[0] + s[2]) + (s[1] + s[3]));
+        }
+    return integral;
+}
+
 /* Eq (10): p(x) = p_c + (u_c^2 - u(x)^2)/2 + int_x^c u_t, with
  * u_t = U(xi; a'')/H - U(xi; a') f_t / H^2, the inner integral by the model's Gauss rule on
  * [x, c]. */
@@ -765,6 +792,10 @@ int hs_model_pressure(const hs_model *m, double x, double *p)
     if (m->opt.flow == HS_FLOW_WAGNER) {
         /* the outer solution's singularity at the contact point is the jet root's c'^2/2 */
         *p = ax < c ? wagner_pressure(m, ax) : m->flow.p_c;
+        return HS_SUCCESS;
+    }
+    if (ax == 0.0) { /* u(0) = 0 by symmetry */
+        *p = m->flow.p_c + 0.5 * m->flow.u_c * m->flow.u_c + centre_integral(m);
         return HS_SUCCESS;
     }
     const point_kin kx = kinematics_at(m, ax, 0);
