@@ -1,5 +1,5 @@
 /* The exponential integrator's building blocks: the phi functions of one oscillator against
- * their integral definition, and the water-loaded modal basis against the closed-form in-vacuo
+ * their integral definition, the model's cos and sin on [0, 1] against libm, and the water-loaded modal basis against the closed-form in-vacuo
  * modes and its defining identities. */
 #include <stdlib.h>
 #include <string.h>
@@ -8,6 +8,7 @@
 #include "hydroshell/hydroshell.h"
 #include "modal.h"
 #include "oscillator.h"
+#include "trig.h"
 
 /* phi_k(i theta) = int_0^1 e^(i theta (1 - s)) s^(k-1) / (k-1)! ds (k >= 1), by composite
  * Gauss-Legendre, in the form the module returns: alpha_k = Re phi_k, beta_k = Im phi_k / theta
@@ -205,10 +206,33 @@ static void test_basis(ht *t, const char *name, hs_params p, double gamma_scale,
     hs_model_free(m);
 }
 
+/* hsi_sincos_unit against libm on 100001 angles of [0, 1] (both ends included): within 2 ulp
+ * of 1, the values' own size. */
+static void test_sincos(ht *t)
+{
+    enum { NX = 100001 };
+    double *x = malloc(3 * NX * sizeof *x);
+    if (x == NULL) {
+        ht_check(t, 0, "sincos: out of memory");
+        return;
+    }
+    double *c = x + NX, *s = c + NX;
+    for (int i = 0; i < NX; i++) x[i] = (double)i / (NX - 1);
+    hsi_sincos_unit(NX, x, c, s);
+    double ec = 0.0, es = 0.0;
+    for (int i = 0; i < NX; i++) {
+        ec = fmax(ec, fabs(c[i] - cos(x[i])));
+        es = fmax(es, fabs(s[i] - sin(x[i])));
+    }
+    ht_check(t, ec <= 4.5e-16 && es <= 4.5e-16, "sincos on [0, 1] within 2 ulp of libm: cos %.2g, sin %.2g", ec, es);
+    free(x);
+}
+
 int main(void)
 {
     ht t = {0, 0};
     test_phi(&t);
+    test_sincos(&t);
     const hs_params steel = hs_params_steel_default();
     test_basis(&t, "steel", steel, 1.0, 0.3);
     test_basis(&t, "steel", steel, 1e-300, 0.3);

@@ -10,6 +10,7 @@
 #include "hydroshell/quadrature.h"
 #include "hydroshell/shell.h"
 #include "linalg.h"
+#include "trig.h"
 #include "wagner.h"
 
 /* What the current point holds. */
@@ -302,15 +303,15 @@ static void build_nodes(hs_model *m, double c)
     const size_t Q = (size_t)m->Q, nq = m->nq;
     const double half = 0.5 * c, invR = 1.0 / m->nd.R;
     double *c1 = m->ctab + nq, *s1 = m->stab + nq;
+    double *th = m->rprev; /* scratch until build_added_mass */
     for (size_t q = 0; q < Q; q++) {
         m->xi[q] = half * (1.0 + m->z[q]);
         m->om[q] = half * m->w[q];
         m->ctab[q] = 1.0;
         m->stab[q] = 0.0;
-        const double th = m->xi[q] * invR;
-        c1[q] = cos(th);
-        s1[q] = sin(th);
+        th[q] = m->xi[q] * invR;
     }
+    hsi_sincos_unit(Q, th, c1, s1);
     for (size_t k = 2; k <= (size_t)m->N; k++) {
         const double *cp = m->ctab + (k - 1) * nq, *sp = m->stab + (k - 1) * nq;
         double *ck = m->ctab + k * nq, *sk = m->stab + k * nq;
