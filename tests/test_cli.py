@@ -214,6 +214,42 @@ def crashes(d):
     check(intact, "full disk: the results file is still readable")
 
 
+def filters(dset):
+    """The filters of an h5py dataset, by HDF5 id, with their parameters."""
+    plist = dset.id.get_create_plist()
+    return {plist.get_filter(i)[0]: plist.get_filter(i)[2] for i in range(plist.get_nfilters())}
+
+
+def compression(d):
+    """output.compression: 0 (the default) stores the series with their checksum alone, a level
+    deflates them after a shuffle; the values read back are the same bit for bit, the file is
+    smaller, and a level outside 0-9 is refused naming the file, line and key."""
+    outs = {}
+    for level in (None, 4):
+        extra = "" if level is None else f"compression = {level};"
+        cfg = write(d, f"deflate{level}.cfg", SMALL.replace("output = {", "output = { " + extra, 1))
+        outs[level] = os.path.join(d, f"deflate{level}.h5")
+        r = run("run", cfg, "-o", outs[level], "--quiet")
+        check(r.returncode == 0, f"compression = {level}: the study runs")
+    with h5py.File(outs[None], "r") as plain, h5py.File(outs[4], "r") as packed:
+        fp = filters(plain["runs/a/series/strain_inner"])
+        fz = filters(packed["runs/a/series/strain_inner"])
+        check(set(fp) == {h5py.h5z.FILTER_FLETCHER32}, f"the default: the series' checksum alone, filters {sorted(fp)}")
+        check(set(fz) == {h5py.h5z.FILTER_SHUFFLE, h5py.h5z.FILTER_DEFLATE, h5py.h5z.FILTER_FLETCHER32} and
+              fz[h5py.h5z.FILTER_DEFLATE] == (4,), f"compression = 4: shuffle, deflate level 4, checksum: {fz}")
+        snap = filters(packed["runs/a/snapshots/pressure"])
+        check(h5py.h5z.FILTER_DEFLATE in snap, "compression = 4 deflates the snapshots too")
+        names = [k for k in plain["runs/a/series"] if isinstance(plain["runs/a/series"][k], h5py.Dataset)]
+        check(len(names) > 10 and all(np.array_equal(plain["runs/a/series"][k][()], packed["runs/a/series"][k][()])
+                                      for k in names), f"the {len(names)} series read back equal, bit for bit")
+        size = [sum(f["runs/a/series"][k].id.get_storage_size() for k in names) for f in (plain, packed)]
+        check(size[1] < size[0], f"deflated series take less room: {size[1]} against {size[0]} bytes")
+    bad = write(d, "deflate_bad.cfg", SMALL.replace("output = {", "output = { compression = 10;", 1))
+    r = run("check", bad)
+    check(r.returncode == 1 and f"{bad}:3:" in r.stderr and "output.compression" in r.stderr,
+          "compression = 10 is refused with file, line and key: " + r.stderr.strip())
+
+
 def shipped_configs():
     """Every config file the repository ships validates (they are documentation too)."""
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config")
@@ -258,6 +294,7 @@ def main():
     shipped_configs()
     with tempfile.TemporaryDirectory() as d:
         basics(d)
+        compression(d)
         rigid_report(d)
         crashes(d)
     print(f"cli: {results['passed']} passed, {results['failed']} failed")

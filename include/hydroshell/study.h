@@ -49,6 +49,7 @@ typedef struct hs_case {
     int n_snapshots;
     double snapshot_times[HS_SNAPSHOTS_MAX]; /* [s], ascending */
     int snapshot_points;                     /* points over 0 <= x <= c in each snapshot */
+    int compression;                         /* deflate level of the series (and snapshots), 0: none */
 } hs_case;
 
 typedef struct hs_study {

@@ -457,12 +457,14 @@ int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsi
     return s;
 }
 
-hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk)
+hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk, int deflate)
 {
     hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(pl, rank, chunk);
-    H5Pset_shuffle(pl);
-    H5Pset_deflate(pl, 1);
+    if (deflate > 0) {
+        H5Pset_shuffle(pl);
+        H5Pset_deflate(pl, (unsigned)deflate);
+    }
     /* last, so that it checks the bytes on disk: damage is found before inflate sees it */
     H5Pset_fletcher32(pl);
     return pl;

@@ -81,8 +81,9 @@ int hsi_h5_ds_write(hid_t loc, const char *name, hid_t type, int rank, const hsi
 int hsi_h5_ds_double(hid_t loc, const char *name, double v, const char *units);
 int hsi_h5_ds_long(hid_t loc, const char *name, long v, const char *units);
 int hsi_h5_ds_vector(hid_t loc, const char *name, size_t n, const double *v, const char *units);
-/* Creation properties of an extendable series: chunked, shuffled, deflated, Fletcher32 last. */
-hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk);
+/* Creation properties of an extendable series: chunked; shuffled and deflated at level
+ * `deflate` (1-9) unless it is 0; Fletcher32 last. */
+hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk, int deflate);
 
 /* A 1-D string dataset (units "1") of names[0..n), with a `digest` attribute over them, and
  * reading one back: a malloc'd array of *n malloc'd strings (NULL when absent, unreadable,

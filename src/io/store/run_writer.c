@@ -41,14 +41,15 @@ struct hs_run_writer {
     int snaps, snap_points;
     hid_t snap_group, snap_ds[5];
     int n_probes, modes;
+    int deflate; /* output.compression */
     double probes_deg[HS_PROBES_MAX];
 };
 
-static hid_t extendable(hid_t loc, const char *name, hsize_t width, hsize_t chunk_rows)
+static hid_t extendable(hid_t loc, const char *name, hsize_t width, hsize_t chunk_rows, int deflate)
 {
     const int rank = width ? 2 : 1;
     hsize_t dims[2] = {0, width}, maxd[2] = {H5S_UNLIMITED, width}, chunk[2] = {chunk_rows, width ? width : 1};
-    hid_t sp = H5Screate_simple(rank, dims, maxd), pl = hsi_h5_dcpl_series(rank, chunk);
+    hid_t sp = H5Screate_simple(rank, dims, maxd), pl = hsi_h5_dcpl_series(rank, chunk, deflate);
     hid_t d = H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     H5Pclose(pl);
     H5Sclose(sp);
@@ -110,6 +111,7 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
     w->n_probes = c->n_probes;
     w->modes = c->params.modes;
     w->snap_points = c->snapshot_points;
+    w->deflate = c->compression;
     for (int i = 0; i < c->n_probes; i++) w->probes_deg[i] = c->probe_angles[i] * 180.0 / HS_PI;
     const int elastic = c->model.structure == HS_STRUCTURE_ELASTIC;
     for (int i = 0; i < NCOL; i++) {
@@ -141,7 +143,7 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
         if (hsi_series[i].scale && strcmp(hsi_series[i].scale, "probe_angle") == 0 && c->n_probes == 0) continue;
         /* the holding force exists only where a force holds the speed */
         if (i == HSI_SERIES_holding_force && !(elastic && c->model.motion == HS_MOTION_CONSTANT_VELOCITY)) continue;
-        w->col[i].ds = extendable(w->series, w->col[i].name, w->col[i].width, CHUNK);
+        w->col[i].ds = extendable(w->series, w->col[i].name, w->col[i].width, CHUNK, w->deflate);
         s = w->col[i].ds < 0 || hsi_h5_attr_str(w->col[i].ds, "units", w->col[i].units);
     }
     if (!s && elastic && c->n_probes > 0)
@@ -207,7 +209,7 @@ int hs_run_writer_snapshot(hs_run_writer *w, double t, int n, const double *x, c
         w->snap_group = H5Gcreate2(w->file, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         if (w->snap_group < 0) return HS_EINVAL;
         for (int i = 0; i < 5; i++) {
-            w->snap_ds[i] = extendable(w->snap_group, names[i], i ? (hsize_t)n : 0, 8);
+            w->snap_ds[i] = extendable(w->snap_group, names[i], i ? (hsize_t)n : 0, 8, w->deflate);
             if (w->snap_ds[i] < 0 || hsi_h5_attr_str(w->snap_ds[i], "units", units[i])) return HS_EINVAL;
         }
         /* the point index: a scale for dimension 1, without which netCDF-4 cannot map the

@@ -115,6 +115,7 @@ static const hsi_key keys[] = {
     IO_LIST("output.probe_angles", "rad", -HS_PI, HS_PI, set_probes, HS_PROBES_MAX),
     IO_LIST("output.snapshot_times", "s", 0, HUGE_VAL, set_snapshots, HS_SNAPSHOTS_MAX),
     IO_INT("output.snapshot_points", 2, 100000, snapshot_points),
+    IO_INT("output.compression", 0, 9, compression),
 };
 
 _Static_assert(sizeof keys / sizeof keys[0] <= HSI_KEYS_MAX, "the key table outgrew HSI_KEYS_MAX (config_keys.h)");
