@@ -23,3 +23,7 @@ bench_paper = executable('bench_paper', 'bench_paper.c', dependencies : [hydrosh
 test('bench_paper_tiny', bench_paper,
   args : ['--tiny', meson.project_source_root() / 'config' / 'paper' / 'steel_depths.cfg',
           meson.project_source_root() / 'config' / 'paper' / 'rigid.cfg'], suite : 'bench')
+bench_modes = executable('bench_modes', 'bench_modes.c', dependencies : [hydroshell_dep],
+  include_directories : include_directories('../src/core'))
+benchmark('modes', bench_modes, timeout : 3600)
+test('bench_modes_tiny', bench_modes, args : ['--tiny'], suite : 'bench')

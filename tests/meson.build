@@ -10,6 +10,7 @@ unit_tests = {
   'convergence' : 'test_convergence.c',
   'rigid_start' : 'test_rigid_start.c',
   'model' : 'test_model.c',
+  'mass_solve' : 'test_mass_solve.c',
   'jacobian' : 'test_jacobian.c',
   'strain' : 'test_strain.c',
 }

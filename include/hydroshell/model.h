@@ -104,6 +104,24 @@ int hs_model_rigid_start(const hs_model *m, double t0, double *y);
  * on failure ydot is unspecified and the model holds no point. */
 int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot);
 
+/* A reference mass for the solve of eq (25) in hs_model_rhs (elastic ring only). By default
+ * (M0 NULL) each right-hand side factorises the mass M of its point (Cholesky, O(N^3)). With a
+ * reference M0 (row-major (N+1) x (N+1), symmetric positive definite, e.g. hs_model_mass at an
+ * earlier point) the right-hand side solves M a'' = r instead by conjugate gradients
+ * preconditioned with M0^-1 (O(N^2) per iteration; the residual falls by about the relative
+ * change |M0^-1 M - I| per iteration), to a backward error of 1e-15, the direct solve's level,
+ * falling back to the direct solve after 8 iterations: the same answer to round-off, for
+ * integrators that hold a basis at M0 anyway (the exponential integrator sets it at each basis
+ * refresh and clears it at the end of its run). HS_ESINGULAR if M0 is not positive definite
+ * (the reference is then cleared), HS_EINVAL for the rigid structures. */
+int hs_model_set_mass_reference(hs_model *m, const double *M0);
+/* The counts since hs_model_alloc of the conjugate-gradient solves, their iterations and the
+ * solves that fell back to the direct factorisation. */
+typedef struct hs_mass_solve_stats {
+    long solves, iterations, fallbacks;
+} hs_mass_solve_stats;
+hs_mass_solve_stats hs_model_mass_solve_stats(const hs_model *m);
+
 /* Sets the current point to (t, y) with the flow, the shape and the gap minimum only (what the
  * event functions need): no K, no S, no accelerations, so no pressure. */
 int hs_model_kinematics(hs_model *m, double t, const double *y);

@@ -56,6 +56,7 @@ typedef struct hs_run_options {
      * against the shorter steps of a stale basis, docs/integration.md); instead, if > 0: */
     double basis_drift;       /* when the Rayleigh-quotient drift of a frequency passes this */
     int basis_every;          /* every so many steps */
+    int mass_direct;          /* 1: the mass factorised at every rhs (hs_model_set_mass_reference) */
     double t0;                /* start time, at most 1e-2; 0 selects HS_T0_DEFAULT */
     double t_end;             /* end time */
     double max_contact_angle; /* theta_max [rad] in (0, 1): the run ends at c = R theta_max */
@@ -108,6 +109,9 @@ typedef struct hs_stats {
     long steps, rhs_evals, rhs_evals_jacobian, jacobian_evals, linear_setups;
     long nonlinear_iters, nonlinear_fails, error_test_fails, root_evals, stability_order_reductions;
     long basis_refreshes; /* exponential: eigendecompositions of the water-loaded ring */
+    /* exponential: the mass solves' conjugate-gradient iterations and fallbacks to the direct
+     * factorisation (hs_model_mass_solve_stats; not stored in results files) */
+    long mass_iterations, mass_fallbacks;
     double wall_seconds;
 } hs_stats;
 

@@ -152,8 +152,10 @@ static void project(expo *e, const double *y, const double *ydot, double *z, dou
 static int refresh(expo *e)
 {
     if (e->nq == 0) return HS_SUCCESS;
-    const int s = hsi_modal_build(e->basis, e->M);
+    int s = hsi_modal_build(e->basis, e->M);
     if (s) return s;
+    /* the right-hand side's solve against the new basis's mass: no factorisation per rhs */
+    if (!e->o->mass_direct && (s = hs_model_set_mass_reference(e->m, e->M))) return s;
     e->refreshes++;
     e->tau[TAU_HALF] = e->tau[TAU_FULL] = (double)NAN; /* the tables belong to the old frequencies */
     project(e, e->y, e->ydot, e->z, e->N[NU]);
@@ -348,6 +350,7 @@ static int locate(expo *e, int r, double g_lo, double g_hi, double *sigma_out)
 
 static void expo_free(expo *e)
 {
+    hs_model_set_mass_reference(e->m, NULL); /* the model goes back to the caller as it came */
     hsi_modal_free(e->basis);
     free(e->z); /* the block everything else lives in */
 }
@@ -522,6 +525,7 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
     double g0[HS_NROOTS], g1[HS_NROOTS], t = t0, err_prev = 1.0, low0 = HUGE_VAL, low1 = HUGE_VAL;
     long steps = 0, rhs_at_step = 0;
     int after_reject = 0, ended = 0;
+    const hs_mass_solve_stats ms0 = hs_model_mass_solve_stats(e.m);
     if ((s = start(&e, t0, y, g0, &low0)))
         snprintf(res->message, sizeof res->message, "exponential: start state not evaluable (%s)", hs_strerror(s));
     /* the first adaptive step: a tenth of t0, the scale of the singular start */
@@ -604,6 +608,9 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
     res->stats.root_evals = e.roots;
     res->stats.error_test_fails = e.rejected;
     res->stats.basis_refreshes = e.refreshes;
+    const hs_mass_solve_stats ms1 = hs_model_mass_solve_stats(e.m);
+    res->stats.mass_iterations = ms1.iterations - ms0.iterations;
+    res->stats.mass_fallbacks = ms1.fallbacks - ms0.fallbacks;
     expo_free(&e);
     return HS_SUCCESS;
 }

@@ -9,8 +9,13 @@
 #include "hydroshell/jetroot.h"
 #include "hydroshell/quadrature.h"
 #include "hydroshell/shell.h"
+#include "lapack.h"
 #include "linalg.h"
 #include "wagner.h"
+
+/* The conjugate-gradient mass solve (mass_cg): its stopping level and its iteration cap. */
+#define HS_MASS_CG_TOL 1e-15
+#define HS_MASS_CG_MAXIT 8
 
 /* What the current point holds. */
 enum { POINT_NONE = 0, POINT_FLOW = 1, POINT_PROJECTED = 2, POINT_ACCELERATION = 3 };
@@ -40,6 +45,13 @@ struct hs_model {
     double *bcur;               /* b of the current point, b_n at n (b_0 = 0) */
     double *rinv;               /* 1/n, n = 1..N (rinv[0] = 0) */
     double *zunit;              /* a'' answering a unit downward body force alone (imposed speed) */
+
+    /* the solve against a reference mass (hs_model_set_mass_reference) */
+    double *M0inv;                            /* the reference's inverse */
+    double M0norm;                            /* its infinity norm, the scale of mass_cg's test */
+    double *cg_b, *cg_r, *cg_z, *cg_p, *cg_q; /* the conjugate-gradient vectors */
+    int has_ref;                              /* M0inv is set */
+    hs_mass_solve_stats solve;
 
     /* Wagner's flow: the plate's tables, dG/dc, the potentials of one point */
     hsi_wagner *wagner;
@@ -145,6 +157,12 @@ static size_t carve(hs_model *m, double *base)
     CARVE(m->bcur, r8nm);
     CARVE(m->rinv, r8nm);
     CARVE(m->zunit, r8nm);
+    CARVE(m->M0inv, nm * nm);
+    CARVE(m->cg_b, r8nm);
+    CARVE(m->cg_r, r8nm);
+    CARVE(m->cg_z, r8nm);
+    CARVE(m->cg_p, r8nm);
+    CARVE(m->cg_q, r8nm);
 #undef CARVE
     return round8(off);
 }
@@ -638,6 +656,173 @@ static int rigid_free_rhs(hs_model *m, double *ydot)
     return HS_SUCCESS;
 }
 
+/* sum_{k<n} a[k] b[k], four partial sums (rows of the mass are not padded) */
+static inline double dotn(const double *restrict a, const double *restrict b, size_t n)
+{
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    size_t k = 0;
+    for (; k + 4 <= n; k += 4) {
+        s0 += a[k] * b[k];
+        s1 += a[k + 1] * b[k + 1];
+        s2 += a[k + 2] * b[k + 2];
+        s3 += a[k + 3] * b[k + 3];
+    }
+    for (; k < n; k++) s0 += a[k] * b[k];
+    return (s0 + s2) + (s1 + s3);
+}
+
+/* y = alpha A x + beta y for a symmetric n x n A (row-major or column-major alike): OpenBLAS's
+ * kernel, several times the portable build's loop at these sizes */
+static void symmetric_apply(size_t n, double alpha, const double *A, const double *x, double beta, double *y)
+{
+    const hsi_lapack_int in = (hsi_lapack_int)n, inc = 1;
+    dgemv_("T", &in, &in, &alpha, A, &in, x, &inc, &beta, y, &inc, 1);
+}
+
+/* q = M p, M = W^-1 + gamma G of the current point */
+static void mass_apply(const hs_model *m, const double *p, double *q)
+{
+    const size_t nm = m->nm;
+    q[0] = 0.5 * p[0];
+    memcpy(q + 1, p + 1, (nm - 1) * sizeof *q);
+    symmetric_apply(nm, m->nd.gamma, m->G, p, 1.0, q);
+}
+
+static double max_abs(const double *v, size_t n)
+{
+    double a = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        const double x = fabs(v[i]);
+        a = x > a ? x : a;
+    }
+    return a;
+}
+
+/* The conjugate-gradient solve of M x = b (b in x on entry) preconditioned by the reference's
+ * inverse M0^-1: its residual falls like the drift |M0^-1 M - I| per iteration, or faster where
+ * the drift's spectrum clusters. Converged when the true residual's largest component is at most
+ * HS_MASS_CG_TOL (|M0|_inf |x|_inf + |b|_inf) (normwise backward error, the direct solve's level;
+ * the reference's norm stands for M's, which differs by the drift, a few per cent at most);
+ * the recurrence's residual only proposes that test. At most HS_MASS_CG_MAXIT iterations, then
+ * (or where p^T M p <= 0: M is then not positive definite) HS_ESINGULAR and b back in x, for
+ * the direct solve to decide. Deterministic: the same M, M0 and b give the same x. */
+static int mass_cg(hs_model *m, double *x)
+{
+    const size_t nm = m->nm;
+    double *b = m->cg_b, *r = m->cg_r, *z = m->cg_z, *p = m->cg_p, *q = m->cg_q;
+    const double *Minv = m->M0inv;
+    memcpy(b, x, nm * sizeof *b);
+    const double bmax = max_abs(b, nm);
+    symmetric_apply(nm, 1.0, Minv, b, 0.0, x);
+    int iters = 0, status;
+    for (;;) {
+        mass_apply(m, x, q);
+        for (size_t i = 0; i < nm; i++) r[i] = b[i] - q[i];
+        const double tol = HS_MASS_CG_TOL * (m->M0norm * max_abs(x, nm) + bmax);
+        if (max_abs(r, nm) <= tol) {
+            status = HS_SUCCESS;
+            break;
+        }
+        if (iters >= HS_MASS_CG_MAXIT) {
+            status = HS_ESINGULAR;
+            break;
+        }
+        /* (re)start from the true residual */
+        symmetric_apply(nm, 1.0, Minv, r, 0.0, z);
+        memcpy(p, z, nm * sizeof *p);
+        double rz = dotn(r, z, nm);
+        status = HS_SUCCESS;
+        while (iters < HS_MASS_CG_MAXIT) {
+            iters++;
+            mass_apply(m, p, q);
+            const double pq = dotn(p, q, nm);
+            if (!(pq > 0.0) || !isfinite(pq)) {
+                status = HS_ESINGULAR;
+                break;
+            }
+            const double alpha = rz / pq;
+            for (size_t i = 0; i < nm; i++) {
+                x[i] += alpha * p[i];
+                r[i] -= alpha * q[i];
+            }
+            if (max_abs(r, nm) <= tol) break; /* proposed; the true residual decides */
+            symmetric_apply(nm, 1.0, Minv, r, 0.0, z);
+            const double rz1 = dotn(r, z, nm);
+            const double beta = rz1 / rz;
+            rz = rz1;
+            for (size_t i = 0; i < nm; i++) p[i] = z[i] + beta * p[i];
+        }
+        if (status) break;
+    }
+    m->solve.solves++;
+    m->solve.iterations += iters;
+    if (status) {
+        m->solve.fallbacks++;
+        memcpy(x, b, nm * sizeof *b);
+    }
+    return status;
+}
+
+/* M x = b (b in x): by conjugate gradients when a reference is set, else (or when they do not
+ * converge) by Cholesky, factorising at the first call of a right-hand side (*factored). */
+static int mass_solve(hs_model *m, double *x, int *factored)
+{
+    if (m->has_ref && !*factored) {
+        if (!mass_cg(m, x)) return HS_SUCCESS;
+    }
+    const size_t nm = m->nm;
+    double *L = m->L;
+    if (!*factored) {
+        const double gamma = m->nd.gamma;
+        for (size_t i = 0; i < nm; i++) {
+            for (size_t j = 0; j <= i; j++) L[i * nm + j] = gamma * m->G[i * nm + j];
+            L[i * nm + i] += i == 0 ? 0.5 : 1.0;
+        }
+        const int s = hs_cholesky(nm, L);
+        if (s) return s;
+        *factored = 1;
+    }
+    hs_cholesky_solve(nm, L, x);
+    return HS_SUCCESS;
+}
+
+int hs_model_set_mass_reference(hs_model *m, const double *M0)
+{
+    m->has_ref = 0;
+    if (M0 == NULL) return HS_SUCCESS;
+    if (m->opt.structure != HS_STRUCTURE_ELASTIC) return HS_EINVAL;
+    const size_t nm = m->nm;
+    double *L = m->L;
+    memcpy(L, M0, nm * nm * sizeof *L);
+    m->M0norm = 0.0;
+    for (size_t i = 0; i < nm; i++) {
+        double row = 0.0;
+        for (size_t j = 0; j < nm; j++) row += fabs(M0[i * nm + j]);
+        m->M0norm = fmax(m->M0norm, row);
+    }
+    const int s = hs_cholesky(nm, L);
+    if (s) return s;
+    /* the inverse column by column: applied as a matrix-vector product, it vectorises where
+     * the two triangular solves run one row after the other */
+    double *col = m->cg_z;
+    for (size_t j = 0; j < nm; j++) {
+        memset(col, 0, nm * sizeof *col);
+        col[j] = 1.0;
+        hs_cholesky_solve(nm, L, col);
+        for (size_t i = 0; i < nm; i++) m->M0inv[i * nm + j] = col[i];
+    }
+    /* exactly symmetric, so that the preconditioner is */
+    for (size_t i = 0; i < nm; i++)
+        for (size_t j = 0; j < i; j++) {
+            const double v = 0.5 * (m->M0inv[i * nm + j] + m->M0inv[j * nm + i]);
+            m->M0inv[i * nm + j] = m->M0inv[j * nm + i] = v;
+        }
+    m->has_ref = 1;
+    return HS_SUCCESS;
+}
+
+hs_mass_solve_stats hs_model_mass_solve_stats(const hs_model *m) { return m->solve; }
+
 int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
 {
     int s = evaluate_flow(m, t, y);
@@ -657,19 +842,17 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
     if (m->opt.structure == HS_STRUCTURE_RIGID_FREE) return rigid_free_rhs(m, ydot);
     const size_t nm = m->nm;
     const double gamma = m->nd.gamma;
-    double *L = m->L, *x = m->acc;
+    double *x = m->acc;
     for (size_t i = 0; i < nm; i++) {
         const double wi = i == 0 ? 0.5 : 1.0;
         x[i] = wi * (gamma * m->K[i] - m->kaa[i] * m->a[i] - m->kab[i] * m->bcur[i]);
-        for (size_t j = 0; j <= i; j++) L[i * nm + j] = gamma * m->G[i * nm + j];
-        L[i * nm + i] += wi;
     }
-    s = hs_cholesky(nm, L);
+    int factored = 0;
+    s = mass_solve(m, x, &factored);
     if (s) {
         m->point = POINT_NONE;
         return s;
     }
-    hs_cholesky_solve(nm, L, x);
 
     memcpy(ydot + l->a, y + l->da, nm * sizeof *ydot);
     memcpy(ydot + l->b, y + l->db, (nm - 1) * sizeof *ydot);
@@ -678,7 +861,10 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot)
         double *z = m->zunit;
         memset(z, 0, nm * sizeof *z);
         z[1] = -1.0;
-        hs_cholesky_solve(nm, L, z);
+        if ((s = mass_solve(m, z, &factored))) {
+            m->point = POINT_NONE;
+            return s;
+        }
         const double s1 = ydot[l->db];
         const double F = (x[1] + s1) / (1.0 - z[1]);
         for (size_t i = 0; i < nm; i++) x[i] += F * z[i];
