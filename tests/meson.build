@@ -11,6 +11,7 @@ unit_tests = {
   'rigid_start' : 'test_rigid_start.c',
   'model' : 'test_model.c',
   'mass_solve' : 'test_mass_solve.c',
+  'quadrature_rule' : 'test_quadrature_rule.c',
   'jacobian' : 'test_jacobian.c',
   'strain' : 'test_strain.c',
 }

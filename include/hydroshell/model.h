@@ -32,7 +32,14 @@
 extern "C" {
 #endif
 
+/* The automatic rule (quadrature_nodes = 0): Q = max(HS_QUADRATURE_DEFAULT, N rounded up to a
+ * multiple of 8). The added mass needs int_0^c cos(k xi/R)/H for k up to 2N, an argument of up to
+ * 2N c/R < 2N rad; Gauss-Legendre with Q nodes resolves it to about 1e-13 relative (K and G
+ * against a fine composite rule on states of the thin-steel capture run) while Q is at least half
+ * the argument, 2e-11 at 0.39 of it and 1e-7 at 0.34 (N = 200, Q = 64: errors to 1e-5). So Q = N
+ * (half of 2N); Q = 64 up to N = 64, which already holds there. */
 #define HS_QUADRATURE_DEFAULT 64
+int hs_model_quadrature_auto(int modes);
 /* The smallest rule hs_model_alloc accepts (the largest is HS_QUADRATURE_MAX, quadrature.h). */
 #define HS_QUADRATURE_MIN 2
 
@@ -49,7 +56,7 @@ extern "C" {
 typedef struct hs_model_options {
     hs_structure structure;
     hs_motion motion;     /* elastic structure only; the rigid circle always moves at unit speed */
-    int quadrature_nodes; /* Q, Gauss-Legendre nodes on [0, c]; 0 selects HS_QUADRATURE_DEFAULT */
+    int quadrature_nodes; /* Q, Gauss-Legendre nodes on [0, c]; 0 (the default): hs_model_quadrature_auto */
     hs_flow_model flow;   /* thin layer (the default) or Wagner's deep water */
 } hs_model_options;
 

@@ -68,8 +68,13 @@ struct hs_model {
 
 hs_model_options hs_model_options_default(void)
 {
-    return (hs_model_options){
-        .structure = HS_STRUCTURE_ELASTIC, .motion = HS_MOTION_FREE, .quadrature_nodes = HS_QUADRATURE_DEFAULT};
+    return (hs_model_options){.structure = HS_STRUCTURE_ELASTIC, .motion = HS_MOTION_FREE, .quadrature_nodes = 0};
+}
+
+int hs_model_quadrature_auto(int modes)
+{
+    const int q = (modes + 7) / 8 * 8;
+    return q > HS_QUADRATURE_DEFAULT ? (q < HS_QUADRATURE_MAX ? q : HS_QUADRATURE_MAX) : HS_QUADRATURE_DEFAULT;
 }
 
 int hs_model_options_check(const hs_model_options *o, const char **field, char *msg, size_t msglen)
@@ -83,8 +88,8 @@ int hs_model_options_check(const hs_model_options *o, const char **field, char *
     if (o->quadrature_nodes != 0 &&
         (o->quadrature_nodes < HS_QUADRATURE_MIN || o->quadrature_nodes > HS_QUADRATURE_MAX))
         return hs_check_fail("quadrature_nodes", field, msg, msglen,
-                             "quadrature_nodes = %d is out of range: it must lie in [%d, %d] (or 0: %d)",
-                             o->quadrature_nodes, HS_QUADRATURE_MIN, HS_QUADRATURE_MAX, HS_QUADRATURE_DEFAULT);
+                             "quadrature_nodes = %d is out of range: it must lie in [%d, %d] (or 0: automatic)",
+                             o->quadrature_nodes, HS_QUADRATURE_MIN, HS_QUADRATURE_MAX);
     return HS_SUCCESS;
 }
 
@@ -203,7 +208,7 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     int s = hs_model_options_check(&o, NULL, msg, msglen);
     if (!s) s = check_nondim(nd, msg, msglen);
     if (s) return s;
-    if (o.quadrature_nodes == 0) o.quadrature_nodes = HS_QUADRATURE_DEFAULT;
+    if (o.quadrature_nodes == 0) o.quadrature_nodes = hs_model_quadrature_auto(nd->modes);
 
     hs_model *m = calloc(1, sizeof *m);
     if (m == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model");

@@ -70,6 +70,7 @@ static int append_rows(hid_t d, hsize_t start, hsize_t rows, hsize_t width, cons
 
 static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
 {
+    const int Q = c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : hs_model_quadrature_auto(c->params.modes);
     hid_t g = H5Gcreate2(file, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
     const hs_params *p = &c->params;
@@ -80,9 +81,7 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
             hsi_h5_ds_double(g, "poisson_ratio", p->poisson_ratio, "1") ||
             hsi_h5_ds_double(g, "shell_density", p->shell_density, "kg/m3") ||
             hsi_h5_ds_double(g, "water_density", p->water_density, "kg/m3") ||
-            hsi_h5_ds_long(g, "modes", p->modes, "1") ||
-            hsi_h5_ds_long(g, "quadrature_nodes",
-                           c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : HS_QUADRATURE_DEFAULT, "1") ||
+            hsi_h5_ds_long(g, "modes", p->modes, "1") || hsi_h5_ds_long(g, "quadrature_nodes", Q, "1") ||
             hsi_h5_ds_double(g, "R", nd->R, "1") || hsi_h5_ds_double(g, "alpha", nd->alpha, "1") ||
             hsi_h5_ds_double(g, "beta", nd->beta, "1") || hsi_h5_ds_double(g, "gamma", nd->gamma, "1") ||
             hsi_h5_ds_double(g, "time_scale", nd->time_scale, "s") ||
