@@ -152,10 +152,36 @@ static void one_size(ht *t, int N, hs_motion motion)
 int main(void)
 {
     ht t = {0, 0};
-    const int Ns[] = {15, 70, 150};
+    const int Ns[] = {30, 70, 150};
     for (int k = 0; k < 3; k++) {
         one_size(&t, Ns[k], HS_MOTION_FREE);
         one_size(&t, Ns[k], HS_MOTION_CONSTANT_VELOCITY);
+    }
+
+    /* below 30 modes the reference is accepted but the solve stays direct, bit for bit */
+    {
+        const hs_nondim nd15 = steel_nondim(29);
+        hs_model *m15 = NULL;
+        if (hs_model_alloc(&nd15, NULL, &m15, NULL, 0)) return 2;
+        const size_t n15 = hs_model_layout(m15).size, nm15 = 30;
+        double *y15 = calloc(n15, sizeof *y15), *d1 = calloc(n15, sizeof *d1), *d2 = calloc(n15, sizeof *d2);
+        double *M15 = calloc(nm15 * nm15, sizeof *M15);
+        if (!y15 || !d1 || !d2 || !M15) return 2;
+        ht_rng r15 = {5};
+        random_state(m15, &r15, 2.0, y15);
+        hs_model_rhs(m15, 0.1, y15, d1);
+        hs_model_mass(m15, M15);
+        y15[hs_model_layout(m15).c] *= 1.01;
+        hs_model_rhs(m15, 0.1, y15, d1);
+        ht_check(&t, hs_model_set_mass_reference(m15, M15) == HS_SUCCESS, "N = 29: reference accepted");
+        hs_model_rhs(m15, 0.1, y15, d2);
+        ht_check(&t, hs_model_mass_solve_stats(m15).solves == 0 && memcmp(d1, d2, n15 * sizeof *d1) == 0,
+                 "N = 29: ... but the direct solve kept, bit for bit");
+        free(y15);
+        free(d1);
+        free(d2);
+        free(M15);
+        hs_model_free(m15);
     }
 
     /* the rigid circle has no mass to solve */
@@ -168,10 +194,11 @@ int main(void)
     ht_check(&t, hs_model_set_mass_reference(mr, &one) == HS_EINVAL, "rigid circle: a reference is refused");
     hs_model_free(mr);
 
-    /* whole runs: the steel case (to its bottom contact) with the solve against the basis's mass (the default)
+    /* whole runs: the steel case with 30 modes (to its bottom contact) with the solve against the basis's mass (the default)
      * and with the direct one; the model leaves the run without a reference */
+    const hs_nondim nd30 = steel_nondim(30);
     hs_model *m = NULL;
-    if (hs_model_alloc(&nd, NULL, &m, NULL, 0)) return 2;
+    if (hs_model_alloc(&nd30, NULL, &m, NULL, 0)) return 2;
     const size_t n = hs_model_layout(m).size;
     double *ya = calloc(n, sizeof *ya), *yb = calloc(n, sizeof *yb), *yd = calloc(n, sizeof *yd);
     if (!ya || !yb || !yd) return 2;
@@ -189,12 +216,14 @@ int main(void)
     hs_run(m, &o, 0.0, NULL, NULL, yb, &rb);
     ht_check(&t, ra.end.kind == rb.end.kind && ra.end.kind != HS_EVENT_FAILURE, "the same end event (%s, %s)",
              hs_event_name(ra.end.kind), hs_event_name(rb.end.kind));
-    ht_close(&t, ra.end.t, rb.end.t, 1e-9, 0.0, "the end time with both solves");
+    /* round-off moves the step sequence, and the end time within the error control's reach
+     * (10 rtol) */
+    ht_close(&t, ra.end.t, rb.end.t, 10.0 * HS_EXPO_RTOL, 0.0, "the end time with both solves");
     ht_check(&t, ra.stats.mass_iterations > 0 && rb.stats.mass_iterations == 0 && rb.stats.mass_fallbacks == 0,
              "conjugate gradients in the default run only (%ld iterations over %ld rhs, %ld fallbacks)",
              ra.stats.mass_iterations, ra.stats.rhs_evals, ra.stats.mass_fallbacks);
     const hs_layout l = hs_model_layout(m);
-    const double dq = rel_diff(ya + l.a, yb + l.a, 4 * (size_t)nd.modes + 2);
+    const double dq = rel_diff(ya + l.a, yb + l.a, 4 * (size_t)nd30.modes + 2);
     ht_check(&t, dq <= 1e-7, "the end state with both solves within the tolerance's reach (%.2g)", dq);
     free(ya);
     free(yb);

@@ -119,8 +119,10 @@ int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot);
  * change |M0^-1 M - I| per iteration), to a backward error of 1e-15, the direct solve's level,
  * falling back to the direct solve after 8 iterations: the same answer to round-off, for
  * integrators that hold a basis at M0 anyway (the exponential integrator sets it at each basis
- * refresh and clears it at the end of its run). HS_ESINGULAR if M0 is not positive definite
- * (the reference is then cleared), HS_EINVAL for the rigid structures. */
+ * refresh and clears it at the end of its run). Below 30 modes, where the factorisation is as
+ * cheap, the reference is checked but not used (the direct solve, bit for bit). HS_ESINGULAR if
+ * M0 is not positive definite (the reference is then cleared), HS_EINVAL for the rigid
+ * structures. */
 int hs_model_set_mass_reference(hs_model *m, const double *M0);
 /* The counts since hs_model_alloc of the conjugate-gradient solves, their iterations and the
  * solves that fell back to the direct factorisation. */

@@ -16,6 +16,10 @@
 /* The conjugate-gradient mass solve (mass_cg): its stopping level and its iteration cap. */
 #define HS_MASS_CG_TOL 1e-15
 #define HS_MASS_CG_MAXIT 8
+/* Below this many modes the direct factorisation is as cheap as the iterations (bench_modes:
+ * whole runs 1.03x and 1.00x the direct solve's time at N = 15 and 25, 0.98x at 35, 0.93x at 50),
+ * so a reference is accepted there but not used. */
+#define HS_MASS_CG_MIN_MODES 30
 
 /* What the current point holds. */
 enum { POINT_NONE = 0, POINT_FLOW = 1, POINT_PROJECTED = 2, POINT_ACCELERATION = 3 };
@@ -822,7 +826,7 @@ int hs_model_set_mass_reference(hs_model *m, const double *M0)
             const double v = 0.5 * (m->M0inv[i * nm + j] + m->M0inv[j * nm + i]);
             m->M0inv[i * nm + j] = m->M0inv[j * nm + i] = v;
         }
-    m->has_ref = 1;
+    m->has_ref = m->N >= HS_MASS_CG_MIN_MODES;
     return HS_SUCCESS;
 }
 
