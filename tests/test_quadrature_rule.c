@@ -22,10 +22,15 @@ static int fine_hydro(const hs_nondim *nd, const double *y, const hs_flow *fl, i
     double z[PANEL_NODES], w[PANEL_NODES];
     if (hs_gauss_legendre(PANEL_NODES, z, w)) return 1;
     double *phi = calloc((size_t)nm, sizeof *phi), *co = calloc((size_t)nm, sizeof *co);
-    if (!phi || !co) return 1;
-    memset(S, 0, (size_t)(nm * nm) * sizeof *S);
     double *KA = calloc((size_t)nm, sizeof *KA), *KB = calloc((size_t)nm, sizeof *KB);
-    if (!KA || !KB) return 1;
+    if (!phi || !co || !KA || !KB) {
+        free(phi);
+        free(co);
+        free(KA);
+        free(KB);
+        return 1;
+    }
+    memset(S, 0, (size_t)(nm * nm) * sizeof *S);
     const double hp = c / panels;
     for (int p = 0; p < panels; p++)
         for (int q = 0; q < PANEL_NODES; q++) {
