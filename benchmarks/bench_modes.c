@@ -183,7 +183,10 @@ int main(int argc, char **argv)
         const long solves = sn->rhs_evals - 1; /* the start's rhs comes before the first basis */
         const double it_per = (double)sn->mass_iterations / (double)(solves > 0 ? solves : 1);
         const double t_rest = (double)sn->rhs_evals * rhs_rest;
-        const double t_solve = (double)sn->mass_iterations * u.iter + (double)sn->mass_fallbacks * u.chol;
+        /* below 30 modes the new path solves directly too (model.h) */
+        const double t_solve = sn->mass_iterations == 0
+                                   ? (double)sn->rhs_evals * u.chol
+                                   : (double)sn->mass_iterations * u.iter + (double)sn->mass_fallbacks * u.chol;
         const double t_basis = (double)sn->basis_refreshes * u.basis;
         const double t_tr = 3.0 * (double)sn->rhs_evals * u.transform;
         printf("| %d | %.9f | %.9f | %ld / %ld | %ld / %ld | %ld | %.2f | %ld | %.3f | %.3f | %.3f | %.2f | %.2f | "
