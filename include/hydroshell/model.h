@@ -32,7 +32,14 @@
 extern "C" {
 #endif
 
+/* The automatic rule (quadrature_nodes = 0): Q = max(HS_QUADRATURE_DEFAULT, N rounded up to a
+ * multiple of 8). The added mass needs int_0^c cos(k xi/R)/H for k up to 2N, an argument of up to
+ * 2N c/R < 2N rad; Gauss-Legendre with Q nodes resolves it to about 1e-13 relative (K and G
+ * against a fine composite rule on states of the thin-steel capture run) while Q is at least half
+ * the argument, 2e-11 at 0.39 of it and 1e-7 at 0.34 (N = 200, Q = 64: errors to 1e-5). So Q = N
+ * (half of 2N); Q = 64 up to N = 64, which already holds there. */
 #define HS_QUADRATURE_DEFAULT 64
+int hs_model_quadrature_auto(int modes);
 /* The smallest rule hs_model_alloc accepts (the largest is HS_QUADRATURE_MAX, quadrature.h). */
 #define HS_QUADRATURE_MIN 2
 
@@ -49,7 +56,7 @@ extern "C" {
 typedef struct hs_model_options {
     hs_structure structure;
     hs_motion motion;     /* elastic structure only; the rigid circle always moves at unit speed */
-    int quadrature_nodes; /* Q, Gauss-Legendre nodes on [0, c]; 0 selects HS_QUADRATURE_DEFAULT */
+    int quadrature_nodes; /* Q, Gauss-Legendre nodes on [0, c]; 0 (the default): hs_model_quadrature_auto */
     hs_flow_model flow;   /* thin layer (the default) or Wagner's deep water */
 } hs_model_options;
 
@@ -103,6 +110,26 @@ int hs_model_rigid_start(const hs_model *m, double t0, double *y);
  * HS_EDOMAIN (c outside (0, R), H <= 0 at a node, H_c <= 1, non-finite state) or HS_ESINGULAR;
  * on failure ydot is unspecified and the model holds no point. */
 int hs_model_rhs(hs_model *m, double t, const double *y, double *ydot);
+
+/* A reference mass for the solve of eq (25) in hs_model_rhs (elastic ring only). By default
+ * (M0 NULL) each right-hand side factorises the mass M of its point (Cholesky, O(N^3)). With a
+ * reference M0 (row-major (N+1) x (N+1), symmetric positive definite, e.g. hs_model_mass at an
+ * earlier point) the right-hand side solves M a'' = r instead by conjugate gradients
+ * preconditioned with M0^-1 (O(N^2) per iteration; the residual falls by about the relative
+ * change |M0^-1 M - I| per iteration), to a backward error of 1e-15, the direct solve's level,
+ * falling back to the direct solve after 8 iterations: the same answer to round-off, for
+ * integrators that hold a basis at M0 anyway (the exponential integrator sets it at each basis
+ * refresh and clears it at the end of its run). Below 30 modes, where the factorisation is as
+ * cheap, the reference is checked but not used (the direct solve, bit for bit). HS_ESINGULAR if
+ * M0 is not positive definite (the reference is then cleared), HS_EINVAL for the rigid
+ * structures. */
+int hs_model_set_mass_reference(hs_model *m, const double *M0);
+/* The counts since hs_model_alloc of the conjugate-gradient solves, their iterations and the
+ * solves that fell back to the direct factorisation. */
+typedef struct hs_mass_solve_stats {
+    long solves, iterations, fallbacks;
+} hs_mass_solve_stats;
+hs_mass_solve_stats hs_model_mass_solve_stats(const hs_model *m);
 
 /* Sets the current point to (t, y) with the flow, the shape and the gap minimum only (what the
  * event functions need): no K, no S, no accelerations, so no pressure. */
