@@ -12,6 +12,7 @@ unit_tests = {
   'model' : 'test_model.c',
   'jacobian' : 'test_jacobian.c',
   'strain' : 'test_strain.c',
+  'peaks' : 'test_peaks.c',
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src,

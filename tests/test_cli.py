@@ -8,6 +8,7 @@ disk (a file-size limit) gives a clear error. Prints PASS/FAIL lines.
 Usage: test_cli.py HYDROSHELL"""
 import functools
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -163,6 +164,9 @@ def crashes(d):
     out = os.path.join(d, "killed.h5")
     p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     ok = wait_for(p, "[2/6]")
+    # into the third run's computation: a kill while its start is being marked in the file may
+    # leave it cut short (docs/output.md, "Crash safety"), the case test_maps' trials salvage
+    time.sleep(0.1)
     p.send_signal(signal.SIGKILL)
     p.wait()
     check(ok and p.returncode == -signal.SIGKILL, "a real batch killed with SIGKILL after its second run")
@@ -254,9 +258,81 @@ def rigid_report(d):
           v.stderr.strip())
 
 
+# The same run with and without its series, sampled finely enough that the series' maxima are
+# within 1e-5 of the located peaks
+SERIES = """
+defaults = { model = { modes = 10; }; output = { sample_interval = "0.001 ms"; }; };
+runs = ( { name = "on"; }, { name = "off"; output = { series = false; }; } );
+"""
+
+
+def info_peaks(text):
+    """`info`'s peak strains per run: {name: ["0:471.4", ...]}."""
+    out = {}
+    for line in text.splitlines()[1:]:
+        f = line.split()
+        if len(f) > 5 and f[1] == "completed":
+            out[f[0]] = [x for x in f[5:] if ":" in x]
+    return out
+
+
+def series_off(d):
+    """output.series = false: no series group, the peaks group there; `info` prints the same peak
+    strains as for the run with series, and they lie at or beyond the series' extremes by no more
+    than the sampling error; a file from before the peaks (the group removed) falls back on the
+    series; a non-boolean value is refused at its line."""
+    cfg = write(d, "series.cfg", SERIES)
+    out = os.path.join(d, "series.h5")
+    r = run("run", cfg, "-o", out, "--quiet")
+    check(r.returncode == 0, "a run with and one without series " + r.stderr.strip())
+    with h5py.File(out, "r") as f:
+        on, off = f["runs/on"], f["runs/off"]
+        check("series" in on and "series" not in off and "peaks" in on and "peaks" in off,
+              "output.series = false writes no series group, both runs their peaks")
+        units = all("units" in off["peaks"][k].attrs for k in off["peaks"])
+        check(units and off["peaks"].attrs["series"] == "no" and on["peaks"].attrs["series"] == "yes",
+              "every peaks dataset has units; the group says whether the series were written")
+        pk, s = off["peaks"], on["series"]
+        ok = True
+        for name, col, sense in (("strain_inner_max", "strain_inner", 1), ("strain_inner_min", "strain_inner", -1),
+                                 ("strain_outer_max", "strain_outer", 1), ("strain_outer_min", "strain_outer", -1)):
+            got = pk[name][()]
+            want = s[col][()].max(0) if sense > 0 else s[col][()].min(0)
+            size = np.abs(s[col][()]).max(0)
+            d_ = sense * (got - want) / size
+            ok = ok and np.all(d_ >= -1e-12) and np.all(d_ <= 1e-5)
+            if not ok:
+                print("  ", name, got, want, d_)
+        a2 = np.abs(s["modal_a"][:, 2]).max()
+        ok = ok and 0 <= (pk["modal_a2"][()] - a2) / a2 <= 1e-5
+        same_pk = all(np.array_equal(on["peaks"][k][()], off["peaks"][k][()]) for k in off["peaks"])
+        check(ok and same_pk, "the peaks without series equal those with, at or beyond the series' extremes by "
+              "at most 1e-5 of the peak")
+    r = run("info", out)
+    p = info_peaks(r.stdout)
+    check(r.returncode == 0 and len(p.get("off", [])) == 4 and p.get("off") == p.get("on"),
+          "info prints the run without series' peak strains, those of the run with: " + str(p))
+    old = os.path.join(d, "old.h5")
+    shutil.copy(out, old)
+    with h5py.File(old, "r+") as f:
+        del f["runs/on/peaks"]
+        del f["runs/on"].attrs["digest"]
+    with h5py.File(out, "r") as f:
+        want = [f"{a:g}:{abs(v) * 1e6:.1f}" for a, v in zip(f["runs/on/series/probe_angle"][()],
+                                                           np.abs(f["runs/on/series/strain_inner"][()]).max(0))]
+    r = run("info", old)
+    p = info_peaks(r.stdout)
+    check(r.returncode == 0 and p.get("on") == want, f"a file without peaks: info reads the series ({p.get('on')})")
+    bad = write(d, "bad_series.cfg", 'defaults = { output = {\n series = "no"; }; };\nruns = ( { name = "a"; } );\n')
+    r = run("check", bad)
+    check(r.returncode == 1 and "bad_series.cfg:2" in r.stderr and "output.series" in r.stderr,
+          "output.series = \"no\" is refused at its line: " + r.stderr.strip())
+
+
 def main():
     shipped_configs()
     with tempfile.TemporaryDirectory() as d:
+        series_off(d)
         basics(d)
         rigid_report(d)
         crashes(d)

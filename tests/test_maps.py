@@ -63,10 +63,11 @@ maps = ( { name = "tb"; map = ( { key = "solver.end_time"; from = "1 ms"; to = "
 """
 
 # A plain run, a map of two levels and a threshold: the study the safety trials act on
-# (about 1 s); the threshold's rounds come after the map's group is written.
+# (about 1 s); the threshold's rounds come after the map's group is written. The maps' runs
+# write their series (output.series, off for a map's runs by default): a trial damages one.
 STUDY = """
 defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; };
-             output = { sample_interval = "0.005 ms"; }; };
+             output = { sample_interval = "0.005 ms"; series = true; }; };
 runs = ( { name = "plain"; } );
 maps = ( { name = "tb"; map = ( { key = "solver.end_time"; from = "1 ms"; to = "5 ms"; steps = 5; },
                                 { key = "water.depth"; from = "5 mm"; to = "15 mm"; steps = 3; } ); levels = 2; },
@@ -144,6 +145,32 @@ def layout(f, name):
     runs = [s(r) for r in g["points/run"][()]]
     ok = all(r in f["runs"] and s(f["runs"][r].attrs["status"]) == "completed" for r in runs)
     return missing, runs, ok
+
+
+def series_maps(d):
+    """A map's runs write no series unless asked (output.series), and the maps come out the same
+    either way: the same points, labels, margins and ovalisations, read from the runs' peaks."""
+    maps_only = RIGID.split("sweeps =")[0] + "maps =" + RIGID.split("maps =")[1]
+    off = write(d, "maps_off.cfg", maps_only)
+    on = write(d, "maps_on.cfg", maps_only.replace('sample_interval = "0.01 ms";',
+                                                   'sample_interval = "0.01 ms"; series = true;'))
+    fo, fn = os.path.join(d, "maps_off.h5"), os.path.join(d, "maps_on.h5")
+    r1 = run("run", off, "-o", fo, "--quiet")
+    r2 = run("run", on, "-o", fn, "--quiet")
+    check(r1.returncode == 0 and r2.returncode == 0, "the maps run with and without their runs' series")
+    with h5py.File(fo, "r") as a, h5py.File(fn, "r") as b:
+        names = list(a["runs"])
+        check(names == list(b["runs"]) and len(names) > 20 and
+              not any("series" in a["runs"][n] for n in names) and all("series" in b["runs"][n] for n in names) and
+              all("peaks" in a["runs"][n] for n in names),
+              f"a map's {len(names)} runs: no series by default, series with output.series = true, peaks always")
+        for m in ("tb", "theta"):
+            pa, pb = a["maps"][m]["points"], b["maps"][m]["points"]
+            ok = same({k: pa[k][()] for k in ("run", "regime", "margin", "ovalisation", "end_time")},
+                      {k: pb[k][()] for k in ("run", "regime", "margin", "ovalisation", "end_time")})
+            check(ok and list(pa) == list(pb), f"map {m}: the same points, labels and outcomes with series off and on")
+        ca, cb = a["maps/tb/cells"], b["maps/tb/cells"]
+        check(all(np.array_equal(ca[k][()], cb[k][()]) for k in ca), "map tb: the same boundary cells")
 
 
 def rigid(d):
@@ -588,6 +615,7 @@ def main():
         if REAL:
             steel(d)
         else:
+            series_maps(d)
             serial = rigid(d)
             capped(d, serial)
             options(d)

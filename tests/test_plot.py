@@ -333,6 +333,15 @@ def main():
             check("h0_002" in r.stderr and "pending" in r.stderr,
                   "the skipped pending run is reported on stderr")
 
+            # Runs without series (output.series = false): no history to draw, no traceback, the
+            # regime map drawn
+            nos, r = simulate(tmp, "noseries", SWEEP.replace("snapshot_points = 21;",
+                                                             "snapshot_points = 21; series = false;"))
+            out = os.path.join(tmp, "noseries_figs")
+            expect_figures(plot(nos, "-o", out, "--per-run", env=env), out, ["regime_map.png"],
+                           [f"h0_00{i}_{k}.png" for i in range(3) for k in PER_RUN] + ["peak_strain.png"],
+                           "runs without series")
+
         # Thin layers of three depths beside Wagner's deep water: deep_water.png, and the study
         # figures of the thin-layer runs (the Wagner run has no depth to place it at).
         deep, r = simulate(tmp, "deep", DEEP)

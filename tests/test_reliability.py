@@ -206,6 +206,9 @@ def force(d, ref):
     p = subprocess.Popen([EXE, "run", cfg, "-o", out, "--force"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                          text=True)
     ok = wait_for(p, "[2/6]")
+    # into the third run's computation: a kill while its start is being marked may leave the
+    # new OUT.partial cut short (docs/output.md, "Crash safety"), the case `kills` salvages
+    time.sleep(0.1)
     p.kill()
     p.wait()
     check(ok and digest(out) == old, "--force killed after two runs: the old OUT is intact, byte for byte")
@@ -655,7 +658,7 @@ def kills(d, n, ref_dir):
     span = time.time() - t0
     ref = content(straight)
     rng = random.Random(ARGS.seed + 1)
-    tally = {"trials": 0, "finished_before_kill": 0, "resumed_equal": 0, "repaired": 0, "failed": 0}
+    tally = {"trials": 0, "finished_before_kill": 0, "resumed_equal": 0, "repaired": 0, "salvaged": 0, "failed": 0}
     for i in range(n):
         out = os.path.join(base, f"k{i}.h5")
         # a fifth of the kills in the first 60 ms: file creation and the first run's start
@@ -672,6 +675,17 @@ def kills(d, n, ref_dir):
         ok = r.returncode == 0 and os.path.exists(out) and same(ref, content(out), quiet=True)
         if "damaged" in r.stderr:
             tally["repaired"] += 1
+        if not ok and r.returncode == 1 and "cut short" in r.stderr and "salvage" in r.stderr:
+            # a kill inside a flush that shrank the file's end before HDF5 rewrote its
+            # superblock (a run being marked running): --resume refuses, naming salvage, which
+            # with a resume of what it saved must end with the straight run's data
+            sal = os.path.join(base, f"k{i}.salvaged.h5")
+            rs = run("salvage", out + ".partial", sal)
+            rr = run("run", cfg, "-o", sal, "--resume", "--quiet")
+            ok = rs.returncode == 0 and rr.returncode == 0 and same(ref, content(sal), quiet=True)
+            tally["salvaged"] += ok
+            if not ok:
+                print("  salvage:", rs.stderr.strip()[-200:], rr.stderr.strip()[-200:])
         if ok:
             tally["resumed_equal"] += 1
         else:
@@ -680,8 +694,8 @@ def kills(d, n, ref_dir):
         for p2 in os.listdir(base):
             if p2.startswith(f"k{i}."):
                 os.unlink(os.path.join(base, p2))
-    check(tally["failed"] == 0, f"{n} random SIGKILLs of a batch ({span:.2f} s straight): every one resumed to the "
-          f"straight run's data: {tally}")
+    check(tally["failed"] == 0, f"{n} random SIGKILLs of a batch ({span:.2f} s straight): every one resumed (or, cut short, "
+          f"salvaged and resumed) to the straight run's data: {tally}")
     counts["kills"] = tally
 
 

@@ -69,6 +69,10 @@ typedef struct hs_run_options {
     const double *snapshot_times;
     size_t n_snapshot_times;
     hs_observer snapshot_observer;
+    /* Probe angles theta (rad, not owned, at most HS_RUN_PROBES_MAX) whose inner and outer
+     * strain extremes the run tracks in hs_run_result.peaks. NULL/0: none. */
+    const double *probe_angles;
+    size_t n_probe_angles;
     /* The state at t0 (hs_model_layout(m).size values, not owned); NULL: the rigid-body
      * asymptotic start state (hs_model_rigid_start), which is what every config run uses. */
     const double *y0;
@@ -104,6 +108,29 @@ void hs_run_options_resolve(hs_run_options *o, const hs_nondim *nd, const hs_mod
 int hs_run_options_check(const hs_run_options *o, const hs_nondim *nd, const hs_model_options *mo, const char **field,
                          char *msg, size_t msglen);
 
+#define HS_RUN_PROBES_MAX 32
+
+/* One extreme of a run: its value and when (nondimensional time; NaN value: never seen). */
+typedef struct hs_extreme {
+    double value, t;
+} hs_extreme;
+
+/* The extremes of a run, tracked during the integration (docs/integration.md, "Peaks"): at
+ * every accepted step end and at the end state, the strains' also inside the steps where the
+ * integrator has a continuous extension (located: 1), independent of the sample interval.
+ * Strains dimensionless (strain.h), the others in the model's units. The elastic structure's
+ * only: strains and a_2 (NaN otherwise). */
+typedef struct hs_run_peaks {
+    size_t n_probes; /* = options.n_probe_angles */
+    hs_extreme inner_max[HS_RUN_PROBES_MAX], inner_min[HS_RUN_PROBES_MAX];
+    hs_extreme outer_max[HS_RUN_PROBES_MAX], outer_min[HS_RUN_PROBES_MAX];
+    hs_extreme margin;          /* smallest c c' / (3 R), the wetting margin */
+    hs_extreme ovalisation;     /* largest |a_2| (units of h') */
+    hs_extreme force;           /* largest vertical force (hs_model_force), where F was evaluated */
+    hs_extreme centre_pressure; /* the larger p(0) of the start and the end (not inside the run) */
+    int located;                /* 1: strain extremes located on the continuous extension */
+} hs_run_peaks;
+
 typedef struct hs_stats {
     long steps, rhs_evals, rhs_evals_jacobian, jacobian_evals, linear_setups;
     long nonlinear_iters, nonlinear_fails, error_test_fails, root_evals, stability_order_reductions;
@@ -125,7 +152,8 @@ typedef struct hs_run_result {
     hs_run_options options; /* the options as run: resolved (t0, the RK4 step, method, ...) */
     double min_gap;         /* smallest min over [0, c] of H seen at the steps and at the end
                            (units of h'; 1 - min_gap is the deepest penetration) */
-    char message[256];      /* solver message when failed, else a short description */
+    hs_run_peaks peaks;
+    char message[256]; /* solver message when failed, else a short description */
 } hs_run_result;
 
 /* Runs one impact. y (size hs_model_layout(m).size) receives the final state. Samples are

@@ -44,6 +44,9 @@ typedef struct hs_case {
     /* The most samples the run may plan: (end time - start) / sample_interval + 2, the end
      * time being solver.end_time (the run may end earlier, at an event). */
     long max_samples;
+    /* output.series: 1 writes the series, 0 not (the outcome and the peaks only); -1, not
+     * given: on for a run, off for a map's point (hs_map_case) */
+    int series;
     int n_probes;
     double probe_angles[HS_PROBES_MAX]; /* [rad] */
     int n_snapshots;

@@ -222,6 +222,9 @@ static void cv_free(cv_run *d)
 static int run_cvode(hsi_run_ctx *ctx, double t0, double *y)
 {
     cv_run d = {.ctx = ctx};
+    /* CVODE steps inside CVode(): the peaks are those of its outputs (samples, snapshots) and
+     * its end, not located */
+    ctx->pk.at_outputs = 1;
     const int s = cv_setup(&d, t0, y);
     if (s) {
         hsi_run_end(ctx, NULL, HS_EVENT_FAILURE, t0, y, y);

@@ -344,6 +344,8 @@ static int locate(expo *e, int r, double g_lo, double g_hi, double *sigma_out)
     return HS_SUCCESS;
 }
 
+static void dense_peaks(void *e, double sigma, double *y) { dense_state(e, sigma, y); }
+
 /* ---- The run ------------------------------------------------------------------------------- */
 
 static void expo_free(expo *e)
@@ -556,6 +558,9 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
             snprintf(res->message, sizeof res->message, "exponential: event functions not finite at t = %.9g", t + h);
             break;
         }
+        /* the step's end as the last right-hand side left the model, before the event location
+         * moves it */
+        const hsi_point p1 = hsi_run_point(ctx, last ? o->t_end : t + h, 1);
         e.t = t;
         e.h = h;
         steps++;
@@ -573,10 +578,13 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
                 memcpy(e.ytmp, e.y1, n * sizeof *e.ytmp);
             else
                 dense_state(&e, sigma, e.ytmp);
+            hsi_run_note_step(ctx, t, h, sigma, e.y, e.ytmp, dense_peaks, &e);
             hsi_run_end(ctx, found, HS_EVENT_NONE, t_event, e.ytmp, y);
             ended = 1;
             break;
         }
+        hsi_run_note_step(ctx, t, h, 1.0, e.y, e.y1, dense_peaks, &e);
+        hsi_run_note_point(ctx, &p1, NULL);
         t = t1;
         memcpy(e.y, e.y1, n * sizeof *e.y);
         memcpy(e.ydot, e.ydot1, n * sizeof *e.ydot);

@@ -78,6 +78,19 @@ static int locate(rk4_work *w, const hs_run_options *o, int r, double t, const d
     return rk4_step(w, t, y, k1, hi, ys);
 }
 
+/* The step's Hermite interpolant as the peaks' continuous extension. */
+typedef struct rk4_dense {
+    size_t n;
+    double h;
+    const double *y0, *y1, *f0, *f1;
+} rk4_dense;
+
+static void dense_peaks(void *d, double sigma, double *y)
+{
+    const rk4_dense *r = d;
+    hermite(r->n, sigma, r->h, r->y0, r->y1, r->f0, r->f1, y);
+}
+
 static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
 {
     const hs_run_options *o = ctx->opt;
@@ -122,6 +135,8 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
                      hs_strerror(s));
             break;
         }
+        /* the step's end as F there left the model, before the event location moves it */
+        const hsi_point p1 = hsi_run_point(ctx, t + h, 1);
         /* earliest falling crossing inside the step */
         double t_event = (double)INFINITY;
         int found[HS_NROOTS] = {0};
@@ -151,11 +166,15 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
         }
         if (s) break;
         steps++;
+        rk4_dense dd = {.n = n, .h = h, .y0 = y, .y1 = y1, .f0 = w.k1, .f1 = k1_next};
         if (isfinite(t_event)) {
+            hsi_run_note_step(ctx, t, h, (t_event - t) / h, y, ye, dense_peaks, &dd);
             hsi_run_end(ctx, found, HS_EVENT_NONE, t_event, ye, y);
             ended = 1;
             break;
         }
+        hsi_run_note_step(ctx, t, h, 1.0, y, y1, dense_peaks, &dd);
+        hsi_run_note_point(ctx, &p1, NULL);
         t += h;
         memcpy(y, y1, n * sizeof *y);
         memcpy(g0, g1, sizeof g0);

@@ -13,6 +13,7 @@ hydroshell_sources = files(
   'wagner.c',
   'run.c',
   'run_context.c',
+  'peaks.c',
   'integrate_cvode.c',
   'integrate_rk4.c',
   'oscillator.c',

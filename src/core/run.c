@@ -120,6 +120,9 @@ static int check_common(const hs_run_options *o, const hs_model_options *mo, con
                              "max_order = %d is out of range: it must lie in [1, 12] (or 0: CVODE's)", o->max_order);
     if (o->n_snapshot_times > 0 && o->snapshot_times == NULL)
         return hs_check_fail("snapshot_times", f, msg, len, "snapshot_times is NULL");
+    if (o->n_probe_angles > HS_RUN_PROBES_MAX || (o->n_probe_angles > 0 && o->probe_angles == NULL))
+        return hs_check_fail("probe_angles", f, msg, len, "%zu probe angles: at most %d, and not NULL",
+                             o->n_probe_angles, HS_RUN_PROBES_MAX);
     for (size_t i = 0; i < o->n_snapshot_times; i++)
         if (!isfinite(o->snapshot_times[i]) || (i > 0 && !(o->snapshot_times[i] > o->snapshot_times[i - 1])))
             return hs_check_fail("snapshot_times", f, msg, len, "snapshot times must be finite and strictly ascending");
@@ -183,6 +186,11 @@ static void finish(hsi_run_ctx *ctx, double *y)
     if (res->end.kind == HS_EVENT_FAILURE) return;
     /* the final sample: the state at the terminal event (unless a grid sample was there) */
     if (res->end.t != ctx->last_sample) hsi_run_sample(ctx, res->end.t, y);
+    /* the force and the pressure at the end (the peak of a bottom contact), one right-hand side */
+    if (hs_model_rhs(ctx->m, res->end.t, y, ctx->work) == HS_SUCCESS) {
+        const hsi_point p = hsi_run_point(ctx, res->end.t, 2);
+        hsi_run_note_point(ctx, &p, NULL);
+    }
     if (res->message[0] == '\0')
         hs_error(res->message, sizeof res->message, 0, "%s at t = %.9g h'/V", hs_event_name(res->end.kind), res->end.t);
 }
@@ -203,7 +211,10 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
         return hs_error(res->message, sizeof res->message, HS_EINVAL, "sample interval must be >= 0");
     hsi_run_ctx ctx = hsi_run_context(m, o, sample_interval, obs, obs_ctx, res);
     ctx.work = malloc(ctx.n * sizeof *ctx.work);
-    if (ctx.work == NULL) return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
+    if (ctx.work == NULL || hsi_peaks_alloc(&ctx)) {
+        free(ctx.work);
+        return hs_error(res->message, sizeof res->message, HS_ENOMEM, "out of memory");
+    }
     if (o->y0)
         memcpy(y, o->y0, ctx.n * sizeof *y);
     else
@@ -212,17 +223,23 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     double lowest;
     if (hs_model_kinematics(m, o->t0, y) == HS_SUCCESS && hsi_event_values(m, o, g0, &lowest) == HS_SUCCESS)
         hsi_run_note_gap(&ctx, lowest);
+    if (hs_model_rhs(m, o->t0, y, ctx.work) == HS_SUCCESS) {
+        const hsi_point p = hsi_run_point(&ctx, o->t0, 2);
+        hsi_run_note_point(&ctx, &p, y);
+    }
     const double w0 = wall_now();
     if (hsi_run_sample(&ctx, o->t0, y)) {
         res->end = (hs_event){.kind = HS_EVENT_FAILURE, .t = o->t0};
         hs_error(res->message, sizeof res->message, 0, "%s at the start state",
                  ctx.observer_stopped ? "stopped by observer" : "model not evaluable");
+        hsi_peaks_free(&ctx);
         free(ctx.work);
         return HS_SUCCESS;
     }
     s = steppers[o->integrator]->run(&ctx, o->t0, y);
     res->stats.wall_seconds = wall_now() - w0;
     finish(&ctx, y);
+    hsi_peaks_free(&ctx);
     free(ctx.work);
     return s;
 }

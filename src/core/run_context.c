@@ -61,6 +61,11 @@ int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y)
 {
     const int sample = t == ctx->next_sample_grid, snapshot = t == snapshot_time(ctx);
     if (sample && hsi_run_sample(ctx, t, y)) return 1;
+    if (ctx->pk.at_outputs && ((sample && ctx->obs) || hs_model_kinematics(ctx->m, t, y) == HS_SUCCESS)) {
+        /* an observer's sample has evaluated F here */
+        const hsi_point p = hsi_run_point(ctx, t, sample && ctx->obs);
+        hsi_run_note_point(ctx, &p, y);
+    }
     if (snapshot && ctx->opt->snapshot_observer) {
         /* a sample taken here has already put the model at (t, y) */
         if (!(sample && ctx->obs) && hs_model_rhs(ctx->m, t, y, ctx->work)) return 1;
@@ -95,6 +100,10 @@ void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double 
     if (yt != y) memcpy(y, yt, ctx->n * sizeof *y);
     hs_event e = {.kind = kind, .t = t};
     if (found == NULL) {
+        if (kind == HS_EVENT_END_TIME && hs_model_kinematics(ctx->m, t, y) == HS_SUCCESS) {
+            const hsi_point p = hsi_run_point(ctx, t, 0);
+            hsi_run_note_point(ctx, &p, y);
+        }
         ctx->res->end = e;
         return;
     }
@@ -108,6 +117,8 @@ void hsi_run_end(hsi_run_ctx *ctx, const int *found, hs_event_kind kind, double 
         double xm, H;
         hs_model_gap_minimum(ctx->m, &xm, &H);
         if (H < ctx->min_gap) ctx->min_gap = H;
+        const hsi_point p = hsi_run_point(ctx, t, 0);
+        hsi_run_note_point(ctx, &p, y);
         e.x = e.kind == HS_EVENT_BOTTOM ? xm : hs_model_flow(ctx->m)->c;
     }
     e.theta = e.x / hs_model_nondim(ctx->m)->R;

@@ -6,6 +6,23 @@
 
 #include "hydroshell/run.h"
 
+/* The tracker of a run's peaks (peaks.c): the strains at the probes and a_2 are linear forms of
+ * the displacements (a, b), so their rates are the same forms of the velocities (a', b'). */
+typedef struct hsi_peaks {
+    size_t nf;           /* forms: inner and outer strain per probe, then a_2 where N >= 2 */
+    size_t np;           /* probes */
+    size_t nc;           /* coefficients per form: a_0..a_N, b_1..b_N */
+    double *coef;        /* nf x nc */
+    double *d0, *d1;     /* nf rates at the ends of a piece of a step */
+    double *v0, *v1, *v; /* nf values there, and scratch */
+    double *ys;          /* n: a state of the continuous extension */
+    double w_max;        /* the ring's highest in-vacuo frequency: a step's pieces are pi / w_max long */
+    int at_outputs;      /* note the points where samples are due (an integrator without steps of its own) */
+} hsi_peaks;
+
+/* The state of a step's continuous extension at the fraction sigma of the step (no model call). */
+typedef void (*hsi_dense)(void *dctx, double sigma, double *y);
+
 typedef struct hsi_run_ctx {
     hs_model *m;
     const hs_run_options *opt; /* resolved (hs_run_options_resolve) and checked */
@@ -22,6 +39,7 @@ typedef struct hsi_run_ctx {
     int observer_stopped;
     int interrupted; /* opt->interrupt was seen set (hsi_run_interrupted) */
     double min_gap;  /* smallest min over [0, c] of H noted so far (hsi_run_note_gap) */
+    hsi_peaks pk;
 } hsi_run_ctx;
 
 /* One integrator. resolve (optional) fills the automatic values of the options it owns; check
@@ -71,6 +89,29 @@ int hsi_event_values(const hs_model *m, const hs_run_options *opt, double *g, do
 /* Notes the lowest point's gap min_x H of an accepted step (hsi_event_values) for the
  * penetration record that tells no_entry from reflection. */
 void hsi_run_note_gap(hsi_run_ctx *ctx, double lowest);
+
+/* The peaks tracker of ctx (the forms' coefficients from hs_strain_at), and res->peaks reset;
+ * HS_ENOMEM or HS_SUCCESS. hsi_peaks_free frees it. */
+int hsi_peaks_alloc(hsi_run_ctx *ctx);
+void hsi_peaks_free(hsi_run_ctx *ctx);
+
+/* What the model's current point (t, y) gives the peaks: the margin c c' / (3 R) from the
+ * kinematics; where hs_model_rhs was called there (evaluated >= 1) the force, and with
+ * evaluated 2 the centre pressure too (its quadrature costs a quarter of a right-hand side: the
+ * start and the end only); NaN otherwise. Taken before anything moves the model's point, noted
+ * once the point is known to lie before the run's end. */
+typedef struct hsi_point {
+    double t, margin, force, centre_pressure;
+} hsi_point;
+hsi_point hsi_run_point(const hsi_run_ctx *ctx, double t, int evaluated);
+/* Notes p, and the forms' values at y unless y is NULL (hsi_run_note_step noted them). */
+void hsi_run_note_point(hsi_run_ctx *ctx, const hsi_point *p, const double *y);
+/* Notes the forms over the accepted step from (t, y0) to the fraction sigma_end of the step of
+ * length h, y1 the state there: at the ends of pieces pi / w_max long, and every extremum where
+ * a form's rate changes sign over a piece, located on the continuous extension dense to
+ * opt->event_tolerance in time. */
+void hsi_run_note_step(hsi_run_ctx *ctx, double t, double h, double sigma_end, const double *y0, const double *y1,
+                       hsi_dense dense, void *dctx);
 
 /* Ends the run at (t, yt): copies yt into y (unless they are the same array) and records the
  * terminal event in ctx->res->end: the one among the roots flagged in found[] (priority:

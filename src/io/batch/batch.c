@@ -200,7 +200,8 @@ int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_opti
     if (!s && !write_error) {
         ro.snapshot_observer = record_snapshot;
         if (opt->progress) opt->progress(opt->progress_ctx, &r.progress);
-        hs_run(m, &ro, dt, record_sample, &r, y, &res);
+        /* without the series nothing is sampled: no observer, no right-hand side per sample */
+        hs_run(m, &ro, dt, c->series ? record_sample : NULL, &r, y, &res);
         /* a run the signal stopped; one that reached its end before the signal was seen is
          * complete, and kept */
         r.interrupted = opt->interrupt && *opt->interrupt && res.regime == HS_REGIME_FAILED;

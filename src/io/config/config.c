@@ -127,7 +127,7 @@ static int read_axis(hsi_reader *r, axis *a, const config_setting_t *g, const ch
     a->where = where;
     a->key = hsi_key_find(keypath);
     if (a->key == NULL) return hsi_config_unknown_key(r, where, keypath);
-    if (a->key->type == HSI_KEY_REAL_LIST || a->key->batch_only)
+    if (a->key->type == HSI_KEY_REAL_LIST || a->key->type == HSI_KEY_BOOL || a->key->batch_only)
         return hsi_config_fail(r, where, "%s cannot be swept", keypath);
     const config_setting_t *values = config_setting_get_member(g, "values");
     const config_setting_t *from = config_setting_get_member(g, "from");

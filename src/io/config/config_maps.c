@@ -51,12 +51,12 @@ static int only_members(hsi_reader *r, const config_setting_t *g, const char *co
 }
 
 /* The key an axis varies: a real for a threshold or a map axis; an integer or an enumerated key
- * too for an over axis. Lists, strings and batch-wide keys cannot vary. */
+ * too for an over axis. Lists, strings, booleans and batch-wide keys cannot vary. */
 static int axis_key(hsi_reader *r, const config_setting_t *where, const char *path, int over, const hsi_key **out)
 {
     const hsi_key *k = hsi_key_find(path);
     if (k == NULL) return hsi_config_unknown_key(r, where, path);
-    if (k->type == HSI_KEY_REAL_LIST || k->type == HSI_KEY_STRING || k->batch_only)
+    if (k->type == HSI_KEY_REAL_LIST || k->type == HSI_KEY_STRING || k->type == HSI_KEY_BOOL || k->batch_only)
         return hsi_config_fail(r, where, "%s cannot be a map axis", path);
     if (!over && k->type != HSI_KEY_REAL)
         return hsi_config_fail(r, where,

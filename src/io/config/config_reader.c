@@ -160,6 +160,11 @@ int hsi_config_value(hsi_reader *r, hsi_builder *b, const hsi_key *k, const conf
         hsi_key_set_int(k, &b->c, found);
         break;
     }
+    case HSI_KEY_BOOL:
+        if (t != CONFIG_TYPE_BOOL)
+            return hsi_config_fail(r, s, "%s must be true or false, not %s", k->path, hsi_config_type_name(s));
+        hsi_key_set_int(k, &b->c, config_setting_get_bool(s) ? 1 : 0);
+        break;
     case HSI_KEY_STRING:
         if (t != CONFIG_TYPE_STRING)
             return hsi_config_fail(r, s, "%s must be a string, not %s", k->path, hsi_config_type_name(s));

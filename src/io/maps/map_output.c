@@ -59,6 +59,19 @@ static size_t column(hid_t series, const char *name, hsize_t col, double **out)
     return n;
 }
 
+/* The margin and the ovalisation from the run's peaks group (1; 0 if it has none, as a file
+ * written before it). */
+static int read_peaks(hid_t run, double R, hsi_map_outcome *o)
+{
+    if (H5Lexists(run, "peaks", H5P_DEFAULT) <= 0) return 0;
+    hid_t g = H5Gopen2(run, "peaks", H5P_DEFAULT);
+    if (g < 0) return 0;
+    o->margin = scalar(g, "wetting_margin");
+    o->ovalisation = scalar(g, "modal_a2") / R;
+    H5Gclose(g);
+    return 1;
+}
+
 static void read_series(hid_t run, hsi_map_outcome *o)
 {
     hid_t p = H5Lexists(run, "parameters", H5P_DEFAULT) > 0 ? H5Gopen2(run, "parameters", H5P_DEFAULT) : -1;
@@ -66,6 +79,7 @@ static void read_series(hid_t run, hsi_map_outcome *o)
     const double h = p >= 0 ? scalar(p, "depth") : (double)NAN;
     if (p >= 0) H5Gclose(p);
     o->penetration = scalar(run, "max_penetration") / h;
+    if (read_peaks(run, R, o)) return;
     if (H5Lexists(run, "series", H5P_DEFAULT) <= 0) return;
     hid_t s = H5Gopen2(run, "series", H5P_DEFAULT);
     if (s < 0) return;

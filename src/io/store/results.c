@@ -191,11 +191,46 @@ int hs_results_open(const char *path, hs_results **out, char *msg, size_t msglen
 
 size_t hs_results_count(const hs_results *r) { return r->n; }
 
-/* The inner strain of largest magnitude at each probe, and the probe angles, from the run's
- * series; nothing (n_probes 0) for a run without strains. */
+/* The 1-D dataset `name` of g into v (at most max values): its length; 0 if absent, -1 if it is
+ * not such a dataset. */
+static int small_vector(hid_t g, const char *name, double *v, size_t max)
+{
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return 0;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d >= 0 ? H5Dget_space(d) : -1;
+    const hssize_t n = sp >= 0 && H5Sget_simple_extent_ndims(sp) == 1 ? H5Sget_simple_extent_npoints(sp) : -1;
+    const int s = n < 1 || (size_t)n > max || H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0;
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    return s ? -1 : (int)n;
+}
+
+/* The inner strain of largest magnitude at each probe from the run's peaks group (1; 0 if it
+ * has none, as a file written before it). */
+static int read_peaks_group(hid_t run, hs_results_run *info)
+{
+    if (H5Lexists(run, "peaks", H5P_DEFAULT) <= 0) return 0;
+    hid_t g = H5Gopen2(run, "peaks", H5P_DEFAULT);
+    if (g < 0) return -1;
+    double hi[HS_PROBES_MAX] = {0.0}, lo[HS_PROBES_MAX] = {0.0};
+    const int n = small_vector(g, "probe_angle", info->probe_angle, HS_PROBES_MAX);
+    int s = n < 0;
+    if (!s && n > 0)
+        s = small_vector(g, "strain_inner_max", hi, HS_PROBES_MAX) != n ||
+            small_vector(g, "strain_inner_min", lo, HS_PROBES_MAX) != n;
+    for (int j = 0; !s && j < n; j++) info->peak_inner[j] = fabs(lo[j]) > fabs(hi[j]) ? lo[j] : hi[j];
+    if (!s) info->n_probes = n;
+    H5Gclose(g);
+    return s ? -1 : 1;
+}
+
+/* The inner strain of largest magnitude at each probe, and the probe angles: from the run's
+ * peaks, else (a file written before them) from its series; nothing (n_probes 0) for a run
+ * without strains. */
 static int read_peaks(hid_t run, hs_results_run *info)
 {
     info->n_probes = 0;
+    const int pk = read_peaks_group(run, info);
+    if (pk) return pk < 0 ? -1 : 0;
     if (H5Lexists(run, "series", H5P_DEFAULT) <= 0) return 0;
     hid_t g = H5Gopen2(run, "series", H5P_DEFAULT);
     if (g < 0) return -1;
@@ -267,8 +302,21 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
     return HS_SUCCESS;
 }
 
-/* What every completed run holds (run_writer.c writes them all). */
+/* What every completed run holds (run_writer.c writes them all; series/time unless its peaks
+ * say the series were not written, output.series = false). */
 static const char *const required[] = {"parameters", "series/time", "solver", "events", "final_state"};
+
+static int without_series(hid_t g)
+{
+    char text[8];
+    if (H5Lexists(g, "peaks", H5P_DEFAULT) <= 0) return 0;
+    hid_t p = H5Gopen2(g, "peaks", H5P_DEFAULT);
+    if (p < 0) return 0;
+    const int off =
+        H5Aexists(p, "series") > 0 && !hsi_h5_read_attr_str(p, "series", text, sizeof text) && strcmp(text, "no") == 0;
+    H5Gclose(p);
+    return off;
+}
 
 /* Verifies run group g (named name): every object and byte readable, the digest of its
  * strings right; a completed run has what one always has. */
@@ -282,6 +330,7 @@ static int verify_group(hid_t g, const char *name, const char *path, char *msg, 
         return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: %s cannot be read", path, name, what);
     for (size_t k = 0; status == HS_RUN_COMPLETED && k < sizeof required / sizeof required[0]; k++) {
         /* H5Lexists of "a/b" needs "a" first */
+        if (strcmp(required[k], "series/time") == 0 && without_series(g)) continue;
         const char *slash = strchr(required[k], '/');
         char parent[32];
         snprintf(parent, sizeof parent, "%.*s", slash ? (int)(slash - required[k]) : 0, required[k]);

@@ -2,6 +2,7 @@
  * and at the end the solver settings, statistics, events and final state (docs/output.md). */
 #include <errno.h>
 #include <hdf5.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -40,7 +41,7 @@ struct hs_run_writer {
     double last_t;
     int snaps, snap_points;
     hid_t snap_group, snap_ds[5];
-    int n_probes, modes;
+    int n_probes, modes, elastic;
     double probes_deg[HS_PROBES_MAX];
 };
 
@@ -112,6 +113,7 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
     w->snap_points = c->snapshot_points;
     for (int i = 0; i < c->n_probes; i++) w->probes_deg[i] = c->probe_angles[i] * 180.0 / HS_PI;
     const int elastic = c->model.structure == HS_STRUCTURE_ELASTIC;
+    w->elastic = elastic;
     for (int i = 0; i < NCOL; i++) {
         const char *scale = hsi_series[i].scale;
         w->col[i] = (column){.name = hsi_series[i].name, .units = hsi_series[i].units, .ds = -1};
@@ -135,8 +137,9 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
     w->file = hsi_h5_create(path, 0);
     s = w->file < 0;
     if (!s) s = write_parameters(w->file, c, nd);
-    if (!s) s = (w->series = H5Gcreate2(w->file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0;
-    for (int i = 0; i < w->ncol && !s; i++) {
+    /* output.series = false: the outcome and the peaks only */
+    if (!s && c->series) s = (w->series = H5Gcreate2(w->file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0;
+    for (int i = 0; i < w->ncol && !s && w->series >= 0; i++) {
         /* strains with no probes are skipped: an empty second dimension helps nobody */
         if (hsi_series[i].scale && strcmp(hsi_series[i].scale, "probe_angle") == 0 && c->n_probes == 0) continue;
         /* the holding force exists only where a force holds the speed */
@@ -144,9 +147,9 @@ int hs_run_writer_alloc(const char *path, const hs_case *c, const hs_nondim *nd,
         w->col[i].ds = extendable(w->series, w->col[i].name, w->col[i].width, CHUNK);
         s = w->col[i].ds < 0 || hsi_h5_attr_str(w->col[i].ds, "units", w->col[i].units);
     }
-    if (!s && elastic && c->n_probes > 0)
+    if (!s && elastic && c->n_probes > 0 && w->series >= 0)
         s = hsi_h5_ds_vector(w->series, "probe_angle", (size_t)c->n_probes, w->probes_deg, "degree");
-    if (!s && elastic) {
+    if (!s && elastic && w->series >= 0) {
         const int N = c->params.modes;
         double *k = malloc(((size_t)N + 1) * sizeof *k);
         if (k == NULL) s = 1;
@@ -301,11 +304,52 @@ static int write_events(hid_t file, const hs_run_result *res, double T, double L
     return s ? -1 : 0;
 }
 
+/* One extreme as two datasets: its value (scaled) and its time. */
+static int write_extreme(hid_t g, const char *name, const hs_extreme *x, double scale, const char *units, double T)
+{
+    char tn[64];
+    snprintf(tn, sizeof tn, "%s_time", name);
+    return hsi_h5_ds_double(g, name, x->value * scale, units) || hsi_h5_ds_double(g, tn, x->t * T, "s");
+}
+
+/* The extremes at each probe: value and time vectors. */
+static int write_probe_extremes(hid_t g, const char *name, const hs_extreme *x, size_t n, double T)
+{
+    double v[HS_RUN_PROBES_MAX], t[HS_RUN_PROBES_MAX];
+    char tn[64];
+    for (size_t i = 0; i < n; i++) v[i] = x[i].value, t[i] = x[i].t * T;
+    snprintf(tn, sizeof tn, "%s_time", name);
+    return hsi_h5_ds_vector(g, name, n, v, "1") || hsi_h5_ds_vector(g, tn, n, t, "s");
+}
+
+/* The run's peaks (run.h, hs_run_peaks) in SI. */
+static int write_peaks(const hs_run_writer *w, const hs_run_result *res, double T, double L, double P)
+{
+    hid_t g = H5Gcreate2(w->file, "peaks", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) return -1;
+    const hs_run_peaks *k = &res->peaks;
+    const size_t np = w->elastic ? k->n_probes : 0;
+    int s = hsi_h5_attr_str(g, "strains", k->located ? "located" : "at outputs") ||
+            hsi_h5_attr_str(g, "series", w->series >= 0 ? "yes" : "no") ||
+            write_extreme(g, "wetting_margin", &k->margin, 1.0, "1", T) ||
+            write_extreme(g, "force", &k->force, P * L, "N/m", T) ||
+            write_extreme(g, "centre_pressure", &k->centre_pressure, P, "Pa", T);
+    if (!s && w->elastic && w->modes >= 2) s = write_extreme(g, "modal_a2", &k->ovalisation, L, "m", T);
+    if (!s && np > 0)
+        s = hsi_h5_ds_vector(g, "probe_angle", np, w->probes_deg, "degree") ||
+            write_probe_extremes(g, "strain_inner_max", k->inner_max, np, T) ||
+            write_probe_extremes(g, "strain_inner_min", k->inner_min, np, T) ||
+            write_probe_extremes(g, "strain_outer_max", k->outer_max, np, T) ||
+            write_probe_extremes(g, "strain_outer_min", k->outer_min, np, T);
+    H5Gclose(g);
+    return s ? -1 : 0;
+}
+
 int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const double *y, size_t ny, char *msg,
                          size_t msglen)
 {
     errno = 0;
-    double T = 0.0, L = 0.0;
+    double T = 0.0, L = 0.0, P = 0.0;
     {
         hid_t g = H5Gopen2(w->file, "parameters", H5P_DEFAULT), d;
         d = H5Dopen2(g, "time_scale", H5P_DEFAULT);
@@ -314,11 +358,14 @@ int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const doubl
         d = H5Dopen2(g, "length_scale", H5P_DEFAULT);
         H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &L);
         H5Dclose(d);
+        d = H5Dopen2(g, "pressure_scale", H5P_DEFAULT);
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &P);
+        H5Dclose(d);
         H5Gclose(g);
     }
     int s = flush_rows(w) || write_solver(w->file, res, T, L) || write_events(w->file, res, T, L) ||
             hsi_h5_ds_vector(w->file, "final_state", ny, y, "1") ||
-            hsi_h5_ds_double(w->file, "max_penetration", (1.0 - res->min_gap) * L, "m");
+            hsi_h5_ds_double(w->file, "max_penetration", (1.0 - res->min_gap) * L, "m") || write_peaks(w, res, T, L, P);
     for (int i = 0; i < NCOL; i++)
         if (w->col[i].ds >= 0) H5Dclose(w->col[i].ds), w->col[i].ds = -1;
     for (int i = 0; w->snap_group >= 0 && i < 5; i++) H5Dclose(w->snap_ds[i]);

@@ -67,6 +67,10 @@ static void set_snapshots(hs_case *c, const double *v, int n)
     {                                                                                                          \
         .path = p, .type = HSI_KEY_REAL_LIST, .unit = u, .lo = lo_, .hi = hi_, .set_list = fn, .list_max = max \
     }
+#define IO_BOOL(p, m)                                                             \
+    {                                                                             \
+        .path = p, .type = HSI_KEY_BOOL, .unit = "1", .lo = 0, .hi = 1, MEMBER(m) \
+    }
 /* strings (material, output.file) are read by the reader itself */
 #define STRING(p, batch)                                       \
     {                                                          \
@@ -112,6 +116,7 @@ static const hsi_key keys[] = {
     STRING("output.file", 1),
     IO_REAL("output.sample_interval", "s", 0, HUGE_VAL, sample_interval),
     IO_INT("output.max_samples", 1, 1e15, max_samples),
+    IO_BOOL("output.series", series),
     IO_LIST("output.probe_angles", "rad", -HS_PI, HS_PI, set_probes, HS_PROBES_MAX),
     IO_LIST("output.snapshot_times", "s", 0, HUGE_VAL, set_snapshots, HS_SNAPSHOTS_MAX),
     IO_INT("output.snapshot_points", 2, 100000, snapshot_points),

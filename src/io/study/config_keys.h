@@ -19,7 +19,8 @@ typedef enum hsi_key_type {
     HSI_KEY_INT,
     HSI_KEY_ENUM, /* one of `names` */
     HSI_KEY_STRING,
-    HSI_KEY_REAL_LIST /* a list or array of reals as above */
+    HSI_KEY_REAL_LIST, /* a list or array of reals as above */
+    HSI_KEY_BOOL       /* true or false, into an int member */
 } hsi_key_type;
 
 typedef struct hsi_key {

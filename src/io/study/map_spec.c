@@ -199,5 +199,7 @@ void hs_map_case(const hs_map_spec *m, const double *axis_values, size_t line, c
         set_key(out, m->over[i].key, hs_map_axis_value(&m->over[i], j));
     }
     for (int i = 0; axis_values && i < m->n_axes; i++) set_key(out, m->axes[i].key, axis_values[i]);
+    /* a point needs its outcome and peaks, not the series, unless the map asks for them */
+    if (out->series < 0) out->series = 0;
     snprintf(out->name, sizeof out->name, "%s", name);
 }

@@ -25,6 +25,7 @@ hs_case hs_case_default(void)
         .entry_depth = (double)NAN,
         .sample_interval = 1e-5,
         .max_samples = HS_SAMPLES_MAX_DEFAULT,
+        .series = -1,
         .n_probes = 4,
         .snapshot_points = 101,
     };
@@ -152,6 +153,8 @@ int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *s
     for (int i = 0; i < c->n_snapshots; i++) snapshots_nd[i] = c->snapshot_times[i] / T;
     ro->snapshot_times = c->n_snapshots ? snapshots_nd : NULL;
     ro->n_snapshot_times = (size_t)c->n_snapshots;
+    ro->probe_angles = c->n_probes > 0 ? c->probe_angles : NULL;
+    ro->n_probe_angles = (size_t)c->n_probes;
     /* the I/O layer's view first: its messages speak in seconds */
     s = check_times(c, nd, ro, *sample_interval_nd, field, msg, msglen);
     if (!s) s = hs_run_options_check(ro, nd, &c->model, field, msg, msglen);
