@@ -14,6 +14,7 @@ unit_tests = {
   'quadrature_rule' : 'test_quadrature_rule.c',
   'jacobian' : 'test_jacobian.c',
   'strain' : 'test_strain.c',
+  'peaks' : 'test_peaks.c',
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src,
