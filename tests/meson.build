@@ -59,7 +59,11 @@ test('output', output_test, suite : 'unit', timeout : 300)
 
 # The command line and crash behaviour (h5py from Debian's python3-h5py, hence /usr/bin).
 system_python = find_program('/usr/bin/python3', required : true)
-test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe], suite : 'cli', timeout : 900)
+# A kill inside HDF5's flush at the moment it leaves a file cut short (LD_PRELOAD, test_cli).
+cut_shim = shared_library('cut_at_flush', 'shim/cut_at_flush.c', dependencies : [cc.find_library('dl')],
+  install : false)
+test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe, cut_shim.full_path()], suite : 'cli',
+  timeout : 900, depends : [cut_shim])
 # Maps on real runs: the rigid circle's closed-form boundary, thresholds against uniform sweeps,
 # /maps in the file, info, --only/--shard, SIGKILL and --resume, mpirun (the cli suite, so under
 # the sanitizers too); the steel threshold against a 0.01 mm sweep (integration: release only).

@@ -5,7 +5,8 @@ batch killed with SIGKILL keeps its completed runs readable and --resume complet
 same numbers as a straight run; SIGTERM marks the current run interrupted (exit 130); a full
 disk (a file-size limit) gives a clear error. Prints PASS/FAIL lines.
 
-Usage: test_cli.py HYDROSHELL"""
+Usage: test_cli.py HYDROSHELL [CUT_SHIM]   (CUT_SHIM: tests/shim/cut_at_flush.c built, for the
+kill inside HDF5's flush)"""
 import functools
 import os
 import shutil
@@ -22,6 +23,7 @@ import hstest
 from hstest import check, results, write
 
 EXE = os.path.abspath(sys.argv[1])
+SHIM = os.path.abspath(sys.argv[2]) if len(sys.argv) > 2 else None
 
 
 
@@ -254,6 +256,44 @@ def compression(d):
           "compression = 10 is refused with file, line and key: " + r.stderr.strip())
 
 
+def cut_in_flush(d):
+    """A SIGKILL inside HDF5's flush, after it has cut the file to a shorter end and before it
+    has written the superblock that records it (the LD_PRELOAD shim of tests/shim): --resume
+    pads the file to its recorded end, verifies every run and completes the study to the numbers
+    of a straight run, and says so; a resume that is refused leaves the cut file as it was."""
+    if SHIM is None or not os.path.exists(SHIM):
+        check(False, "cut in a flush: the shim was not given (meson passes it)")
+        return
+    cfg = write(d, "cut.cfg", SMALL.replace('runs = ( { name = "a"; },', 'runs = ( { name = "a"; }, { name = "c"; },'))
+    ref = os.path.join(d, "cut_ref.h5")
+    r = run("run", cfg, "-o", ref, "--quiet")
+    check(r.returncode == 0, "cut in a flush: the straight study runs")
+    env = dict(os.environ, LD_PRELOAD=SHIM, HSI_CUT_AT="2",
+               ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") + ":verify_asan_link_order=0")
+    out = os.path.join(d, "cut.h5")
+    p = subprocess.run([EXE, "run", cfg, "-o", out, "--quiet"], env=env, capture_output=True, text=True, timeout=600)
+    partial = out + ".partial"
+    size = os.path.getsize(partial) if os.path.exists(partial) else 0
+    with open(partial, "rb") as f:
+        head = f.read(48)
+    recorded = int.from_bytes(head[28:36], "little") if len(head) == 48 else 0
+    check(p.returncode == -signal.SIGKILL and 0 < recorded - size <= 65536,
+          f"killed inside a flush (exit {p.returncode}): the file {recorded - size} bytes short of its recorded end")
+    with open(partial, "rb") as f:
+        before = f.read()
+    other = write(d, "cut_other.cfg", SMALL.replace("modes = 6", "modes = 7"))
+    r = run("run", other, "-o", out, "--resume", "--quiet")
+    with open(partial, "rb") as f:
+        after = f.read()
+    check(r.returncode == 1 and after == before, "a refused resume (another config) leaves the cut file as it was, "
+          f"byte for byte: {r.stderr.strip()[:160]}")
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    check(r.returncode == 0 and "cut short at its end" in r.stderr and "padded" in r.stderr,
+          "--resume pads the cut file, verifies it and says so: " + r.stderr.strip()[:200])
+    check(os.path.exists(out) and same(datasets(ref), datasets(out)),
+          "the resumed study equals the straight one, dataset by dataset")
+
+
 def shipped_configs():
     """Every config file the repository ships validates (they are documentation too)."""
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config")
@@ -371,6 +411,7 @@ def main():
         series_off(d)
         basics(d)
         compression(d)
+        cut_in_flush(d)
         rigid_report(d)
         crashes(d)
     print(f"cli: {results['passed']} passed, {results['failed']} failed")

@@ -89,6 +89,36 @@ static int maps_damaged(const hs_results *r, char *why, size_t len)
     return bad;
 }
 
+/* The most a kill inside HDF5's flush can have cut off a file's end (pad_cut_tail). */
+#define HSI_CUT_TAIL_MAX (64u * 1024u)
+
+/* HDF5's flush can give back space at the file's end: it cuts the file to the new, shorter
+ * end and only then writes the superblock that records that end (strace of a run's start: the
+ * 1536 bytes a commit's flush left at the end go at the next flush). A kill between the two
+ * leaves a file whose superblock records an end a little past the file's own, which HDF5
+ * refuses to open. What the cut took was space given back, so the file padded with zeros to
+ * its recorded end is the file as its last flush meant it; every run is then verified as in
+ * any resume, and one that is not sound is computed again. A larger shortfall is not this
+ * (a file cut by a copy or a full disk): left to salvage. Returns the size before the padding
+ * (restore_tail undoes it), or -1 if nothing was padded. */
+static long long pad_cut_tail(const char *src, unsigned long long *recorded)
+{
+    struct stat sb;
+    *recorded = hsi_h5_recorded_eof(src);
+    if (stat(src, &sb) != 0 || !S_ISREG(sb.st_mode) || *recorded <= (unsigned long long)sb.st_size ||
+        *recorded - (unsigned long long)sb.st_size > HSI_CUT_TAIL_MAX)
+        return -1;
+    return truncate(src, (off_t)*recorded) == 0 ? (long long)sb.st_size : -1;
+}
+
+/* A refused resume changes nothing: the padding goes again. */
+static void restore_tail(const char *src, long long size)
+{
+    if (size >= 0 && truncate(src, (off_t)size) != 0) {
+        /* the padded file is sound and HDF5 reads it; only its length differs */
+    }
+}
+
 /* --resume of src (OUT.partial, or a complete OUT): checked read-only first (the config's
  * identity, every completed run verified), so that a refusal changes nothing; then continued
  * in place if every run is sound, or rebuilt from its sound runs if not. */
@@ -99,11 +129,15 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
     const char *shard = q->shard, *partial = q->partial;
     hs_results *r = NULL;
     char why[1024];
-    if (hsi_results_open(src, 1, &r, why, sizeof why))
+    unsigned long long recorded = 0;
+    const long long cut = pad_cut_tail(src, &recorded);
+    if (hsi_results_open(src, 1, &r, why, sizeof why)) {
+        restore_tail(src, cut);
         return hs_error(msg, msglen, HS_EINVAL,
                         "cannot resume: %s; nothing was changed (`hydroshell salvage %s NEW.h5` "
                         "copies what can still be read of it; or move it away, or start over with --force)",
                         why, src);
+    }
     hsi_scan sc = {0};
     int s = hsi_results_scan(r, &sc, msg, msglen);
     const int id = s ? s : hsi_output_identity(r->file, src, st, q->table, q->n_table, shard, why, sizeof why);
@@ -138,8 +172,20 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
                          "new batch has ended)",
                          why, q->out);
     }
+    if (s) {
+        hs_results_close(r);
+        hsi_scan_free(&sc);
+        restore_tail(src, cut);
+        return s;
+    }
+    char padnote[512] = "";
+    if (cut >= 0)
+        snprintf(padnote, sizeof padnote,
+                 "%s: cut short at its end (%lld of its %llu bytes: a kill inside HDF5's flush, which gives "
+                 "space back before it records the new end); padded to its recorded length, every run verified",
+                 src, cut, recorded);
     char mwhy[320] = "";
-    if (!s && (sc.damaged || !r->listed || !r->table || maps_damaged(r, mwhy, sizeof mwhy))) {
+    if (sc.damaged || !r->listed || !r->table || maps_damaged(r, mwhy, sizeof mwhy)) {
         /* a new .partial from the sound runs; the damaged file is kept beside it */
         char rwhy[320];
         snprintf(rwhy, sizeof rwhy, "%s", r->why[0] ? r->why : mwhy[0] ? mwhy : "its list of runs is damaged");
@@ -176,7 +222,7 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
         }
         free(fresh);
         free(keep);
-    } else if (!s) {
+    } else {
         hs_results_close(r);
         r = NULL;
         if (strcmp(src, partial) != 0 && rename(src, partial))
@@ -185,6 +231,10 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
     }
     hs_results_close(r);
     hsi_scan_free(&sc);
+    if (!s && padnote[0]) {
+        const size_t used = strlen(notice);
+        snprintf(notice + used, nlen - used, "%s%s", used ? "; " : "", padnote);
+    }
     return s;
 }
 
