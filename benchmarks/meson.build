@@ -27,3 +27,6 @@ bench_modes = executable('bench_modes', 'bench_modes.c', dependencies : [hydrosh
   include_directories : include_directories('../src/core'))
 benchmark('modes', bench_modes, timeout : 3600)
 test('bench_modes_tiny', bench_modes, args : ['--tiny'], suite : 'bench')
+bench_quad = executable('bench_quad', 'bench_quad.c', dependencies : [hydroshell_dep])
+benchmark('quad', bench_quad, timeout : 3600)
+test('bench_quad_tiny', bench_quad, args : ['--tiny'], suite : 'bench')

@@ -89,6 +89,141 @@ static int hydro_at(const hs_nondim *nd, int Q, const double *y, double *K, doub
     return s;
 }
 
+/* The thin-steel capture run's shell (R' 156 mm, h0 0.5 mm, h' 5 mm, V 3.5 m/s) */
+static hs_nondim capture_nondim(int modes)
+{
+    hs_params p = material_params("steel", 0.5e-3, 5e-3, 3.5, modes);
+    hs_nondim nd;
+    hs_params_nondim(&p, &nd, NULL, 0);
+    return nd;
+}
+
+/* H - a_0/2 of eq (17) at x for the radial modes a (libm per term) */
+static double gap_part(const hs_nondim *nd, const double *a, double x)
+{
+    const double R = nd->R;
+    double H = 1.0 + R - sqrt(R * R - x * x);
+    for (int n = 1; n <= nd->modes; n++) H += a[n] * cos(n * x / R);
+    return H;
+}
+
+/* A descending shell wetted to c = 0.6 R whose gap has its minimum h at x = 0 (centred) or, with
+ * A cos(8 xi/R) added (a dip near pi R/8 = 0.35 c), off the centre: a_0 is set from the minimum
+ * of the rest found on a grid of 20001 points and refined by golden sections. The dip's x* and
+ * its pole distance sqrt(2 h / H''(x*)) (H'' by central differences) into *xs, *ds. */
+static void dip_state(const hs_nondim *nd, double h, int off, double *y, double *xs, double *ds)
+{
+    const int N = nd->modes;
+    const double R = nd->R, c = 0.6 * R;
+    memset(y, 0, (size_t)(4 * N + 3) * sizeof *y);
+    double *a = y, *da = y + 2 * N + 1;
+    da[0] = -2.0; /* f_t = -1 */
+    for (int n = 1; n <= N; n++) da[n] = 0.2 * (n % 2 ? 1.0 : -1.0) / (n * n);
+    if (off) a[8] = 0.8;
+    const int G = 20000;
+    int im = 0;
+    double hm = HUGE_VAL;
+    for (int i = 0; i <= G; i++) {
+        const double v = gap_part(nd, a, c * i / G);
+        if (v < hm) hm = v, im = i;
+    }
+    double lo = c * (im > 0 ? im - 1 : 0) / G, hi = c * (im < G ? im + 1 : G) / G;
+    const double gr = 0.5 * (sqrt(5.0) - 1.0);
+    for (int it = 0; it < 80; it++) {
+        const double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
+        if (gap_part(nd, a, x1) < gap_part(nd, a, x2))
+            hi = x2;
+        else
+            lo = x1;
+    }
+    const double x = 0.5 * (lo + hi), e = 1e-3;
+    a[0] = 2.0 * (h - gap_part(nd, a, x));
+    const double h2 = x < e ? 2.0 * (gap_part(nd, a, e) - gap_part(nd, a, 0.0)) / (e * e)
+                            : (gap_part(nd, a, x + e) - 2.0 * gap_part(nd, a, x) + gap_part(nd, a, x - e)) / (e * e);
+    *xs = x;
+    *ds = sqrt(2.0 * h / h2);
+    y[4 * N + 2] = c;
+}
+
+static const int ladder[] = {16, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512, 768, 1024, 1536, 2048, 3072, 4096};
+
+static int next_entry(int q)
+{
+    int k = 0;
+    while (k < 16 && ladder[k] <= q) k++;
+    return ladder[k];
+}
+
+/* The ladder entry the rule's formula asks for at a dip (x*, d) on [0, c] (model.h) */
+static int expected_nodes(int N, double R, double c, double x, double d)
+{
+    const double u = 2.0 * x / c - 1.0, v = 2.0 * d / c;
+    const double semi = 0.5 * (hypot(u - 1.0, v) + hypot(u + 1.0, v)), rho = semi + sqrt(semi * semi - 1.0);
+    const double osc = 1.1 * N * c / R, need = fmax(osc, 0.5 * osc + 16.0 / log(rho));
+    int k = 0;
+    while (k < 16 && ladder[k] < need) k++;
+    return ladder[k];
+}
+
+/* K and S near bottom contact, min H = 1e-3 and 1e-4, centred and off the centre, at N = 25 and
+ * 70: the per-point rule against the fine rule (converged by halving its panels), the fixed
+ * Q = 64 failing the same tolerance; its node count against the formula's from the dip's true
+ * x* and d. */
+static void near_bottom(ht *t)
+{
+    const int Ns[] = {25, 70};
+    const double hs[] = {1e-3, 1e-4};
+    for (int k = 0; k < 2; k++)
+        for (int j = 0; j < 2; j++)
+            for (int off = 0; off < 2; off++) {
+                const int N = Ns[k];
+                const size_t nm = (size_t)N + 1;
+                const hs_nondim nd = capture_nondim(N);
+                double *y = calloc((size_t)(4 * N + 3), sizeof *y), *K = calloc(nm, sizeof *K);
+                double *S = calloc(nm * nm, sizeof *S), *K64 = calloc(nm, sizeof *K64);
+                double *S64 = calloc(nm * nm, sizeof *S64), *Kr = calloc(nm, sizeof *Kr);
+                double *Sr = calloc(nm * nm, sizeof *Sr), *Kr2 = calloc(nm, sizeof *Kr2);
+                double *Sr2 = calloc(nm * nm, sizeof *Sr2);
+                hs_model *m = NULL;
+                hs_flow fl;
+                double xs = 0.0, ds = 0.0, xm = 0.0, hm = 0.0;
+                int ok = y && K && S && K64 && S64 && Kr && Sr && Kr2 && Sr2;
+                if (ok) dip_state(&nd, hs[j], off, y, &xs, &ds);
+                ok = ok && !hs_model_alloc(&nd, NULL, &m, NULL, 0) && !hs_model_hydro(m, 0.0, y, K, S);
+                ok = ok && !hydro_at(&nd, 64, y, K64, S64, &fl);
+                ok = ok && !fine_hydro(&nd, y, &fl, 2048, Sr, Kr) && !fine_hydro(&nd, y, &fl, 1024, Sr2, Kr2);
+                if (!ht_check(t, ok, "N = %d, min H %.0e, %s: evaluable", N, hs[j],
+                              off ? "off the centre" : "centred")) {
+                    hs_model_free(m);
+                    free(y), free(K), free(S), free(K64), free(S64), free(Kr), free(Sr), free(Kr2), free(Sr2);
+                    continue;
+                }
+                hs_model_gap_minimum(m, &xm, &hm);
+                const int Q = hs_model_quadrature_nodes(m), Qx = expected_nodes(N, nd.R, y[4 * N + 2], xs, ds);
+                const double eref = fmax(rel_err(Kr2, Kr, nm), rel_err(Sr2, Sr, nm * nm));
+                const double e = fmax(rel_err(K, Kr, nm), rel_err(S, Sr, nm * nm));
+                const double e64 = fmax(rel_err(K64, Kr, nm), rel_err(S64, Sr, nm * nm));
+                ht_check(t, fabs(hm - hs[j]) <= 1e-3 * hs[j] && fabs(xm - xs) <= 1e-6 * y[4 * N + 2],
+                         "N = %d: the state's gap minimum %.4g at x = %.4g (wanted %.0e at %.4g)", N, hm, xm, hs[j],
+                         xs);
+                ht_check(t, eref <= 1e-12, "N = %d, min H %.0e, %s: the fine rule converged (%.2g from halving)", N,
+                         hs[j], off ? "off the centre" : "centred", eref);
+                const double tol = hs[j] > 5e-4 ? 1e-11 : 1e-10; /* min H 1e-3, 1e-4 */
+                ht_check(t, e <= tol && e64 > tol,
+                         "N = %d, min H %.0e, %s (x* %.3g, d %.3g): the rule's Q = %d gives K and S to %.2g (<= %.0e), "
+                         "Q = 64 to %.2g",
+                         N, hs[j], off ? "off the centre" : "centred", xs, ds, Q, e, tol, e64);
+                /* the rule reads d as the narrowest over its nodes, at most the curvature's: here
+                 * the formula's Q or the next entry for the parabola-like centred dip, up to twice
+                 * it for the off-centre dip, whose sides rise slower than a parabola */
+                ht_check(t, off ? Q >= Qx && Q <= 2 * Qx : Q == Qx || Q == next_entry(Qx),
+                         "N = %d, min H %.0e, %s: Q = %d, the formula's from the true x* and d: %d", N, hs[j],
+                         off ? "off the centre" : "centred", Q, Qx);
+                hs_model_free(m);
+                free(y), free(K), free(S), free(K64), free(S64), free(Kr), free(Sr), free(Kr2), free(Sr2);
+            }
+}
+
 int main(void)
 {
     ht t = {0, 0};
@@ -125,8 +260,18 @@ int main(void)
             return 1;
         }
         if (N <= 64) {
-            ht_check(&t, memcmp(K, K64, nm * sizeof *K) == 0 && memcmp(S, S64, nm * nm * sizeof *S) == 0,
-                     "N = %d: the automatic rule is Q = 64, bit for bit", N);
+            /* far from the bottom (min H ~ 1) the per-point rule takes fewer nodes than Q = 64 and
+             * still meets round-off */
+            if (fine_hydro(&nd, y, &fl, 256, Sr, Kr)) return 2;
+            hs_model *ma = NULL;
+            if (hs_model_alloc(&nd, NULL, &ma, NULL, 0) || hs_model_kinematics(ma, 0.0, y)) return 2;
+            const int Qa = hs_model_quadrature_nodes(ma);
+            hs_model_free(ma);
+            const double e = fmax(rel_err(K, Kr, nm), rel_err(S, Sr, nm * nm));
+            const double e64 = fmax(rel_err(K64, Kr, nm), rel_err(S64, Sr, nm * nm));
+            ht_check(&t, e <= 1e-13 && Qa < 64,
+                     "N = %d, far from the bottom: the rule's Q = %d gives K and S to %.2g (Q = 64: %.2g)", N, Qa, e,
+                     e64);
         } else {
             /* the reference's own error from halving its panels */
             if (fine_hydro(&nd, y, &fl, 256, Sr, Kr) || fine_hydro(&nd, y, &fl, 128, Sr2, Kr2)) return 2;
@@ -148,5 +293,6 @@ int main(void)
         free(Kr2);
         free(Sr2);
     }
+    near_bottom(&t);
     return ht_finish(&t, "quadrature_rule");
 }

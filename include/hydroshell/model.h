@@ -32,8 +32,9 @@
 extern "C" {
 #endif
 
-/* The automatic rule (quadrature_nodes = 0): Q = max(HS_QUADRATURE_DEFAULT, N rounded up to a
- * multiple of 8). The added mass needs int_0^c cos(k xi/R)/H for k up to 2N, an argument of up to
+/* The fixed rule of earlier versions' automatic setting: Q = max(HS_QUADRATURE_DEFAULT, N rounded
+ * up to a multiple of 8) (quadrature_nodes = 0 now picks a rule per point instead:
+ * hs_model_quadrature_nodes, docs/model.md "Quadrature"). The added mass needs int_0^c cos(k xi/R)/H for k up to 2N, an argument of up to
  * 2N c/R < 2N rad; Gauss-Legendre with Q nodes resolves it to about 1e-13 relative (K and G
  * against a fine composite rule on states of the thin-steel capture run) while Q is at least half
  * the argument, 2e-11 at 0.39 of it and 1e-7 at 0.34 (N = 200, Q = 64: errors to 1e-5). So Q = N
@@ -56,7 +57,7 @@ int hs_model_quadrature_auto(int modes);
 typedef struct hs_model_options {
     hs_structure structure;
     hs_motion motion;     /* elastic structure only; the rigid circle always moves at unit speed */
-    int quadrature_nodes; /* Q, Gauss-Legendre nodes on [0, c]; 0 (the default): hs_model_quadrature_auto */
+    int quadrature_nodes; /* Q, a fixed Gauss-Legendre rule on [0, c]; 0 (the default): per point */
     hs_flow_model flow;   /* thin layer (the default) or Wagner's deep water */
 } hs_model_options;
 
@@ -98,6 +99,14 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
 void hs_model_free(hs_model *m);
 
 hs_layout hs_model_layout(const hs_model *m);
+/* The nodes of the current point's Gauss-Legendre rule on [0, c]: the fixed quadrature_nodes, or
+ * under the automatic rule (quadrature_nodes = 0) the entry of the ladder 16, 24, 32, 48, 64, 96,
+ * 128, 192, ... 3072, 4096 (steps of 4/3 and 3/2) picked for this point: the smallest with
+ * Q >= 1.1 N c/R (the oscillation of cos(2N xi/R)) and Q >= 0.55 N c/R + 16 / ln(rho) (the gap's dip:
+ * rho is the Bernstein ellipse of [0, c] through 1/H's nearest pole x* + i d, estimated from H at
+ * the nodes of the rule before; at most three refinements), else 4096. A deterministic function
+ * of (c, y); docs/model.md, "Quadrature". */
+int hs_model_quadrature_nodes(const hs_model *m);
 const hs_nondim *hs_model_nondim(const hs_model *m);
 const hs_model_options *hs_model_options_get(const hs_model *m);
 

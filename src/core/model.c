@@ -22,6 +22,26 @@
  * so a reference is accepted there but not used. */
 #define HS_MASS_CG_MIN_MODES 30
 
+/* The automatic quadrature (quadrature_nodes = 0): a ladder of Gauss-Legendre rules on [0, c],
+ * one picked per point (evaluate_flow). Every entry is a multiple of 8, so the tables of the point
+ * need no padding. The tables are allocated for the largest (HS_QUADRATURE_MAX) at hs_model_alloc;
+ * each rule is computed at its first use (the same nodes whenever that is: results do not depend
+ * on it), since the largest take tens of milliseconds and most runs never need them. */
+static const int hsi_ladder[] = {16, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512, 768, 1024, 1536, 2048, 3072, 4096};
+#define HSI_LADDER_LEN ((int)(sizeof hsi_ladder / sizeof hsi_ladder[0]))
+/* The rule's two demands (docs/model.md, "Quadrature"): the oscillation, Q >= N c/R (half the
+ * largest argument 2N c/R of the moments, where K and G reach 1e-13), and the gap's dip, Q >=
+ * N c/(2R) + HSI_GAP_DIGITS / ln(rho): the Gauss-Legendre error of an integrand with a pole at
+ * distance d from the dip's minimum x* falls like rho^-2Q, rho the Bernstein ellipse through
+ * x* + i d, and the oscillation spends N c/(2R) of the nodes (gap_demand). HSI_GAP_DIGITS from
+ * bench_quad's error table: K and G to 2e-13 or better at every state of the capture and steel
+ * runs (1e-11 with the larger of the two demands alone). */
+#define HSI_GAP_DIGITS 16.0
+/* Q = N c/R gives 1e-13 but 4e-13 where the high modes carry more (test quadrature_rule's random
+ * state at N = 50, Q = 32 = 1.07 N c/R); 10 % more reaches round-off. */
+#define HSI_OSC_MARGIN 1.1
+#define HSI_RULE_PASSES 3
+
 /* What the current point holds. */
 enum { POINT_NONE = 0, POINT_FLOW = 1, POINT_PROJECTED = 2, POINT_ACCELERATION = 3 };
 
@@ -29,12 +49,18 @@ struct hs_model {
     hs_nondim nd;
     hs_model_options opt;
     hs_layout lay;
-    int N, Q;
-    size_t nq; /* Q rounded up to a multiple of 8: the row stride of the tables */
-    size_t nm; /* N + 1 */
+    int N, Q;                   /* Q: the nodes of the current point's rule */
+    size_t nq;                  /* the largest rule rounded up to a multiple of 8: the row stride of the tables */
+    size_t nl;                  /* loop length of the current rule: Q rounded up to a multiple of 8 */
+    int adaptive, nrules, rule; /* the automatic ladder; the current point's entry */
+    unsigned char built[HSI_LADDER_LEN]; /* the ladder's rules computed so far */
+    double *rz_tab[HSI_LADDER_LEN];      /* the ladder's rules on [-1, 1] (or the fixed rule) */
+    double *rw_tab[HSI_LADDER_LEN];
+    double gap_x, gap_d; /* the last choice's dip: minimum and pole distance */
+    size_t nm;           /* N + 1 */
 
     double *block;              /* the single allocation everything below lives in */
-    double *z, *w;              /* Gauss-Legendre rule on [-1, 1] */
+    double *z, *w;              /* the current Gauss-Legendre rule on [-1, 1] (in rz_tab, rw_tab) */
     double *xi, *om;            /* nodes and weights on [0, c] */
     double *ctab, *stab;        /* cos(k xi/R), sin(k xi/R) for k = 0..N, row k at k*nq */
     double *rprev, *rcur;       /* rolling rows of the cosine recurrence for k = N+1..2N */
@@ -138,8 +164,11 @@ static size_t carve(hs_model *m, double *base)
     const size_t N = (size_t)m->N, nq = m->nq, nm = m->nm, r8nm = round8(nm);
     size_t off = 0;
 #define CARVE(ptr, n) (ptr = base ? base + off : NULL, off += (n))
-    CARVE(m->z, nq);
-    CARVE(m->w, nq);
+    for (int r = 0; r < m->nrules; r++) {
+        const size_t qr = round8((size_t)(m->adaptive ? hsi_ladder[r] : m->Q));
+        CARVE(m->rz_tab[r], qr);
+        CARVE(m->rw_tab[r], qr);
+    }
     CARVE(m->xi, nq);
     CARVE(m->om, nq);
     CARVE(m->ctab, nm * nq);
@@ -177,12 +206,27 @@ static size_t carve(hs_model *m, double *base)
     return round8(off);
 }
 
+/* Makes ladder entry r (0 for the fixed rule) the current rule. */
+static void set_rule(hs_model *m, int r)
+{
+    /* q is in [1, HS_QUADRATURE_MAX], so the rule cannot fail */
+    if (!m->built[r]) m->built[r] = !hs_gauss_legendre(hsi_ladder[r], m->rz_tab[r], m->rw_tab[r]);
+    m->rule = r;
+    m->Q = m->adaptive ? hsi_ladder[r] : m->opt.quadrature_nodes;
+    m->nl = round8((size_t)m->Q);
+    m->z = m->rz_tab[r];
+    m->w = m->rw_tab[r];
+}
+
 /* The tables that depend on the parameters only: the Gauss-Legendre rule, 1/n and the
  * stiffness blocks. */
 static int fill_constants(hs_model *m, char *msg, size_t msglen)
 {
-    const int s = hs_gauss_legendre(m->Q, m->z, m->w);
-    if (s) return hs_error(msg, msglen, s, "cannot build the %d-point Gauss-Legendre rule", m->Q);
+    const int q0 = m->adaptive ? hsi_ladder[0] : m->Q;
+    const int s = hs_gauss_legendre(q0, m->rz_tab[0], m->rw_tab[0]);
+    if (s) return hs_error(msg, msglen, s, "cannot build the %d-point Gauss-Legendre rule", q0);
+    m->built[0] = 1;
+    set_rule(m, 0);
     for (size_t n = 1; n < m->nm; n++) m->rinv[n] = 1.0 / (double)n;
     for (size_t n = 0; n < m->nm; n++) {
         const hs_stiffness k = hs_shell_stiffness(&m->nd, (int)n);
@@ -213,14 +257,16 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     int s = hs_model_options_check(&o, NULL, msg, msglen);
     if (!s) s = check_nondim(nd, msg, msglen);
     if (s) return s;
-    if (o.quadrature_nodes == 0) o.quadrature_nodes = hs_model_quadrature_auto(nd->modes);
 
     hs_model *m = calloc(1, sizeof *m);
     if (m == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory allocating the model");
     m->nd = *nd;
     m->opt = o;
     m->N = nd->modes;
-    m->Q = o.quadrature_nodes;
+    m->adaptive = o.quadrature_nodes == 0;
+    m->nrules = 1;
+    if (m->adaptive) m->nrules = HSI_LADDER_LEN;
+    m->Q = m->adaptive ? hsi_ladder[m->nrules - 1] : o.quadrature_nodes;
     m->nq = round8((size_t)m->Q);
     m->nm = (size_t)m->N + 1;
     m->lay = layout_for(o.structure, (size_t)m->N);
@@ -255,6 +301,7 @@ void hs_model_free(hs_model *m)
 }
 
 hs_layout hs_model_layout(const hs_model *m) { return m->lay; }
+int hs_model_quadrature_nodes(const hs_model *m) { return m->Q; }
 const hs_nondim *hs_model_nondim(const hs_model *m) { return &m->nd; }
 const hs_model_options *hs_model_options_get(const hs_model *m) { return &m->opt; }
 
@@ -445,6 +492,69 @@ static int wagner_edge(hs_model *m)
     return HS_SUCCESS;
 }
 
+/* The smallest ladder entry with at least `need` nodes (the largest if none). */
+static int rule_for(const hs_model *m, double need)
+{
+    int r = 0;
+    while (r + 1 < m->nrules && (double)hsi_ladder[r] < need) r++;
+    return r;
+}
+
+static void node_kinematics(hs_model *m, double c)
+{
+    build_nodes(m, c);
+    if (m->opt.structure == HS_STRUCTURE_ELASTIC)
+        elastic_node_kinematics(m);
+    else
+        rigid_node_kinematics(m);
+}
+
+/* The nodes the gap's dip needs (HSI_GAP_DIGITS / ln rho), from H at the current nodes: its
+ * minimum H* at x* from the parabola through the discrete minimum and its neighbours (H is even:
+ * the mirror of the first node stands left of it), and the distance d of 1/H's nearest pole from
+ * x*, as if H were H* (1 + (x - x*)^2/d^2) near the dip: d = min over the nodes of
+ * |x - x*| sqrt(H* / (H - H*)), so that a dip flatter than a parabola (a flattened bottom) counts
+ * by its narrowest reading. 0 where H <= 0 somewhere (the point is rejected anyway). */
+static double gap_demand(hs_model *m, double c)
+{
+    const int Q = m->Q;
+    const double *x = m->xi, *H = m->H;
+    int qm = 0;
+    for (int q = 1; q < Q; q++)
+        if (H[q] < H[qm]) qm = q;
+    if (!(H[qm] > 0.0)) return 0.0;
+    const int q1 = qm == Q - 1 ? qm - 1 : qm;
+    const double x0 = q1 > 0 ? x[q1 - 1] : -x[0], h0 = q1 > 0 ? H[q1 - 1] : H[0];
+    const double x1 = x[q1], h1 = H[q1], x2 = x[q1 + 1], h2 = H[q1 + 1];
+    const double f01 = (h1 - h0) / (x1 - x0), f12 = (h2 - h1) / (x2 - x1), f2 = (f12 - f01) / (x2 - x0);
+    double xs = x[qm], hs = H[qm];
+    if (f2 > 0.0) {
+        const double xv = 0.5 * (x0 + x1) - 0.5 * f01 / f2;
+        const double hv = h0 + f01 * (xv - x0) + f2 * (xv - x0) * (xv - x1);
+        if (xv >= x0 && xv <= x2 && hv > 0.0 && hv <= hs) xs = xv < 0.0 ? 0.0 : xv, hs = hv;
+    }
+    double d2 = HUGE_VAL;
+    for (int q = 0; q < Q; q++) {
+        const double dh = H[q] - hs, dx = x[q] - xs;
+        if (dh > 0.0) {
+            const double v = dx * dx * hs / dh;
+            d2 = v < d2 ? v : d2;
+        }
+    }
+    if (!(d2 < HUGE_VAL)) return 0.0;
+    m->gap_x = xs;
+    m->gap_d = sqrt(d2);
+    /* the Bernstein ellipse through the pole, on [0, c] mapped to [-1, 1] */
+    const double u = 2.0 * xs / c - 1.0, v = 2.0 * m->gap_d / c;
+    const double semi = 0.5 * (hypot(u - 1.0, v) + hypot(u + 1.0, v)); /* foci at -1, 1 */
+    const double rho = semi + sqrt((semi - 1.0) * (semi + 1.0));
+    if (!(rho > 1.0)) return HUGE_VAL;
+    /* cos(2N xi/R) grows off the axis: on the ellipse of ln rho' = e << 1 it is at most
+     * exp(N c e/R), so the error of the product falls like exp(-e (2Q - N c/R)) */
+    const double osc = HSI_OSC_MARGIN * m->N * c / m->nd.R;
+    return fmax(osc, 0.5 * osc + HSI_GAP_DIGITS / log(rho));
+}
+
 /* Loads the state, builds the nodes and evaluates the kinematics and the flow at the contact
  * point (the jet root, or Wagner's condition): everything the event functions need. */
 static int evaluate_flow(hs_model *m, double t, const double *y)
@@ -455,11 +565,16 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
     load_state(m, t, y);
     m->flow.t = t;
     m->flow.c = c;
-    build_nodes(m, c);
-    if (m->opt.structure == HS_STRUCTURE_ELASTIC)
-        elastic_node_kinematics(m);
-    else
-        rigid_node_kinematics(m);
+    if (m->adaptive) set_rule(m, rule_for(m, HSI_OSC_MARGIN * m->N * c / m->nd.R));
+    node_kinematics(m, c);
+    /* the rule the dip needs, from the nodes of the rule before; a finer rule sees the dip
+     * better, so its estimate is taken again (it only ever asks for more) */
+    for (int pass = 0; m->adaptive && pass < HSI_RULE_PASSES; pass++) {
+        const int r = rule_for(m, gap_demand(m, c));
+        if (r <= m->rule) break;
+        set_rule(m, r);
+        node_kinematics(m, c);
+    }
     const int s = m->opt.flow == HS_FLOW_WAGNER ? wagner_edge(m) : thin_layer_edge(m);
     if (s) return s;
     m->point = POINT_FLOW;
@@ -491,8 +606,8 @@ static void build_projection(hs_model *m)
         const double cnew = cn * c1 - sn * s1;
         sn = sn * c1 + cn * s1;
         cn = cnew;
-        const double sa = dot8(m->wA, m->ctab + n * nq, nq);
-        const double sb = dot8(m->wB, m->stab + n * nq, nq);
+        const double sa = dot8(m->wA, m->ctab + n * nq, m->nl);
+        const double sb = dot8(m->wB, m->stab + n * nq, m->nl);
         const double Rn = R * m->rinv[n];
         m->K[n] = scale * (edge * Rn * sn + sa + Rn * sb);
     }
@@ -512,27 +627,28 @@ static void build_added_mass(hs_model *m)
         m->wx[q] = m->om[q] * m->invH[q];
         m->wxx[q] = m->wx[q] * m->xi[q];
     }
-    const double g00 = dot8(m->wxx, m->xi, nq);
-    for (size_t k = 0; k <= N; k++) m->moment[k] = dot8(m->wx, m->ctab + k * nq, nq);
+    const size_t nl = m->nl;
+    const double g00 = dot8(m->wxx, m->xi, nl);
+    for (size_t k = 0; k <= N; k++) m->moment[k] = dot8(m->wx, m->ctab + k * nq, nl);
     /* k = N+1..2N without storing rows: cos((k+1)t) = 2 cos t cos(kt) - cos((k-1)t). */
     if (N >= 1) {
         const double *c1 = m->ctab + nq;
         double *restrict rp = m->rprev, *restrict rc = m->rcur;
-        memcpy(rp, m->ctab + (N - 1) * nq, nq * sizeof(double));
-        memcpy(rc, m->ctab + N * nq, nq * sizeof(double));
+        memcpy(rp, m->ctab + (N - 1) * nq, nl * sizeof(double));
+        memcpy(rc, m->ctab + N * nq, nl * sizeof(double));
         for (size_t k = N + 1; k <= 2 * N; k++) {
-            for (size_t q = 0; q < nq; q++) {
+            for (size_t q = 0; q < nl; q++) {
                 const double next = 2.0 * c1[q] * rc[q] - rp[q];
                 rp[q] = rc[q];
                 rc[q] = next;
             }
-            m->moment[k] = dot8(m->wx, rc, nq);
+            m->moment[k] = dot8(m->wx, rc, nl);
         }
     }
     double *G = m->G;
     G[0] = g00 / (2.0 * HS_PI * R);
     const double *rinv = m->rinv;
-    for (size_t n = 1; n < nm; n++) G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nq) * rinv[n] * (1.0 / HS_PI);
+    for (size_t n = 1; n < nm; n++) G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nl) * rinv[n] * (1.0 / HS_PI);
     const double Rpi = R / HS_PI;
     for (size_t i = 1; i < nm; i++) {
         const double ri = Rpi * rinv[i];

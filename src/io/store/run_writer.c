@@ -71,7 +71,8 @@ static int append_rows(hid_t d, hsize_t start, hsize_t rows, hsize_t width, cons
 
 static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
 {
-    const int Q = c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : hs_model_quadrature_auto(c->params.modes);
+    /* 0: the automatic rule, whose node count varies from point to point (model.h) */
+    const int Q = c->model.quadrature_nodes > 0 ? c->model.quadrature_nodes : 0;
     hid_t g = H5Gcreate2(file, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (g < 0) return -1;
     const hs_params *p = &c->params;
@@ -90,7 +91,8 @@ static int write_parameters(hid_t file, const hs_case *c, const hs_nondim *nd)
             hsi_h5_ds_double(g, "pressure_scale", nd->pressure_scale, "Pa") ||
             hsi_h5_attr_str(g, "structure", hs_structure_name(c->model.structure)) ||
             hsi_h5_attr_str(g, "motion", hs_motion_name(c->model.motion)) ||
-            hsi_h5_attr_str(g, "flow", hs_flow_model_name(c->model.flow));
+            hsi_h5_attr_str(g, "flow", hs_flow_model_name(c->model.flow)) ||
+            hsi_h5_attr_str(g, "quadrature", Q > 0 ? "gauss_legendre_fixed" : "gauss_legendre_per_point");
     H5Gclose(g);
     return s ? -1 : 0;
 }
