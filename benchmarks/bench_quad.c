@@ -130,7 +130,10 @@ static int section_errors(int tiny)
 {
     const int Qs[] = {16, 24, 32, 48, 64, 96, 128};
     const int nQ = (int)(sizeof Qs / sizeof Qs[0]);
-    printf("## 1. K and G against a fixed 2048-node rule\n\n");
+    printf("## Per-point quadrature (bench_quad)\n\n### 1. K and G against a fixed 2048-node rule\n\n");
+    printf("States of each run (fixed Q = 256, default tolerances) where min H first falls below 1, 0.3, 0.1, "
+           "0.03, 0.01, 0.003, and the bottom contact (1e-3); x* the gap minimum; new Q the per-point rule's "
+           "choice; each cell the relative error (largest entry) of K / G.\n\n");
     printf("| case | N | min H | x* | c/R | new Q | new | ");
     for (int j = 0; j < nQ; j++) printf("Q=%d | ", Qs[j]);
     printf("\n|---|---|---|---|---|---|---|");
@@ -173,13 +176,16 @@ static int section_errors(int tiny)
         free(Kr);
         free(Sr);
     }
-    printf("\n(each cell: K error / G error)\n\n");
+    printf("\n");
     return 0;
 }
 
 static int section_runs(int tiny, int rounds)
 {
-    printf("## 2. Whole runs: fixed hs_model_quadrature_auto (old) against the per-point rule (new)\n\n");
+    printf("### 2. Whole runs: fixed hs_model_quadrature_auto (old) against the per-point rule (new)\n\n");
+    printf("Exponential integrator, rtol %g (0: its default), contact gap 1e-3; end time relative to the same "
+           "run with a fixed Q = 256; wall the best of %d alternating rounds in one process.\n\n",
+           g_rtol, rounds);
     printf("| case | N | t_end Q=256 | rel. d t_end old | rel. d t_end new | steps old / new | rejected old / new | "
            "rhs old / new | wall old (s) | wall new (s) | new / old |\n");
     printf("|---|---|---|---|---|---|---|---|---|---|---|\n");

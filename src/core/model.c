@@ -41,6 +41,9 @@ static const int hsi_ladder[] = {16, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512
  * state at N = 50, Q = 32 = 1.07 N c/R); 10 % more reaches round-off. */
 #define HSI_OSC_MARGIN 1.1
 #define HSI_RULE_PASSES 3
+/* The first estimate of the dip reads H at this many nodes (gap_scan): enough to place the dip
+ * where H is smooth; the check on the nodes of the rule taken corrects it where not. */
+#define HSI_SCAN_NODES 24
 
 /* What the current point holds. */
 enum { POINT_NONE = 0, POINT_FLOW = 1, POINT_PROJECTED = 2, POINT_ACCELERATION = 3 };
@@ -50,8 +53,9 @@ struct hs_model {
     hs_model_options opt;
     hs_layout lay;
     int N, Q;                   /* Q: the nodes of the current point's rule */
-    size_t nq;                  /* the largest rule rounded up to a multiple of 8: the row stride of the tables */
-    size_t nl;                  /* loop length of the current rule: Q rounded up to a multiple of 8 */
+    size_t nq;                  /* Q rounded up to a multiple of 8: the row stride of the current point's tables */
+    size_t nqmax;               /* nq of the largest rule: the tables' size (rows packed at the current stride,
+                     as a fixed stride of 4096 doubles would map every row to the same cache sets) */
     int adaptive, nrules, rule; /* the automatic ladder; the current point's entry */
     unsigned char built[HSI_LADDER_LEN]; /* the ladder's rules computed so far */
     double *rz_tab[HSI_LADDER_LEN];      /* the ladder's rules on [-1, 1] (or the fixed rule) */
@@ -161,7 +165,7 @@ static hs_layout layout_for(hs_structure structure, size_t N)
  * aligned alike; returns the number of doubles (with base NULL it only counts). */
 static size_t carve(hs_model *m, double *base)
 {
-    const size_t N = (size_t)m->N, nq = m->nq, nm = m->nm, r8nm = round8(nm);
+    const size_t N = (size_t)m->N, nq = m->nqmax, nm = m->nm, r8nm = round8(nm);
     size_t off = 0;
 #define CARVE(ptr, n) (ptr = base ? base + off : NULL, off += (n))
     for (int r = 0; r < m->nrules; r++) {
@@ -213,7 +217,7 @@ static void set_rule(hs_model *m, int r)
     if (!m->built[r]) m->built[r] = !hs_gauss_legendre(hsi_ladder[r], m->rz_tab[r], m->rw_tab[r]);
     m->rule = r;
     m->Q = m->adaptive ? hsi_ladder[r] : m->opt.quadrature_nodes;
-    m->nl = round8((size_t)m->Q);
+    m->nq = round8((size_t)m->Q);
     m->z = m->rz_tab[r];
     m->w = m->rw_tab[r];
 }
@@ -267,7 +271,7 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     m->nrules = 1;
     if (m->adaptive) m->nrules = HSI_LADDER_LEN;
     m->Q = m->adaptive ? hsi_ladder[m->nrules - 1] : o.quadrature_nodes;
-    m->nq = round8((size_t)m->Q);
+    m->nqmax = round8((size_t)m->Q);
     m->nm = (size_t)m->N + 1;
     m->lay = layout_for(o.structure, (size_t)m->N);
     const size_t total = carve(m, NULL);
@@ -509,6 +513,35 @@ static void node_kinematics(hs_model *m, double c)
         rigid_node_kinematics(m);
 }
 
+/* H alone at the nodes of the current rule, into xi and H (the tables are built afterwards):
+ * sum_n a_n cos(n xi/R) by Clenshaw's recurrence over all nodes at once, O(N Q) additions
+ * without the trigonometric tables' rows. wA, wB and the first rows of the tables are scratch. */
+static void gap_scan(hs_model *m, double c)
+{
+    const size_t Q = (size_t)m->Q, nq = m->nq;
+    const double half = 0.5 * c, R = m->nd.R, invR = 1.0 / R;
+    double *th = m->rprev, *c1 = m->ctab + nq, *s1 = m->stab + nq, *b1 = m->wA, *b2 = m->wB;
+    for (size_t q = 0; q < Q; q++) {
+        m->xi[q] = half * (1.0 + m->z[q]);
+        th[q] = m->xi[q] * invR;
+        b1[q] = b2[q] = 0.0;
+    }
+    if (m->opt.structure != HS_STRUCTURE_ELASTIC) {
+        for (size_t q = 0; q < Q; q++) m->H[q] = 1.0 + circle_sag(R, m->xi[q]) + m->rz;
+        return;
+    }
+    hsi_sincos_unit(Q, th, c1, s1);
+    for (int n = m->N; n >= 1; n--) {
+        const double an = m->a[n];
+        for (size_t q = 0; q < Q; q++) {
+            const double b0 = an + 2.0 * c1[q] * b1[q] - b2[q];
+            b2[q] = b1[q];
+            b1[q] = b0;
+        }
+    }
+    for (size_t q = 0; q < Q; q++) m->H[q] = 1.0 + circle_sag(R, m->xi[q]) + 0.5 * m->a[0] + (b1[q] * c1[q] - b2[q]);
+}
+
 /* The nodes the gap's dip needs (HSI_GAP_DIGITS / ln rho), from H at the current nodes: its
  * minimum H* at x* from the parabola through the discrete minimum and its neighbours (H is even:
  * the mirror of the first node stands left of it), and the distance d of 1/H's nearest pole from
@@ -565,10 +598,15 @@ static int evaluate_flow(hs_model *m, double t, const double *y)
     load_state(m, t, y);
     m->flow.t = t;
     m->flow.c = c;
-    if (m->adaptive) set_rule(m, rule_for(m, HSI_OSC_MARGIN * m->N * c / m->nd.R));
+    if (m->adaptive) {
+        /* the dip's demand from H alone at HSI_SCAN_NODES nodes, then the tables once */
+        set_rule(m, rule_for(m, HSI_SCAN_NODES));
+        gap_scan(m, c);
+        set_rule(m, rule_for(m, fmax(HSI_OSC_MARGIN * m->N * c / m->nd.R, gap_demand(m, c))));
+    }
     node_kinematics(m, c);
-    /* the rule the dip needs, from the nodes of the rule before; a finer rule sees the dip
-     * better, so its estimate is taken again (it only ever asks for more) */
+    /* the demand again from the nodes of the rule taken, which see the dip better (it only
+     * ever asks for more) */
     for (int pass = 0; m->adaptive && pass < HSI_RULE_PASSES; pass++) {
         const int r = rule_for(m, gap_demand(m, c));
         if (r <= m->rule) break;
@@ -606,8 +644,8 @@ static void build_projection(hs_model *m)
         const double cnew = cn * c1 - sn * s1;
         sn = sn * c1 + cn * s1;
         cn = cnew;
-        const double sa = dot8(m->wA, m->ctab + n * nq, m->nl);
-        const double sb = dot8(m->wB, m->stab + n * nq, m->nl);
+        const double sa = dot8(m->wA, m->ctab + n * nq, m->nq);
+        const double sb = dot8(m->wB, m->stab + n * nq, m->nq);
         const double Rn = R * m->rinv[n];
         m->K[n] = scale * (edge * Rn * sn + sa + Rn * sb);
     }
@@ -627,28 +665,27 @@ static void build_added_mass(hs_model *m)
         m->wx[q] = m->om[q] * m->invH[q];
         m->wxx[q] = m->wx[q] * m->xi[q];
     }
-    const size_t nl = m->nl;
-    const double g00 = dot8(m->wxx, m->xi, nl);
-    for (size_t k = 0; k <= N; k++) m->moment[k] = dot8(m->wx, m->ctab + k * nq, nl);
+    const double g00 = dot8(m->wxx, m->xi, nq);
+    for (size_t k = 0; k <= N; k++) m->moment[k] = dot8(m->wx, m->ctab + k * nq, nq);
     /* k = N+1..2N without storing rows: cos((k+1)t) = 2 cos t cos(kt) - cos((k-1)t). */
     if (N >= 1) {
         const double *c1 = m->ctab + nq;
         double *restrict rp = m->rprev, *restrict rc = m->rcur;
-        memcpy(rp, m->ctab + (N - 1) * nq, nl * sizeof(double));
-        memcpy(rc, m->ctab + N * nq, nl * sizeof(double));
+        memcpy(rp, m->ctab + (N - 1) * nq, nq * sizeof(double));
+        memcpy(rc, m->ctab + N * nq, nq * sizeof(double));
         for (size_t k = N + 1; k <= 2 * N; k++) {
-            for (size_t q = 0; q < nl; q++) {
+            for (size_t q = 0; q < nq; q++) {
                 const double next = 2.0 * c1[q] * rc[q] - rp[q];
                 rp[q] = rc[q];
                 rc[q] = next;
             }
-            m->moment[k] = dot8(m->wx, rc, nl);
+            m->moment[k] = dot8(m->wx, rc, nq);
         }
     }
     double *G = m->G;
     G[0] = g00 / (2.0 * HS_PI * R);
     const double *rinv = m->rinv;
-    for (size_t n = 1; n < nm; n++) G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nl) * rinv[n] * (1.0 / HS_PI);
+    for (size_t n = 1; n < nm; n++) G[n] = G[n * nm] = dot8(m->wxx, m->stab + n * nq, nq) * rinv[n] * (1.0 / HS_PI);
     const double Rpi = R / HS_PI;
     for (size_t i = 1; i < nm; i++) {
         const double ri = Rpi * rinv[i];
