@@ -1,9 +1,13 @@
-/* The automatic quadrature rule (hs_model_quadrature_auto): at many modes the added mass S and
- * the forcing K need int_0^c cos(k xi/R)/H up to k = 2N, an argument of 2N c/R. At N = 200 and
- * c = 0.6 R (240 rad) the automatic Q gives S and K to 1e-11 of an independent fine rule
- * (composite 16-point Gauss-Legendre panels, libm sin and cos per term, S formed from eq (22)
- * without the moments, K from eq (20) with the model's jet-root values), which the old fixed
- * Q = 64 misses by orders of magnitude; up to N = 64 the rule is Q = 64 exactly. */
+/* The automatic quadrature rule (quadrature_nodes = 0, picked per point: model.h
+ * hs_model_quadrature_nodes): at many modes the added mass S and the forcing K need
+ * int_0^c cos(k xi/R)/H up to k = 2N, an argument of 2N c/R. At N = 200 and c = 0.6 R (240 rad)
+ * the rule gives S and K to 1e-11 of an independent fine rule (composite 16-point Gauss-Legendre
+ * panels, libm sin and cos per term, S formed from eq (22) without the moments, K from eq (20)
+ * with the model's jet-root values), which the old fixed Q = 64 misses by orders of magnitude; at
+ * N = 50 far from the bottom it meets round-off with fewer than 64 nodes. Near bottom contact
+ * (min H 1e-3 and 1e-4, centred and off the centre, N = 25 and 70) it meets 1e-11 and 1e-10 where
+ * Q = 64 does not, and its node count follows its formula from the dip's true x* and d.
+ * hs_model_quadrature_auto is the fixed rule of the earlier automatic setting. */
 #include <stdlib.h>
 #include <string.h>
 
