@@ -128,7 +128,7 @@ typedef struct hs_run_peaks {
     hs_extreme margin;          /* smallest c c' / (3 R), the wetting margin */
     hs_extreme ovalisation;     /* largest |a_2| (units of h') */
     hs_extreme force;           /* largest vertical force (hs_model_force), where F was evaluated */
-    hs_extreme centre_pressure; /* the larger p(0) of the start and the end (not inside the run) */
+    hs_extreme centre_pressure; /* largest p(0), likewise */
     int located;                /* 1: strain extremes located on the continuous extension */
 } hs_run_peaks;
 

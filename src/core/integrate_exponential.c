@@ -564,7 +564,7 @@ static int run_exponential(hsi_run_ctx *ctx, double t0, double *y)
         }
         /* the step's end as the last right-hand side left the model, before the event location
          * moves it */
-        const hsi_point p1 = hsi_run_point(ctx, last ? o->t_end : t + h, 1);
+        const hsi_point p1 = hsi_run_point(ctx, last ? o->t_end : t + h, 2);
         e.t = t;
         e.h = h;
         steps++;

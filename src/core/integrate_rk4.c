@@ -136,7 +136,7 @@ static int run_rk4(hsi_run_ctx *ctx, double t0, double *y)
             break;
         }
         /* the step's end as F there left the model, before the event location moves it */
-        const hsi_point p1 = hsi_run_point(ctx, t + h, 1);
+        const hsi_point p1 = hsi_run_point(ctx, t + h, 2);
         /* earliest falling crossing inside the step */
         double t_event = (double)INFINITY;
         int found[HS_NROOTS] = {0};

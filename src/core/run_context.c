@@ -63,7 +63,7 @@ int hsi_run_output(hsi_run_ctx *ctx, double t, const double *y)
     if (sample && hsi_run_sample(ctx, t, y)) return 1;
     if (ctx->pk.at_outputs && ((sample && ctx->obs) || hs_model_kinematics(ctx->m, t, y) == HS_SUCCESS)) {
         /* an observer's sample has evaluated F here */
-        const hsi_point p = hsi_run_point(ctx, t, sample && ctx->obs);
+        const hsi_point p = hsi_run_point(ctx, t, sample && ctx->obs ? 2 : 0);
         hsi_run_note_point(ctx, &p, y);
     }
     if (snapshot && ctx->opt->snapshot_observer) {
