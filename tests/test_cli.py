@@ -294,6 +294,36 @@ def cut_in_flush(d):
           "the resumed study equals the straight one, dataset by dataset")
 
 
+def wild_reference(d):
+    """A string's heap reference in /run_table (contiguous data, no checksum) damaged to an
+    index past its collection's objects, which HDF5 1.10 follows to a wild pointer (a crash the
+    results-file fuzzer found): info reports the damage, salvage copies every run, and --resume
+    rebuilds the file from its runs to the straight study's numbers."""
+    cfg = write(d, "wild.cfg", SMALL)
+    good = os.path.join(d, "wild_good.h5")
+    r = run("run", cfg, "-o", good, "--quiet")
+    with h5py.File(good, "r") as f:
+        at = f["run_table"].id.get_offset()
+    ok = r.returncode == 0 and at is not None
+    check(ok, "wild reference: the study runs, /run_table's data is contiguous")
+    if not ok:
+        return
+    bad = os.path.join(d, "wild.h5")
+    with open(good, "rb") as f:
+        data = bytearray(f.read())
+    data[at + 12:at + 16] = (0xFFF0).to_bytes(4, "little")  # the first name's index
+    with open(bad, "wb") as f:
+        f.write(data)
+    r = run("info", bad)
+    check(r.returncode == 1 and "run_table" in r.stderr, "info: the damaged reference reported, no crash: "
+          f"exit {r.returncode}, {r.stderr.strip()[:120]}")
+    r = run("salvage", bad, os.path.join(d, "wild_salvaged.h5"))
+    check(r.returncode == 0 and "2 of 2 runs copied" in r.stdout, f"salvage copies both runs: exit {r.returncode}")
+    r = run("run", cfg, "-o", bad, "--resume", "--quiet")
+    check(r.returncode == 0 and "rebuilt" in r.stderr and same(datasets(good), datasets(bad)),
+          f"--resume rebuilds it from its runs to the straight numbers: exit {r.returncode}")
+
+
 def shipped_configs():
     """Every config file the repository ships validates (they are documentation too)."""
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config")
@@ -412,6 +442,7 @@ def main():
         basics(d)
         compression(d)
         cut_in_flush(d)
+        wild_reference(d)
         rigid_report(d)
         crashes(d)
     print(f"cli: {results['passed']} passed, {results['failed']} failed")

@@ -83,6 +83,11 @@ void hsi_h5_release(hid_t f)
     (void)cut;
 }
 
+static uint32_t le32(const unsigned char *b)
+{
+    return (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
+}
+
 static unsigned long long le64(const unsigned char *b)
 {
     unsigned long long v = 0;
@@ -115,6 +120,66 @@ static size_t collection_trap(const unsigned char *c, size_t n, unsigned long lo
         p += (size_t)need;
     }
     return 0;
+}
+
+/* 1 if the collection image c of n bytes holds object idx with at least len bytes of data
+ * (the walk of collection_trap). */
+static int collection_has(const unsigned char *c, size_t n, unsigned idx, unsigned long long len)
+{
+    for (size_t p = 16; p + 16 <= n;) {
+        const unsigned oi = (unsigned)c[p] | (unsigned)c[p + 1] << 8;
+        const unsigned long long size = le64(c + p + 8);
+        if (oi == 0) return 0; /* the free space: no object after it */
+        if (oi == idx) return size >= len && size <= n - p - 16;
+        const unsigned long long need = 16 + ((size + 7) / 8) * 8;
+        if (need >= n - p) return 0;
+        p += (size_t)need;
+    }
+    return 0;
+}
+
+/* 1 if every heap reference of the contiguous variable-length string dataset d (m elements)
+ * names an object its collection holds. HDF5 1.10 takes a reference's index on trust: one past
+ * the collection's objects, or of a slot no object fills, makes H5HG_read copy from a wild
+ * pointer (a crash, found by the results-file fuzzer). A contiguous dataset's data carries no
+ * checksum, so a damaged index is possible there; a compact one's lies in its checksummed
+ * header. The references are read from the file itself, 16 bytes each (length, collection
+ * address, index), each collection once while the references stay in it. */
+static int references_sound(hid_t d, hid_t file, hsize_t m)
+{
+    hid_t pl = H5Dget_create_plist(d);
+    const H5D_layout_t layout = pl < 0 ? H5D_LAYOUT_ERROR : H5Pget_layout(pl);
+    if (pl >= 0) H5Pclose(pl);
+    if (layout == H5D_COMPACT || m == 0) return 1;
+    haddr_t eoa, at = H5Dget_offset(d);
+    const int fd = sec2_fd(file, &eoa);
+    if (layout != H5D_CONTIGUOUS || at == HADDR_UNDEF || fd < 0 || at + 16 * m > eoa) return 0;
+    unsigned char *refs = malloc((size_t)m * 16), *c = NULL;
+    int ok = refs != NULL && pread(fd, refs, (size_t)m * 16, (off_t)at) == (ssize_t)(m * 16);
+    unsigned long long have = 0; /* the collection in c */
+    size_t n = 0;
+    for (hsize_t i = 0; ok && i < m; i++) {
+        const unsigned char *r = refs + 16 * i;
+        const unsigned long long len = le32(r), addr = le64(r + 4);
+        const unsigned idx = (unsigned)le32(r + 12);
+        if (len == 0) continue; /* an empty string: HDF5 reads no heap */
+        if (addr != have || c == NULL) {
+            unsigned char h[16];
+            free(c);
+            c = NULL;
+            n = 0;
+            ok = addr + 16 <= eoa && pread(fd, h, 16, (off_t)addr) == 16 && memcmp(h, "GCOL", 4) == 0 && h[4] == 1;
+            const unsigned long long size = ok ? le64(h + 8) : 0;
+            ok = ok && size >= 32 && size <= eoa - addr && size <= ((unsigned long long)64 << 20);
+            if (ok) ok = (c = malloc((size_t)size)) != NULL && pread(fd, c, (size_t)size, (off_t)addr) == (ssize_t)size;
+            n = ok ? (size_t)size : 0;
+            have = addr;
+        }
+        ok = ok && idx > 0 && idx <= 0xffffu && collection_has(c, n, idx, len);
+    }
+    free(c);
+    free(refs);
+    return ok;
 }
 
 int hsi_h5_superblock_version(const char *path)
@@ -181,11 +246,6 @@ static uint32_t lookup3(const unsigned char *k, size_t length)
     return c;
 }
 #undef ROT
-
-static uint32_t le32(const unsigned char *b)
-{
-    return (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
-}
 
 static const unsigned char h5_signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
 
@@ -533,8 +593,11 @@ char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n)
      * least a 16-byte heap reference), or nothing */
     const int ok = m >= 0 && sp >= 0 && H5Sget_simple_extent_ndims(sp) == 1 && ft >= 0 &&
                    H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 && (hsize_t)m * 16 <= file_size(loc);
-    char **raw = ok ? calloc((size_t)m + 1, sizeof *raw) : NULL;
-    char **v = ok ? calloc((size_t)m + 1, sizeof *v) : NULL;
+    hid_t file = ok ? H5Iget_file_id(loc) : -1;
+    const int sound = ok && file >= 0 && references_sound(d, file, (hsize_t)m);
+    if (file >= 0) H5Fclose(file);
+    char **raw = sound ? calloc((size_t)m + 1, sizeof *raw) : NULL;
+    char **v = sound ? calloc((size_t)m + 1, sizeof *v) : NULL;
     int s = raw == NULL || v == NULL || (m > 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw) < 0);
     for (hssize_t i = 0; !s && i < m; i++) s = raw[i] == NULL || (v[i] = strdup(raw[i])) == NULL;
     for (hssize_t i = 0; raw && i < m; i++)

@@ -82,9 +82,16 @@ static int output_abandon(hs_output *o, int s)
  * of /runs live in a fractal heap, which grows by blocks of up to 64 KiB. */
 #define META_RESERVE ((unsigned long long)128 << 10)
 
-/* Flushed, then what was reserved and not used given back. */
+/* Flushed, then what was reserved and not used given back. Twice: a flush gives back the space
+ * its predecessor left at the file's end (strace: 460 to 1536 bytes after a commit) by cutting
+ * the file, which also drops the reservation's allocated blocks and takes a while, and only then
+ * writes the superblock with the new end; a kill in between leaves a file cut short, which
+ * --resume pads (partial.c). Given back by a second flush at once, the space is gone before the
+ * next change, whose flush then cuts nothing below the recorded end (a kill just after a run's
+ * progress line: 2 of 4 files cut short with one flush, 0 of 4 with two). */
 static int output_flush(hid_t f)
 {
+    if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) return -1;
     if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) return -1;
     hsi_h5_release(f);
     return 0;
