@@ -10,35 +10,19 @@
  * LAPACK from N = 60 (0.6x to 0.8x). */
 #define HS_CHOLESKY_LAPACK_MIN ((size_t)56)
 
-/* sum_{k<n} a[k] b[k] with four partial sums, so that the additions do not form one serial
- * dependency chain (the compiler may not reassociate floating-point sums itself). */
-static inline double dot(const double *restrict a, const double *restrict b, size_t n)
-{
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    size_t k = 0;
-    for (; k + 4 <= n; k += 4) {
-        s0 += a[k] * b[k];
-        s1 += a[k + 1] * b[k + 1];
-        s2 += a[k + 2] * b[k + 2];
-        s3 += a[k + 3] * b[k + 3];
-    }
-    for (; k < n; k++) s0 += a[k] * b[k];
-    return (s0 + s2) + (s1 + s3);
-}
-
 /* Row-oriented (Cholesky-Crout) so that each inner product runs over two contiguous rows. */
 int hsi_cholesky_crout(size_t n, double *a)
 {
     for (size_t j = 0; j < n; j++) {
         double *rj = a + j * n;
-        const double d = rj[j] - dot(rj, rj, j);
+        const double d = rj[j] - hsi_dot(rj, rj, j);
         if (!(d > 0.0) || !isfinite(d)) return HS_ESINGULAR;
         const double ljj = sqrt(d);
         rj[j] = ljj;
         const double inv = 1.0 / ljj;
         for (size_t i = j + 1; i < n; i++) {
             double *ri = a + i * n;
-            ri[j] = (ri[j] - dot(ri, rj, j)) * inv;
+            ri[j] = (ri[j] - hsi_dot(ri, rj, j)) * inv;
         }
     }
     return HS_SUCCESS;
@@ -50,7 +34,7 @@ void hsi_cholesky_crout_solve(size_t n, const double *l, double *b)
 {
     for (size_t i = 0; i < n; i++) {
         const double *ri = l + i * n;
-        b[i] = (b[i] - dot(ri, b, i)) / ri[i];
+        b[i] = (b[i] - hsi_dot(ri, b, i)) / ri[i];
     }
     for (size_t i = n; i-- > 0;) {
         const double *ri = l + i * n;

@@ -4,6 +4,22 @@
 
 #include <stddef.h>
 
+/* sum_{k<n} a[k] b[k] with four partial sums, so that the additions do not form one serial
+ * dependency chain (the compiler may not reassociate floating-point sums itself). */
+static inline double hsi_dot(const double *restrict a, const double *restrict b, size_t n)
+{
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    size_t k = 0;
+    for (; k + 4 <= n; k += 4) {
+        s0 += a[k] * b[k];
+        s1 += a[k + 1] * b[k + 1];
+        s2 += a[k + 2] * b[k + 2];
+        s3 += a[k + 3] * b[k + 3];
+    }
+    for (; k < n; k++) s0 += a[k] * b[k];
+    return (s0 + s2) + (s1 + s3);
+}
+
 /* In-place Cholesky factorisation A = L L^T of the n x n row-major matrix a (leading dimension
  * n); only the lower triangle is read and L overwrites it. Returns HS_ESINGULAR if a pivot is
  * not positive (or not finite). The faster of the two implementations below for n: LAPACK

@@ -819,21 +819,6 @@ static int rigid_free_rhs(hs_model *m, double *ydot)
     return HS_SUCCESS;
 }
 
-/* sum_{k<n} a[k] b[k], four partial sums (rows of the mass are not padded) */
-static inline double dotn(const double *restrict a, const double *restrict b, size_t n)
-{
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    size_t k = 0;
-    for (; k + 4 <= n; k += 4) {
-        s0 += a[k] * b[k];
-        s1 += a[k + 1] * b[k + 1];
-        s2 += a[k + 2] * b[k + 2];
-        s3 += a[k + 3] * b[k + 3];
-    }
-    for (; k < n; k++) s0 += a[k] * b[k];
-    return (s0 + s2) + (s1 + s3);
-}
-
 /* y = alpha A x + beta y for a symmetric n x n A (row-major or column-major alike): OpenBLAS's
  * kernel, several times the portable build's loop at these sizes */
 static void symmetric_apply(size_t n, double alpha, const double *A, const double *x, double beta, double *y)
@@ -893,12 +878,12 @@ static int mass_cg(hs_model *m, double *x)
         /* (re)start from the true residual */
         symmetric_apply(nm, 1.0, Minv, r, 0.0, z);
         memcpy(p, z, nm * sizeof *p);
-        double rz = dotn(r, z, nm);
+        double rz = hsi_dot(r, z, nm);
         status = HS_SUCCESS;
         while (iters < HS_MASS_CG_MAXIT) {
             iters++;
             mass_apply(m, p, q);
-            const double pq = dotn(p, q, nm);
+            const double pq = hsi_dot(p, q, nm);
             if (!(pq > 0.0) || !isfinite(pq)) {
                 status = HS_ESINGULAR;
                 break;
@@ -910,7 +895,7 @@ static int mass_cg(hs_model *m, double *x)
             }
             if (max_abs(r, nm) <= tol) break; /* proposed; the true residual decides */
             symmetric_apply(nm, 1.0, Minv, r, 0.0, z);
-            const double rz1 = dotn(r, z, nm);
+            const double rz1 = hsi_dot(r, z, nm);
             const double beta = rz1 / rz;
             rz = rz1;
             for (size_t i = 0; i < nm; i++) p[i] = z[i] + beta * p[i];
