@@ -40,6 +40,17 @@ static inline int ht_close(ht *t, double got, double want, double tol, double fl
     return ht_check(t, err <= tol, "%s: got %.15g want %.15g (rel err %.3g, tol %.3g)", what, got, want, err, tol);
 }
 
+/* max_i |x_i - ref_i| / max_i |ref_i| over n entries: a vector's error against a reference. */
+static inline double ht_rel_max(const double *x, const double *ref, size_t n)
+{
+    double e = 0.0, s = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        e = fmax(e, fabs(x[i] - ref[i]));
+        s = fmax(s, fabs(ref[i]));
+    }
+    return e / s;
+}
+
 static inline int ht_finish(const ht *t, const char *name)
 {
     printf("%s: %d passed, %d failed\n", name, t->passed, t->failed);

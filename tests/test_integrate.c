@@ -61,16 +61,6 @@ static hs_run_result run(const hs_params *p, hs_model_options mo, hs_run_options
     return r;
 }
 
-static double series_err(const double *a, const double *b, int n)
-{
-    double e = 0.0, s = 0.0;
-    for (int i = 0; i < n; i++) {
-        e = fmax(e, fabs(a[i] - b[i]));
-        s = fmax(s, fabs(b[i]));
-    }
-    return e / s;
-}
-
 /* max over the samples of |a - b| (absolute: the Richardson differences of the RK4 test) */
 static double max_diff(const double *a, const double *b, int n)
 {
@@ -159,12 +149,12 @@ static void cvode_against_rk4(ht *t)
         const int n = s_cmp.n < s_ref.n ? s_cmp.n : s_ref.n;
         ht_check(t, s_cmp.n == s_ref.n, "%s: same number of samples (%d, %d)", cv[i].name, s_cmp.n, s_ref.n);
         const int last = n - 1; /* the event samples differ in time; compare the grid */
-        ht_check(t, series_err(s_cmp.c, s_ref.c, last) < 1e-5, "%s vs RK4: c(t) (rel %.2g)", cv[i].name,
-                 series_err(s_cmp.c, s_ref.c, last));
-        ht_check(t, series_err(s_cmp.centre, s_ref.centre, last) < 1e-5, "%s vs RK4: centre position (rel %.2g)",
-                 cv[i].name, series_err(s_cmp.centre, s_ref.centre, last));
-        ht_check(t, series_err(s_cmp.strain, s_ref.strain, last) < 1e-5, "%s vs RK4: inner strain at 0 (rel %.2g)",
-                 cv[i].name, series_err(s_cmp.strain, s_ref.strain, last));
+        ht_check(t, ht_rel_max(s_cmp.c, s_ref.c, last) < 1e-5, "%s vs RK4: c(t) (rel %.2g)", cv[i].name,
+                 ht_rel_max(s_cmp.c, s_ref.c, last));
+        ht_check(t, ht_rel_max(s_cmp.centre, s_ref.centre, last) < 1e-5, "%s vs RK4: centre position (rel %.2g)",
+                 cv[i].name, ht_rel_max(s_cmp.centre, s_ref.centre, last));
+        ht_check(t, ht_rel_max(s_cmp.strain, s_ref.strain, last) < 1e-5, "%s vs RK4: inner strain at 0 (rel %.2g)",
+                 cv[i].name, ht_rel_max(s_cmp.strain, s_ref.strain, last));
         ht_check(t, r.end.kind == rr.end.kind && fabs(r.end.t - rr.end.t) < 1e-6 * rr.end.t,
                  "%s vs RK4: event time %.10g vs %.10g (rel %.2g)", cv[i].name, r.end.t, rr.end.t,
                  fabs(r.end.t - rr.end.t) / rr.end.t);

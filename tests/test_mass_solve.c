@@ -11,17 +11,6 @@
 #include "hydroshell/hydroshell.h"
 #include "states.h"
 
-/* max_i |x_i - y_i| / max_i |y_i| over n entries */
-static double rel_diff(const double *x, const double *y, size_t n)
-{
-    double d = 0.0, big = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        d = fmax(d, fabs(x[i] - y[i]));
-        big = fmax(big, fabs(y[i]));
-    }
-    return d / big;
-}
-
 /* eq (25)'s residual |(I + gamma S) a'' - (gamma K - D1 a + D2 b)| / (|lhs| + |rhs|) */
 static double residual25(hs_model *m, double t, const double *y, const double *yd)
 {
@@ -95,7 +84,7 @@ static void one_size(ht *t, int N, hs_motion motion)
     ht_check(t, s1.solves - s0.solves == solves && s1.fallbacks == s0.fallbacks && s1.iterations > s0.iterations,
              "N = %d %s: %ld conjugate-gradient solve(s), %ld iterations, no fallback", N, mo, s1.solves - s0.solves,
              s1.iterations - s0.iterations);
-    const double d = rel_diff(yd + l.da, ydd + l.da, 2 * nm - 1);
+    const double d = ht_rel_max(yd + l.da, ydd + l.da, 2 * nm - 1);
     ht_check(t, d <= 1e-13, "N = %d %s: accelerations = the direct solve's to %.2g", N, mo, d);
     int same_rest = memcmp(yd, ydd, l.da * sizeof *yd) == 0 && yd[l.c] == ydd[l.c];
     ht_check(t, same_rest, "N = %d %s: the velocities and c' are the direct ones exactly", N, mo);
@@ -223,7 +212,7 @@ int main(void)
              "conjugate gradients in the default run only (%ld iterations over %ld rhs, %ld fallbacks)",
              ra.stats.mass_iterations, ra.stats.rhs_evals, ra.stats.mass_fallbacks);
     const hs_layout l = hs_model_layout(m);
-    const double dq = rel_diff(ya + l.a, yb + l.a, 4 * (size_t)nd30.modes + 2);
+    const double dq = ht_rel_max(ya + l.a, yb + l.a, 4 * (size_t)nd30.modes + 2);
     ht_check(&t, dq <= 1e-7, "the end state with both solves within the tolerance's reach (%.2g)", dq);
     free(ya);
     free(yb);

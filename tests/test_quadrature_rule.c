@@ -70,16 +70,6 @@ static int fine_hydro(const hs_nondim *nd, const double *y, const hs_flow *fl, i
     return 0;
 }
 
-static double rel_err(const double *x, const double *r, size_t n)
-{
-    double e = 0.0, s = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        e = fmax(e, fabs(x[i] - r[i]));
-        s = fmax(s, fabs(r[i]));
-    }
-    return e / s;
-}
-
 /* K and S with Q nodes (0: automatic) at (0, y); the flow of that point into *fl */
 static int hydro_at(const hs_nondim *nd, int Q, const double *y, double *K, double *S, hs_flow *fl)
 {
@@ -204,9 +194,9 @@ static void near_bottom(ht *t)
                 }
                 hs_model_gap_minimum(m, &xm, &hm);
                 const int Q = hs_model_quadrature_nodes(m), Qx = expected_nodes(N, nd.R, y[4 * N + 2], xs, ds);
-                const double eref = fmax(rel_err(Kr2, Kr, nm), rel_err(Sr2, Sr, nm * nm));
-                const double e = fmax(rel_err(K, Kr, nm), rel_err(S, Sr, nm * nm));
-                const double e64 = fmax(rel_err(K64, Kr, nm), rel_err(S64, Sr, nm * nm));
+                const double eref = fmax(ht_rel_max(Kr2, Kr, nm), ht_rel_max(Sr2, Sr, nm * nm));
+                const double e = fmax(ht_rel_max(K, Kr, nm), ht_rel_max(S, Sr, nm * nm));
+                const double e64 = fmax(ht_rel_max(K64, Kr, nm), ht_rel_max(S64, Sr, nm * nm));
                 ht_check(t, fabs(hm - hs[j]) <= 1e-3 * hs[j] && fabs(xm - xs) <= 1e-6 * y[4 * N + 2],
                          "N = %d: the state's gap minimum %.4g at x = %.4g (wanted %.0e at %.4g)", N, hm, xm, hs[j],
                          xs);
@@ -271,20 +261,20 @@ int main(void)
             if (hs_model_alloc(&nd, NULL, &ma, NULL, 0) || hs_model_kinematics(ma, 0.0, y)) return 2;
             const int Qa = hs_model_quadrature_nodes(ma);
             hs_model_free(ma);
-            const double e = fmax(rel_err(K, Kr, nm), rel_err(S, Sr, nm * nm));
-            const double e64 = fmax(rel_err(K64, Kr, nm), rel_err(S64, Sr, nm * nm));
+            const double e = fmax(ht_rel_max(K, Kr, nm), ht_rel_max(S, Sr, nm * nm));
+            const double e64 = fmax(ht_rel_max(K64, Kr, nm), ht_rel_max(S64, Sr, nm * nm));
             ht_check(&t, e <= 1e-13 && Qa < 64,
                      "N = %d, far from the bottom: the rule's Q = %d gives K and S to %.2g (Q = 64: %.2g)", N, Qa, e,
                      e64);
         } else {
             /* the reference's own error from halving its panels */
             if (fine_hydro(&nd, y, &fl, 256, Sr, Kr) || fine_hydro(&nd, y, &fl, 128, Sr2, Kr2)) return 2;
-            const double eref = fmax(rel_err(Kr2, Kr, nm), rel_err(Sr2, Sr, nm * nm));
+            const double eref = fmax(ht_rel_max(Kr2, Kr, nm), ht_rel_max(Sr2, Sr, nm * nm));
             ht_check(&t, eref <= 1e-13, "N = %d: the fine rule converged (%.2g from halving)", N, eref);
-            const double eS = rel_err(S, Sr, nm * nm), eK = rel_err(K, Kr, nm);
+            const double eS = ht_rel_max(S, Sr, nm * nm), eK = ht_rel_max(K, Kr, nm);
             ht_check(&t, eS <= 1e-11 && eK <= 1e-11, "N = %d, 2N c/R = %.0f, automatic Q = %d: S to %.2g, K to %.2g", N,
                      2.0 * N * 0.6, hs_model_quadrature_auto(N), eS, eK);
-            const double eS64 = rel_err(S64, Sr, nm * nm), eK64 = rel_err(K64, Kr, nm);
+            const double eS64 = ht_rel_max(S64, Sr, nm * nm), eK64 = ht_rel_max(K64, Kr, nm);
             ht_check(&t, fmax(eS64, eK64) > 1e-8, "N = %d: Q = 64 would miss it (S %.2g, K %.2g)", N, eS64, eK64);
         }
         free(y);

@@ -111,12 +111,13 @@ static long long pad_cut_tail(const char *src, unsigned long long *recorded)
     return truncate(src, (off_t)*recorded) == 0 ? (long long)sb.st_size : -1;
 }
 
-/* A refused resume changes nothing: the padding goes again. */
+/* A refused resume changes nothing: the padding goes again (a cut that fails leaves a padded
+ * file, which HDF5 reads; only its length differs). */
 static void restore_tail(const char *src, long long size)
 {
-    if (size >= 0 && truncate(src, (off_t)size) != 0) {
-        /* the padded file is sound and HDF5 reads it; only its length differs */
-    }
+    if (size < 0) return;
+    const int cut = truncate(src, (off_t)size);
+    (void)cut;
 }
 
 /* --resume of src (OUT.partial, or a complete OUT): checked read-only first (the config's
