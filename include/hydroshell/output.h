@@ -118,10 +118,12 @@ int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const doubl
 void hs_run_writer_free(hs_run_writer *w);
 
 /* Copies the finished run in the scratch file at `scratch` into /runs/<name>, attaches the
- * dimension scales, sets the run's attributes and flushes. scratch may be NULL (a run that
- * failed before it started: attributes only). */
-int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status, hs_regime regime,
-                         hs_event_kind end_event, double end_time, const char *message, char *msg, size_t msglen);
+ * dimension scales, sets the run's attributes (its key, hs_case_key, with the numerics version,
+ * unless key is NULL) and flushes. scratch may be NULL (a run that failed before it started:
+ * attributes only). */
+int hs_output_run_commit(hs_output *o, const char *name, const char *key, const char *scratch, hs_run_status status,
+                         hs_regime regime, hs_event_kind end_event, double end_time, const char *message, char *msg,
+                         size_t msglen);
 
 /* ---- reading a results file (hydroshell info, merge) ---- */
 

@@ -84,6 +84,22 @@ void hs_study_digest(const hs_study *s, char out[32]);
  * them. */
 void hs_study_texts_digest(const char *text, size_t n_includes, char *const *include_texts, char out[32]);
 
+/* The version of the numerics: part of every run's key, so that runs computed by code that
+ * gives other results for the same inputs are never reused. The rule (docs/output.md,
+ * "Resuming and reusing runs"): raised by one in the change that makes any run's datasets or
+ * outcome attributes differ, bit for bit, for the same resolved case (a new formula, another
+ * default that a case does not name, a changed event or regime rule, a new dataset); not raised
+ * by changes that leave every run's results as they were (speed, messages, other groups). */
+#define HS_NUMERICS_VERSION 1
+
+/* "fnv1a64:" and 16 hex digits, NUL-terminated */
+#define HS_KEY_LEN 32
+/* A run's key: the digest of everything that determines its results (every member of the
+ * resolved case but its name, and HS_NUMERICS_VERSION). Runs of equal keys give the same
+ * results bit for bit, so a run of a results file whose key equals a case's is that case's run,
+ * whatever the run was called or the config around it said. */
+void hs_case_key(const hs_case *c, char out[HS_KEY_LEN]);
+
 /* The case named `name`, or NULL. */
 const hs_case *hs_study_find(const hs_study *s, const char *name);
 

@@ -6,7 +6,7 @@ git_commit_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--a
 #   maps -> batch -> store -> study -> search -> core;  config -> study
 io_sources = {
   'search' : ['map_search.c'],
-  'study' : ['suggest.c', 'config_keys.c', 'study.c', 'map_spec.c'],
+  'study' : ['suggest.c', 'config_keys.c', 'study.c', 'run_key.c', 'map_spec.c'],
   'config' : ['units.c', 'config_include.c', 'config_reader.c', 'config.c', 'config_maps.c'],
   'store' : ['h5util.c', 'output.c', 'run_writer.c', 'results.c', 'isolate.c', 'merge.c', 'salvage.c', 'family.c', 'partial.c'],
   'batch' : ['batch.c', 'batch_mpi.c'],

@@ -222,12 +222,14 @@ int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_opti
     return write_error ? HS_EINVAL : HS_SUCCESS;
 }
 
-int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
-                     size_t msglen)
+int hsi_batch_commit(hs_output *o, const hs_case *c, const hs_batch_run_info *info, const char *scratch, int has_data,
+                     char *msg, size_t msglen)
 {
+    char key[HS_KEY_LEN];
+    hs_case_key(c, key);
     /* a run that could not start (bad parameters) is recorded with its attributes only */
-    return hs_output_run_commit(o, info->name, has_data ? scratch : NULL, info->status, info->regime, info->end_event,
-                                info->end_time, info->message, msg, msglen);
+    return hs_output_run_commit(o, info->name, key, has_data ? scratch : NULL, info->status, info->regime,
+                                info->end_event, info->end_time, info->message, msg, msglen);
 }
 
 int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info)
@@ -373,7 +375,7 @@ int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held
         int has_data;
         s = hs_output_run_begin(o, c->name, msg, msglen);
         if (!s) s = hsi_batch_compute(c, scratch, opt, i, sel.n, &info, &has_data, msg, msglen);
-        if (!s) s = hsi_batch_commit(o, &info, scratch, has_data, msg, msglen);
+        if (!s) s = hsi_batch_commit(o, c, &info, scratch, has_data, msg, msglen);
         if (s) {
             hsi_batch_write_hint(msg, msglen);
             break;

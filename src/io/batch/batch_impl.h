@@ -38,9 +38,9 @@ int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char 
 int hsi_batch_compute(const hs_case *c, const char *scratch, const hs_batch_options *opt, size_t index, size_t count,
                       hs_batch_run_info *info, int *has_data, char *msg, size_t msglen);
 
-/* Records a computed run in the results file (from scratch if has_data). */
-int hsi_batch_commit(hs_output *o, const hs_batch_run_info *info, const char *scratch, int has_data, char *msg,
-                     size_t msglen);
+/* Records a computed run of case c in the results file (from scratch if has_data), with c's key. */
+int hsi_batch_commit(hs_output *o, const hs_case *c, const hs_batch_run_info *info, const char *scratch, int has_data,
+                     char *msg, size_t msglen);
 
 /* Adds a finished run to the summary; returns 1 if the batch must stop (interrupted). */
 int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info);

@@ -153,7 +153,8 @@ static void service(coordinator *c, const wire *w, int src)
             c->stop = c->fatal = 1;
         } else if (!c->fatal) {
             char *scratch = scratch_of(c->opt->output, src, w->pid);
-            if (scratch == NULL || hsi_batch_commit(c->o, &info, scratch, w->has_data, c->msg, c->msglen))
+            if (scratch == NULL ||
+                hsi_batch_commit(c->o, c->sel->runs[k], &info, scratch, w->has_data, c->msg, c->msglen))
                 c->stop = c->fatal = 1;
             else
                 record(c, k, &info);
@@ -243,7 +244,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
             hs_batch_run_info info;
             int has_data;
             if (hsi_batch_compute(sel->runs[k], scratch, &mine, (size_t)k, sel->n, &info, &has_data, msg, msglen) ||
-                hsi_batch_commit(c.o, &info, scratch, has_data, msg, msglen)) {
+                hsi_batch_commit(c.o, sel->runs[k], &info, scratch, has_data, msg, msglen)) {
                 c.stop = c.fatal = 1;
                 continue;
             }

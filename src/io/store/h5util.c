@@ -436,15 +436,25 @@ int hsi_h5_attr_str(hid_t loc, const char *name, const char *value)
     return s;
 }
 
-int hsi_h5_attr_double(hid_t loc, const char *name, double v)
+static int attr_scalar(hid_t loc, const char *name, hid_t file_type, hid_t mem_type, const void *v)
 {
     if (H5Aexists(loc, name) > 0 && H5Adelete(loc, name) < 0) return -1;
     hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int s = a < 0 ? -1 : H5Awrite(a, H5T_NATIVE_DOUBLE, &v) < 0 ? -1 : 0;
+    hid_t a = H5Acreate2(loc, name, file_type, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int s = a < 0 ? -1 : H5Awrite(a, mem_type, v) < 0 ? -1 : 0;
     if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
     return s;
+}
+
+int hsi_h5_attr_double(hid_t loc, const char *name, double v)
+{
+    return attr_scalar(loc, name, H5T_NATIVE_DOUBLE, H5T_NATIVE_DOUBLE, &v);
+}
+
+int hsi_h5_attr_int(hid_t loc, const char *name, int v)
+{
+    return attr_scalar(loc, name, H5T_STD_I32LE, H5T_NATIVE_INT, &v);
 }
 
 int hsi_h5_read_attr_str(hid_t loc, const char *name, char *out, size_t len)

@@ -69,6 +69,7 @@ void hsi_h5_release(hid_t f);
 /* Scalar attributes, replaced if they exist. */
 int hsi_h5_attr_str(hid_t loc, const char *name, const char *value);
 int hsi_h5_attr_double(hid_t loc, const char *name, double v);
+int hsi_h5_attr_int(hid_t loc, const char *name, int v);
 /* A scalar string attribute into out (truncated to len; "" when absent or unreadable: -1). */
 int hsi_h5_read_attr_str(hid_t loc, const char *name, char *out, size_t len);
 /* A scalar numeric attribute as a double (-1 when absent or not a scalar number). */

@@ -379,7 +379,8 @@ int hs_output_update_table(hs_output *o, char *msg, size_t msglen)
 }
 
 /* The attributes a run's outcome sets (status apart): removed when a rerun begins. */
-static const char *const outcome_attrs[] = {"regime", "end_event", "message", "end_time", "digest"};
+static const char *const outcome_attrs[] = {"regime", "end_event",        "message", "end_time",
+                                            "key",    "numerics_version", "digest"};
 
 int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen)
 {
@@ -513,8 +514,9 @@ int hsi_output_scales(hid_t run)
     return s;
 }
 
-int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs_run_status status, hs_regime regime,
-                         hs_event_kind end_event, double end_time, const char *message, char *msg, size_t msglen)
+int hs_output_run_commit(hs_output *o, const char *name, const char *key, const char *scratch, hs_run_status status,
+                         hs_regime regime, hs_event_kind end_event, double end_time, const char *message, char *msg,
+                         size_t msglen)
 {
     errno = 0;
     /* the copy writes about the scratch file's size (the same objects, chunks copied as they
@@ -536,6 +538,8 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *scratch, hs
         s = hsi_h5_attr_str(run, "regime", hs_regime_name(regime)) ||
             hsi_h5_attr_str(run, "end_event", hs_event_name(end_event)) || hsi_h5_attr_str(run, "message", message) ||
             hsi_h5_attr_double(run, "end_time", end_time) || hsi_h5_attr_str(run, "status", hs_run_status_name(status));
+    if (!s && key)
+        s = hsi_h5_attr_str(run, "key", key) || hsi_h5_attr_int(run, "numerics_version", HS_NUMERICS_VERSION);
     /* last: the digest of every string the run holds (the global heap keeps them unchecked) */
     if (!s) {
         char digest[HSI_DIGEST_LEN];
