@@ -70,6 +70,8 @@ test('cli', system_python, args : [files('test_cli.py'), hydroshell_exe, cut_shi
 test('maps', system_python, args : [files('test_maps.py'), hydroshell_exe], suite : 'cli', timeout : 1500)
 test('maps_steel', system_python, args : [files('test_maps.py'), hydroshell_exe, '--real'], suite : 'integration',
   timeout : 900)
+# Studies that grow: runs reused by key after an edited config, --reuse, a map's raised cap.
+test('reuse', system_python, args : [files('test_reuse.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 # No data lost: locking, replacement, damaged files, signals, random kills (bounded counts here;
 # scripts/stress.sh runs the long version).
 test('reliability', system_python, args : [files('test_reliability.py'), hydroshell_exe], suite : 'cli',

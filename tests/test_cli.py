@@ -8,6 +8,7 @@ disk (a file-size limit) gives a clear error. Prints PASS/FAIL lines.
 Usage: test_cli.py HYDROSHELL [CUT_SHIM]   (CUT_SHIM: tests/shim/cut_at_flush.c built, for the
 kill inside HDF5's flush)"""
 import functools
+import glob
 import os
 import shutil
 import signal
@@ -268,25 +269,36 @@ def cut_in_flush(d):
     ref = os.path.join(d, "cut_ref.h5")
     r = run("run", cfg, "-o", ref, "--quiet")
     check(r.returncode == 0, "cut in a flush: the straight study runs")
-    env = dict(os.environ, LD_PRELOAD=SHIM, HSI_CUT_AT="2",
-               ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") + ":verify_asan_link_order=0")
     out = os.path.join(d, "cut.h5")
-    p = subprocess.run([EXE, "run", cfg, "-o", out, "--quiet"], env=env, capture_output=True, text=True, timeout=600)
     partial = out + ".partial"
-    size = os.path.getsize(partial) if os.path.exists(partial) else 0
-    with open(partial, "rb") as f:
-        head = f.read(48)
-    recorded = int.from_bytes(head[28:36], "little") if len(head) == 48 else 0
+    # which of HDF5's cuts falls on the results file (and not a scratch file) depends on the
+    # layout of what the runs write: the first that leaves it short is the trial
+    for k in range(1, 12):
+        for p in glob.glob(out + "*"):
+            os.remove(p)
+        env = dict(os.environ, LD_PRELOAD=SHIM, HSI_CUT_AT=str(k),
+                   ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") + ":verify_asan_link_order=0")
+        p = subprocess.run([EXE, "run", cfg, "-o", out, "--quiet"], env=env, capture_output=True, text=True,
+                           timeout=600)
+        size = os.path.getsize(partial) if os.path.exists(partial) else 0
+        head = b""
+        if os.path.exists(partial):
+            with open(partial, "rb") as f:
+                head = f.read(48)
+        recorded = int.from_bytes(head[28:36], "little") if len(head) == 48 else 0
+        if p.returncode != -signal.SIGKILL or recorded > size:
+            break
     check(p.returncode == -signal.SIGKILL and 0 < recorded - size <= 65536,
           f"killed inside a flush (exit {p.returncode}): the file {recorded - size} bytes short of its recorded end")
     with open(partial, "rb") as f:
         before = f.read()
-    other = write(d, "cut_other.cfg", SMALL.replace("modes = 6", "modes = 7"))
+    # a study without the first runs: the resume would drop a's completed run, and refuses
+    other = write(d, "cut_other.cfg", SMALL.replace('{ name = "a"; }, ', ""))
     r = run("run", other, "-o", out, "--resume", "--quiet")
     with open(partial, "rb") as f:
         after = f.read()
-    check(r.returncode == 1 and after == before, "a refused resume (another config) leaves the cut file as it was, "
-          f"byte for byte: {r.stderr.strip()[:160]}")
+    check(r.returncode == 1 and after == before, "a refused resume (runs the edited study lacks) leaves the cut file "
+          f"as it was, byte for byte: {r.stderr.strip()[:160]}")
     r = run("run", cfg, "-o", out, "--resume", "--quiet")
     check(r.returncode == 0 and "cut short at its end" in r.stderr and "padded" in r.stderr,
           "--resume pads the cut file, verifies it and says so: " + r.stderr.strip()[:200])

@@ -245,14 +245,16 @@ runs = ( { name = "a"; }, { name = "b"; impact = { velocity = "2 m/s"; }; } );
 def resume(d):
     base = os.path.join(d, "resume")
     cfg = write(d, "resume/small.cfg", SMALL)
-    other = write(d, "resume/other.cfg", SMALL.replace('"2 m/s"', '"2.5 m/s"'))
+    # a study that no longer has run b: resuming would drop its completed run
+    other = write(d, "resume/other.cfg", SMALL.replace(', { name = "b"; impact = { velocity = "2 m/s"; }; }', ""))
     out = os.path.join(base, "out.h5")
     run("run", cfg, "-o", out, "--quiet")
     before = tree(base)
     r = run("run", other, "-o", out, "--resume", "--quiet")
-    check(r.returncode == 1 and "different config" in r.stderr and tree(base) == before,
-          "--resume with another config: refused, the folder unchanged byte for byte: " + r.stderr.strip())
-    check("--force" not in r.stderr or "keeps" in r.stderr,
+    check(r.returncode == 1 and "no longer has (b)" in r.stderr and tree(base) == before,
+          "--resume of a study without one of OUT's runs: refused, naming it, the folder unchanged byte for byte: "
+          + r.stderr.strip())
+    check("--force" not in r.stderr or "stays as it is" in r.stderr,
           "... and the advice does not offer to delete the file")
     # /config replaced by a number: a damaged identity
     dam = os.path.join(base, "damaged.h5")
@@ -269,7 +271,8 @@ def resume(d):
     run("run", cfg, "-o", part + ".partial", "--quiet")
     before = tree(base)
     r = run("run", other, "-o", part, "--resume", "--quiet")
-    check(r.returncode == 1 and tree(base) == before, "--resume of a .partial with another config: nothing changed")
+    check(r.returncode == 1 and tree(base) == before,
+          "--resume of a .partial by a study without one of its runs: nothing changed")
 
     # an edited @include
     write(d, "resume/inc/shell.cfg", 'shell = { thickness = "4 mm"; };\n')
@@ -286,8 +289,13 @@ def resume(d):
     write(d, "resume/inc/shell.cfg", 'shell = { thickness = "4.5 mm"; };\n')
     before = tree(base)
     r = run("run", main, "-o", out2, "--resume", "--quiet")
-    check(r.returncode == 1 and "inc/shell.cfg" in r.stderr and "changed" in r.stderr and tree(base) == before,
-          "--resume after an edited @include: refused, nothing changed: " + r.stderr.strip())
+    with h5py.File(out2, "r") as f:
+        stored = any(b"4.5 mm" in (t if isinstance(t, bytes) else t.encode()) for t in f["config_includes/text"][()])
+    # a and b are one case: b's run is a's, taken by key
+    check(r.returncode == 0 and "1 completed" in r.stdout and "1 reused" in r.stdout and "another config" in r.stderr
+          and stored, "--resume after an edited @include: the run it changes computed again (and the same case "
+          "taken from it), the new text stored: "
+          + r.stdout.strip()[-80:] + " " + r.stderr.strip())
 
 
 def merge(d):

@@ -44,14 +44,22 @@ typedef void (*hs_progress_fn)(void *ctx, const hs_progress *p);
 typedef struct hs_batch_options {
     const char *output;      /* results file; written as output.partial, renamed when the batch ends */
     int force;               /* start over: an existing output.partial is replaced at once, an
-                            existing output only when the new batch has ended (renamed over it) */
+                            existing output only when the new batch has ended (renamed over it);
+                            with resume: drop the runs the study no longer has */
     int resume;              /* continue output.partial (or output), skipping the completed runs
-                            that verify; damaged runs are computed again. A resume that is
-                            refused (another config, an unreadable file) changes nothing */
+                            that verify and whose key is the case's; damaged runs are computed
+                            again. Written from another config, the runs are reused by key
+                            (partial.h); completed runs the study no longer has are refused
+                            unless force is set too (then dropped). A resume that is refused
+                            (an unreadable file, runs it would drop) changes nothing */
     const char *const *only; /* run only these (NULL: all) */
     size_t n_only;
     int shard_index, shard_count; /* shard_count > 0: only the runs i, i + n, i + 2n, ... of
                                      the selection (hydroshell run --shard i/n) */
+    /* Results files whose completed runs are taken, by key, instead of computing the same
+     * case again (hydroshell run --reuse); each run verified first, a damaged one computed */
+    const char *const *reuse;
+    size_t n_reuse;
     hs_progress_fn progress;
     void *progress_ctx;
     /* Polled at every step of a run (hs_run_options.interrupt); when it becomes nonzero the
@@ -64,6 +72,7 @@ typedef struct hs_batch_summary {
     size_t n;
     hs_batch_run_info *runs; /* the selected runs, in order (those never reached: absent) */
     size_t completed, failed, interrupted, skipped;
+    size_t reused;     /* taken by key: a run of OUT under another name, or of a --reuse file */
     int partial;       /* the batch did not end: results left in output.partial */
     int kept;          /* with partial: output, an earlier complete file, is still there */
     char notice[1024]; /* "" or what the user should know: damaged runs a resume computes

@@ -23,14 +23,17 @@ extern "C" {
 
 /* A run's status in a results file (its `status` attribute) and in a batch's summary. A run
  * that ended in any event is completed (its regime says how); failed means the solver failed
- * or the run could not start; skipped: completed by an earlier batch (--resume, summary only). */
+ * or the run could not start; skipped: completed by an earlier batch (--resume, summary only);
+ * reused: the same case's run (equal keys, hs_case_key) taken from under another name or from
+ * another file instead of computed (summary only; the run's own status says completed). */
 #define HS_RUN_STATUS_LIST(X)            \
     X(HS_RUN_PENDING, "pending")         \
     X(HS_RUN_RUNNING, "running")         \
     X(HS_RUN_COMPLETED, "completed")     \
     X(HS_RUN_FAILED, "failed")           \
     X(HS_RUN_INTERRUPTED, "interrupted") \
-    X(HS_RUN_SKIPPED, "skipped")
+    X(HS_RUN_SKIPPED, "skipped")         \
+    X(HS_RUN_REUSED, "reused")
 HS_NAMES_DECLARE(hs_run_status, hs_run_status, HS_RUN_STATUS_LIST, HS_RUN_STATUS_COUNT)
 
 /* Silences HDF5's own error printing (process-wide); hydroshell reports errors itself. */

@@ -28,7 +28,7 @@ static void on_signal(int sig)
 static const struct command_help {
     const char *name, *usage, *text;
 } commands[] = {
-    {"run", "run FILE [-o OUT] [--only NAME]... [--shard I/N] [--resume] [--force] [--quiet]",
+    {"run", "run FILE [-o OUT] [--only NAME]... [--shard I/N] [--resume] [--force] [--reuse FILE]... [--quiet]",
      "compute the runs of config FILE into the HDF5 file OUT (default: the config's\n"
      "output.file, else FILE's name with .h5 in the current directory).\n"
      "OUT is written as OUT.partial and renamed over OUT when the batch ends; while it\n"
@@ -37,11 +37,18 @@ static const struct command_help {
      "--shard I/N  run only the runs I, I+N, I+2N, ... (0 <= I < N) of the\n"
      "             selection, for job arrays; combine with `merge`\n"
      "--resume     continue OUT.partial (or OUT), skipping the completed runs that\n"
-     "             verify; damaged ones are computed again (the damaged file is\n"
-     "             kept as *.damaged). Refused, changing nothing, for another config\n"
-     "             (an edited @include too) or a file whose config cannot be read\n"
+     "             verify and whose inputs are unchanged (the run's key); damaged\n"
+     "             ones are computed again (the damaged file is kept as *.damaged).\n"
+     "             After an edit of the config, every run whose key the study still\n"
+     "             has is kept (renamed if its name changed) and only the others are\n"
+     "             computed; refused, changing nothing, if OUT holds completed runs\n"
+     "             the study no longer has (named), or its config cannot be read\n"
      "--force      start over: OUT.partial is replaced at once, OUT only when the\n"
-     "             new batch has ended\n"
+     "             new batch has ended. With --resume: drop the runs the study no\n"
+     "             longer has\n"
+     "--reuse FILE take the completed runs of the results file FILE whose key is a\n"
+     "             run's of this study instead of computing them, each verified first\n"
+     "             (a damaged one is computed, and said so); repeatable\n"
      "--quiet      no progress on stderr\n"
      "Under mpirun (mpirun -n K hydroshell run ...) the runs are spread over the\n"
      "K processes; the file is the same as a serial run's. The config's maps\n"
@@ -248,6 +255,8 @@ typedef struct run_args {
     int force, resume, quiet, shard_i, shard_n;
     const char **only; /* argc entries */
     size_t n_only;
+    const char **reuse; /* argc entries */
+    size_t n_reuse;
 } run_args;
 
 /* A decimal integer in [0, INT_MAX] spanning [s, end); -1 if not. */
@@ -289,6 +298,9 @@ static int parse_run_args(int argc, char **argv, run_args *a)
                 return die_usage("--shard needs I/N with 0 <= I < N < 2^31, in decimal (got '%s')",
                                  i + 1 < argc ? argv[i + 1] : "");
             i++;
+        } else if (strcmp(arg, "--reuse") == 0) {
+            if (i + 1 >= argc) return die_usage("%s needs a results file", arg);
+            a->reuse[a->n_reuse++] = argv[++i];
         } else if (strcmp(arg, "--resume") == 0) {
             a->resume = 1;
         } else if (strcmp(arg, "--force") == 0) {
@@ -304,7 +316,6 @@ static int parse_run_args(int argc, char **argv, run_args *a)
         }
     }
     if (a->file == NULL) return die_usage("%s", "run: no config file given");
-    if (a->force && a->resume) return die_usage("%s", "run: --force and --resume exclude each other");
     return EXIT_OK;
 }
 
@@ -329,12 +340,19 @@ static int report(const hs_batch_summary *sum, const char *out, int status, cons
             printf("%-20s %-12s (completed earlier)\n", r->name, st);
             continue;
         }
+        if (r->status == HS_RUN_REUSED) {
+            printf("%-20s %-12s (%s)\n", r->name, st, r->message);
+            continue;
+        }
         printf("%-20s %-12s %-15s %-16s %12.6g %9.3f\n", r->name, st, hs_regime_name(r->regime),
                hs_event_name(r->end_event), r->end_time * 1e3, r->wall_seconds);
         if (r->status == HS_RUN_FAILED) printf("    %s\n", r->message);
     }
-    printf("%zu completed, %zu failed, %zu interrupted, %zu skipped -> %s%s\n", sum->completed, sum->failed,
-           sum->interrupted, sum->skipped, out, sum->partial ? ".partial" : "");
+    printf("%zu completed, %zu failed, %zu interrupted, %zu skipped, %zu reused -> %s%s\n", sum->completed, sum->failed,
+           sum->interrupted, sum->skipped, sum->reused, out, sum->partial ? ".partial" : "");
+    if (sum->skipped + sum->reused > 0)
+        printf("%zu run%s reused, %zu computed\n", sum->skipped + sum->reused,
+               sum->skipped + sum->reused == 1 ? "" : "s", sum->completed + sum->failed);
     if (sum->notice[0]) fprintf(stderr, "hydroshell: note: %s\n", sum->notice);
     if (status) {
         /* a path that set no message must not leave "hydroshell: " and nothing */
@@ -352,8 +370,11 @@ static int report(const hs_batch_summary *sum, const char *out, int status, cons
 
 static int cmd_run(int argc, char **argv, int rank, int size)
 {
-    run_args a = {.quiet = rank != 0, .only = calloc((size_t)argc + 1, sizeof(const char *))};
-    if (a.only == NULL) {
+    run_args a = {.quiet = rank != 0,
+                  .only = calloc((size_t)argc + 1, sizeof(const char *)),
+                  .reuse = calloc((size_t)argc + 1, sizeof(const char *))};
+    if (a.only == NULL || a.reuse == NULL) {
+        free(a.only), free(a.reuse);
         fprintf(stderr, "hydroshell: out of memory\n");
         return EXIT_ERROR;
     }
@@ -365,7 +386,7 @@ static int cmd_run(int argc, char **argv, int rank, int size)
         rc = EXIT_ERROR;
     }
     if (rc != EXIT_OK) {
-        free(a.only);
+        free(a.only), free(a.reuse);
         return rc;
     }
     char outbuf[4096];
@@ -380,6 +401,8 @@ static int cmd_run(int argc, char **argv, int rank, int size)
                                  .resume = a.resume,
                                  .only = a.only,
                                  .n_only = a.n_only,
+                                 .reuse = a.reuse,
+                                 .n_reuse = a.n_reuse,
                                  .shard_index = a.shard_i,
                                  .shard_count = a.shard_n,
                                  .progress = progress,
@@ -399,7 +422,7 @@ static int cmd_run(int argc, char **argv, int rank, int size)
     }
     hs_batch_summary_free(&sum);
     hs_study_free(st);
-    free(a.only);
+    free(a.only), free(a.reuse);
     return rc;
 }
 

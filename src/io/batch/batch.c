@@ -11,6 +11,7 @@
 #include "hydroshell/output.h"
 #include "store/family.h"
 #include "store/partial.h"
+#include "store/pool.h"
 #include "store/store.h"
 #include "study/suggest.h"
 
@@ -99,13 +100,14 @@ static int record_snapshot(void *ctx, double t, const double *y, hs_model *m)
     return 0;
 }
 
-int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, const char *partial,
-                   hs_output **o, char *notice, size_t nlen, char *msg, size_t msglen)
+int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_batch_ctx *ctx, const hsi_selection *sel,
+                   const char *partial, hs_output **o, char *notice, size_t nlen, char *msg, size_t msglen)
 {
     const char **declare = calloc(sel->n + 1, sizeof *declare);
     if (declare == NULL) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     for (size_t i = 0; i < sel->n; i++) declare[i] = sel->runs[i]->name;
     const hsi_partial_req q = {.st = st,
+                               .whole = ctx ? ctx->whole : NULL,
                                .out = opt->output,
                                .partial = partial,
                                .force = opt->force,
@@ -128,13 +130,47 @@ int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_se
     return s;
 }
 
-int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char *name, hs_batch_run_info *info)
+/* Appends text to the notice, "; "-separated (truncated where it is full). */
+static void add_notice(char *notice, size_t nlen, const char *text)
 {
-    hs_run_status status;
-    if (!opt->resume || hs_output_run_status(o, name, &status) || status != HS_RUN_COMPLETED) return 0;
+    const size_t used = strlen(notice);
+    if (used + 3 < nlen) snprintf(notice + used, nlen - used, "%s%s", used ? "; " : "", text);
+}
+
+int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, hsi_pool *pool, const hs_case *c,
+                          hs_batch_run_info *info, char *notice, size_t nlen, char *msg, size_t msglen)
+{
+    char key[HS_KEY_LEN], have[HS_KEY_LEN];
+    hs_case_key(c, key);
     *info = (hs_batch_run_info){.status = HS_RUN_SKIPPED, .regime = HS_REGIME_FAILED, .end_event = HS_EVENT_NONE};
-    snprintf(info->name, sizeof info->name, "%s", name);
-    return 1;
+    snprintf(info->name, sizeof info->name, "%s", c->name);
+    /* a run of the file's own config, in a file from before keys, is the case's (a resume
+     * with another config never brings such a run along: partial.c) */
+    if (opt->resume && !hsi_output_completed_key(o, c->name, have) && (have[0] == '\0' || !strcmp(have, key))) return 1;
+    info->status = HS_RUN_REUSED;
+    const char *own = opt->resume ? hsi_output_find_key(o, key, c->name) : NULL;
+    if (own) {
+        snprintf(info->message, sizeof info->message, "run %s of this file", own);
+        return hsi_output_take_own(o, own, c->name, msg, msglen) ? -1 : 1;
+    }
+    char why[768];
+    const int taken =
+        hsi_pool_take(pool, key, o, c->name, info->message, sizeof info->message, why, sizeof why, msg, msglen);
+    if (taken) return taken;
+    if (why[0]) {
+        char text[1024];
+        snprintf(text, sizeof text, "%s; %s computed again", why, c->name);
+        add_notice(notice, nlen, text);
+    }
+    info->status = HS_RUN_SKIPPED;
+    return 0;
+}
+
+int hsi_batch_pool(const hs_batch_options *opt, const hsi_batch_ctx *ctx, hsi_pool **own, char *msg, size_t msglen)
+{
+    *own = NULL;
+    if (ctx && ctx->pool) return HS_SUCCESS;
+    return hsi_pool_open(opt->reuse, opt->n_reuse, opt->output, own, msg, msglen);
 }
 
 /* The recorder's buffers in one block: strains (3 x probes), modes (2N + 1), snapshot
@@ -241,6 +277,8 @@ int hsi_batch_tally(hs_batch_summary *sum, const hs_batch_run_info *info)
         sum->failed++;
     else if (info->status == HS_RUN_SKIPPED)
         sum->skipped++;
+    else if (info->status == HS_RUN_REUSED)
+        sum->reused++;
     else {
         sum->interrupted++;
         sum->partial = 1;
@@ -332,11 +370,11 @@ void hsi_batch_write_hint(char *msg, size_t msglen)
 
 int hs_batch_run(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
-    return hsi_batch_run_held(st, opt, 0, sum, msg, msglen);
+    return hsi_batch_run_held(st, opt, 0, NULL, sum, msg, msglen);
 }
 
-int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
-                       size_t msglen)
+int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held, const hsi_batch_ctx *ctx,
+                       hs_batch_summary *sum, char *msg, size_t msglen)
 {
     memset(sum, 0, sizeof *sum);
     hsi_selection sel;
@@ -360,7 +398,10 @@ int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     hs_output *o = NULL;
-    int s = hsi_batch_open(st, opt, &sel, partial, &o, sum->notice, sizeof sum->notice, msg, msglen);
+    hsi_pool *own_pool = NULL;
+    int s = hsi_batch_pool(opt, ctx, &own_pool, msg, msglen);
+    hsi_pool *pool = own_pool ? own_pool : ctx ? ctx->pool : NULL;
+    if (!s) s = hsi_batch_open(st, opt, ctx, &sel, partial, &o, sum->notice, sizeof sum->notice, msg, msglen);
     for (size_t i = 0; !s && i < sel.n; i++) {
         if (opt->interrupt && *opt->interrupt) {
             sum->partial = 1;
@@ -368,7 +409,12 @@ int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held
         }
         const hs_case *c = sel.runs[i];
         hs_batch_run_info info;
-        if (hsi_batch_done_before(o, opt, c->name, &info)) {
+        const int done = hsi_batch_done_before(o, opt, pool, c, &info, sum->notice, sizeof sum->notice, msg, msglen);
+        if (done < 0) {
+            s = HS_EINVAL;
+            break;
+        }
+        if (done) {
             hsi_batch_tally(sum, &info);
             continue;
         }
@@ -387,6 +433,7 @@ int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held
         if (hsi_batch_tally(sum, &info)) break;
     }
     s = hsi_batch_close(opt, o, partial, held, sum, s, msg, msglen);
+    hsi_pool_free(own_pool);
     unlink(scratch); /* this process's own */
     free(partial);
     free(scratch);

@@ -24,13 +24,31 @@ void hsi_batch_selection_free(hsi_selection *sel);
 /* The output path names a file (not "", not a folder's name). */
 int hsi_batch_check_output(const char *out, char *msg, size_t msglen);
 
+struct hsi_pool;
+
+/* What a batch that is part of a study needs of the study (NULL members: the batch's own):
+ * the study whose runs and maps the output holds, and the --reuse files, opened once. */
+typedef struct hsi_batch_ctx {
+    const hs_study *whole;
+    struct hsi_pool *pool;
+} hsi_batch_ctx;
+
 /* Opens or creates opt->output + ".partial" as --force/--resume say (with the lock of
  * opt->output held), and declares the runs; a repair made by a resume is described in notice. */
-int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, const char *partial,
-                   hs_output **o, char *notice, size_t nlen, char *msg, size_t msglen);
+int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_batch_ctx *ctx,
+                   const hsi_selection *sel, const char *partial, hs_output **o, char *notice, size_t nlen, char *msg,
+                   size_t msglen);
 
-/* 1 (and info as a skipped run) if --resume finds run `name` completed in o. */
-int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, const char *name, hs_batch_run_info *info);
+/* Whether case c needs computing: 1 (info says how) if --resume finds its run completed in o
+ * with c's key (skipped), or the same case's run is taken by key from another run of o (under
+ * --resume) or from the pool (reused); 0 if it must be computed (a damaged run of the pool
+ * said so in notice); -1 for a write error (msg). */
+int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, struct hsi_pool *pool, const hs_case *c,
+                          hs_batch_run_info *info, char *notice, size_t nlen, char *msg, size_t msglen);
+
+/* The pool of opt->reuse (NULL when none), for a batch not given one by its study. */
+int hsi_batch_pool(const hs_batch_options *opt, const hsi_batch_ctx *ctx, struct hsi_pool **own, char *msg,
+                   size_t msglen);
 
 /* Computes case c into the scratch file (nothing else is written). info receives the outcome,
  * *has_data whether the scratch file holds a run (not when it could not start). Nonzero only
@@ -59,9 +77,9 @@ int hsi_batch_close(const hs_batch_options *opt, hs_output *o, const char *parti
  * no other process gets in between two rounds and an interrupted or refused map leaves an
  * earlier OUT whole. With `held`, the caller holds the lock (and cleaned up), and the batch
  * leaves OUT.partial for the next; otherwise as hs_batch_run / hs_batch_run_mpi. */
-int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
-                       size_t msglen);
-int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
-                           size_t msglen);
+int hsi_batch_run_held(const hs_study *st, const hs_batch_options *opt, int held, const hsi_batch_ctx *ctx,
+                       hs_batch_summary *sum, char *msg, size_t msglen);
+int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, const hsi_batch_ctx *ctx,
+                           hs_batch_summary *sum, char *msg, size_t msglen);
 
 #endif

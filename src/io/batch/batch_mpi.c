@@ -10,6 +10,7 @@
 #include "batch_impl.h"
 #include "hydroshell/error.h"
 #include "store/family.h"
+#include "store/pool.h"
 
 int hs_batch_mpi_launched(void)
 {
@@ -40,13 +41,13 @@ void hs_batch_mpi_finalize(void) {}
 
 int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
-    return hsi_batch_run_mpi_held(st, opt, 0, sum, msg, msglen);
+    return hsi_batch_run_mpi_held(st, opt, 0, NULL, sum, msg, msglen);
 }
 
-int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
-                           size_t msglen)
+int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, const hsi_batch_ctx *ctx,
+                           hs_batch_summary *sum, char *msg, size_t msglen)
 {
-    (void)st, (void)opt, (void)held;
+    (void)st, (void)opt, (void)held, (void)ctx;
     memset(sum, 0, sizeof *sum);
     return hs_error(msg, msglen, HS_EINVAL, "this hydroshell was built without MPI");
 }
@@ -192,7 +193,7 @@ static void relay_progress(void *ctx, const hs_progress *p)
 }
 
 static int run_coordinator(const hs_study *st, const hs_batch_options *opt, const hsi_selection *sel, int held,
-                           hs_batch_summary *sum, int size, char *msg, size_t msglen)
+                           const hsi_batch_ctx *ctx, hs_batch_summary *sum, int size, char *msg, size_t msglen)
 {
     char *partial = hsi_family_path(opt->output, HSI_SUFFIX_PARTIAL);
     coordinator c = {.opt = opt, .sel = sel, .active = size - 1, .msg = msg, .msglen = msglen};
@@ -201,15 +202,19 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     hsi_lock *lock = NULL;
     int s = hsi_batch_check_output(opt->output, msg, msglen);
     if (!s && !held) s = hsi_lock_take(opt->output, &lock, msg, msglen);
+    hsi_pool *own_pool = NULL;
+    if (!s) s = hsi_batch_pool(opt, ctx, &own_pool, msg, msglen);
+    hsi_pool *pool = own_pool ? own_pool : ctx ? ctx->pool : NULL;
     if (!s) {
         if (!held) hsi_lock_clean(opt->output);
-        s = partial ? hsi_batch_open(st, opt, sel, partial, &c.o, sum->notice, sizeof sum->notice, msg, msglen)
+        s = partial ? hsi_batch_open(st, opt, ctx, sel, partial, &c.o, sum->notice, sizeof sum->notice, msg, msglen)
                     : hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     int ok = s == HS_SUCCESS;
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD); /* the workers wait for it, whatever happened */
     if (!ok) {
         free(partial);
+        hsi_pool_free(own_pool);
         hsi_lock_release(lock);
         return s;
     }
@@ -222,7 +227,12 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
         c.stop = c.fatal = 1;
     }
     for (size_t i = 0; !s && i < sel->n; i++) {
-        if (hsi_batch_done_before(c.o, opt, sel->runs[i]->name, &c.info[i])) {
+        const int done = hsi_batch_done_before(c.o, opt, pool, sel->runs[i], &c.info[i], sum->notice,
+                                               sizeof sum->notice, msg, msglen);
+        if (done < 0) {
+            s = HS_EINVAL;
+            c.stop = c.fatal = 1;
+        } else if (done) {
             c.done[i] = 1;
         } else {
             c.todo[c.ntodo++] = i;
@@ -267,6 +277,7 @@ static int run_coordinator(const hs_study *st, const hs_batch_options *opt, cons
     }
     if (opt->interrupt && *opt->interrupt) sum->partial = 1;
     s = hsi_batch_close(opt, c.o, partial, held, sum, c.fatal ? HS_EINVAL : s, msg, msglen);
+    hsi_pool_free(own_pool);
     hsi_lock_release(lock);
     free(partial);
     free(c.todo);
@@ -319,11 +330,11 @@ static int run_worker(const hs_study *st, const hs_batch_options *opt, const hsi
 
 int hs_batch_run_mpi(const hs_study *st, const hs_batch_options *opt, hs_batch_summary *sum, char *msg, size_t msglen)
 {
-    return hsi_batch_run_mpi_held(st, opt, 0, sum, msg, msglen);
+    return hsi_batch_run_mpi_held(st, opt, 0, NULL, sum, msg, msglen);
 }
 
-int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, hs_batch_summary *sum, char *msg,
-                           size_t msglen)
+int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int held, const hsi_batch_ctx *ctx,
+                           hs_batch_summary *sum, char *msg, size_t msglen)
 {
     memset(sum, 0, sizeof *sum);
     int rank, size;
@@ -332,7 +343,8 @@ int hsi_batch_run_mpi_held(const hs_study *st, const hs_batch_options *opt, int 
     hsi_selection sel;
     /* every rank read the same config, so every rank selects the same runs or fails alike */
     if (hsi_batch_select(st, opt, &sel, msg, msglen)) return HS_EINVAL;
-    int s = rank == 0 ? run_coordinator(st, opt, &sel, held, sum, size, msg, msglen) : run_worker(st, opt, &sel, rank);
+    int s =
+        rank == 0 ? run_coordinator(st, opt, &sel, held, ctx, sum, size, msg, msglen) : run_worker(st, opt, &sel, rank);
     hsi_batch_selection_free(&sel);
     int all[2] = {s, sum->partial};
     MPI_Bcast(all, 2, MPI_INT, 0, MPI_COMM_WORLD);

@@ -27,6 +27,7 @@ typedef struct driver {
     const hs_map_spec *m;
     const hs_batch_options *opt;
     const char *partial; /* OUT.partial, where the study's batches and maps go */
+    const hsi_batch_ctx *ctx;
     int use_mpi, rank;
     hs_batch_summary *sum;
     char *msg;
@@ -69,7 +70,12 @@ static int tally(hs_batch_summary *sum, const hs_batch_summary *add)
     memcpy(sum->runs + sum->n, add->runs, add->n * sizeof *v);
     sum->n += add->n;
     sum->completed += add->completed, sum->failed += add->failed;
-    sum->interrupted += add->interrupted, sum->skipped += add->skipped;
+    sum->interrupted += add->interrupted, sum->skipped += add->skipped, sum->reused += add->reused;
+    /* what the rounds' resumes noticed (damaged runs of a --reuse file) */
+    const size_t used = strlen(sum->notice);
+    if (add->notice[0] && used + 3 < sizeof sum->notice)
+        snprintf(sum->notice + used, sizeof sum->notice - used, "%s%.*s", used ? "; " : "",
+                 (int)(sizeof sum->notice - used - 3), add->notice);
     return HS_SUCCESS;
 }
 
@@ -83,8 +89,8 @@ static int round_run(driver *dv, hs_case *cases, size_t n, hsi_map_outcome *out)
     hs_batch_options bo = *dv->opt;
     bo.force = 0, bo.resume = 1, bo.only = NULL, bo.n_only = 0, bo.shard_index = bo.shard_count = 0;
     hs_batch_summary rs;
-    int s = dv->use_mpi ? hsi_batch_run_mpi_held(&batch, &bo, 1, &rs, dv->msg, dv->msglen)
-                        : hsi_batch_run_held(&batch, &bo, 1, &rs, dv->msg, dv->msglen);
+    int s = dv->use_mpi ? hsi_batch_run_mpi_held(&batch, &bo, 1, dv->ctx, &rs, dv->msg, dv->msglen)
+                        : hsi_batch_run_held(&batch, &bo, 1, dv->ctx, &rs, dv->msg, dv->msglen);
     if (tally(dv->sum, &rs) && !s) s = hs_error(dv->msg, dv->msglen, HS_ENOMEM, "out of memory");
     /* rank 0 says whether the batch ended and what its runs gave */
     int state[2] = {s, rs.partial};
@@ -294,12 +300,13 @@ static int run_adaptive(driver *dv)
 }
 
 int hsi_map_run(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, const char *partial, int use_mpi,
-                hs_batch_summary *sum, char *msg, size_t msglen)
+                const hsi_batch_ctx *ctx, hs_batch_summary *sum, char *msg, size_t msglen)
 {
     driver dv = {.st = st,
                  .m = m,
                  .opt = opt,
                  .partial = partial,
+                 .ctx = ctx,
                  .use_mpi = use_mpi,
                  .rank = hsi_maps_rank(use_mpi),
                  .sum = sum,

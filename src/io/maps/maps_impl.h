@@ -7,6 +7,8 @@
 
 #include "hydroshell/maps.h"
 
+struct hsi_batch_ctx;
+
 /* What a map reads of a run from the results file. */
 typedef struct hsi_map_outcome {
     hs_run_status status;
@@ -54,7 +56,7 @@ typedef struct hsi_map_report {
  * its group written there when it ends (maps.c). HS_SUCCESS also when a round was interrupted
  * (sum->partial then says so). */
 int hsi_map_run(const hs_study *st, const hs_map_spec *m, const hs_batch_options *opt, const char *partial, int use_mpi,
-                hs_batch_summary *sum, char *msg, size_t msglen);
+                const struct hsi_batch_ctx *ctx, hs_batch_summary *sum, char *msg, size_t msglen);
 /* Rank 0's bytes to every rank (under MPI; nothing otherwise), and this process's rank. */
 void hsi_maps_share(int use_mpi, void *buf, size_t bytes);
 int hsi_maps_rank(int use_mpi);

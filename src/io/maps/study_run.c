@@ -10,6 +10,7 @@
 #include "maps_impl.h"
 #include "store/family.h"
 #include "store/partial.h"
+#include "store/pool.h"
 
 int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, hs_batch_summary *sum, char *msg,
                  size_t msglen)
@@ -62,9 +63,18 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
         hsi_maps_share(use_mpi, &ok, sizeof ok);
         if (ok && !s) s = hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
     }
+    /* the --reuse files, opened once for the study by the rank that writes (they are read
+     * between the rounds, and their runs are taken by rank 0 only) */
+    hsi_batch_ctx ctx = {.whole = st};
+    if (!s && rank == 0) s = hsi_pool_open(opt->reuse, opt->n_reuse, opt->output, &ctx.pool, msg, msglen);
+    if (held) {
+        int bad = s;
+        hsi_maps_share(use_mpi, &bad, sizeof bad);
+        if (bad && !s) s = hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
+    }
     if (!s)
-        s = use_mpi ? hsi_batch_run_mpi_held(&runs, &ro, held, sum, msg, msglen)
-                    : hsi_batch_run_held(&runs, &ro, held, sum, msg, msglen);
+        s = use_mpi ? hsi_batch_run_mpi_held(&runs, &ro, held, &ctx, sum, msg, msglen)
+                    : hsi_batch_run_held(&runs, &ro, held, &ctx, sum, msg, msglen);
     /* from here on OUT.partial is this study's: a map that fails leaves it for --resume */
     const int ours = !s;
     /* every rank must know whether the runs' batch ended before the maps begin */
@@ -74,7 +84,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
         sum->partial = partial_left;
     }
     for (size_t k = 0; !s && !sum->partial && k < st->n_maps; k++)
-        if (chosen[k]) s = hsi_map_run(st, &st->maps[k], opt, partial, use_mpi, sum, msg, msglen);
+        if (chosen[k]) s = hsi_map_run(st, &st->maps[k], opt, partial, use_mpi, &ctx, sum, msg, msglen);
     if (held && rank == 0 && lock) {
         /* the study's end: OUT replaced by the whole new file, or left as it was */
         if (!s && !sum->partial) s = hsi_partial_finish(opt->output, partial, msg, msglen);
@@ -88,6 +98,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
         if (rank != 0 && all[0] && !s) hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
         s = all[0], sum->partial = all[1];
     }
+    hsi_pool_free(ctx.pool);
     free(partial);
     free(only), free(chosen);
     return s;

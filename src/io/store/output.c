@@ -15,6 +15,7 @@
 #include "git_commit.h"
 #include "hydroshell/error.h"
 #include "hydroshell/version.h"
+#include "keys.h"
 #include "output_impl.h"
 #include "study/digest.h"
 
@@ -70,6 +71,7 @@ static hs_output *output_new(const char *path, hs_output **out)
 /* Frees a handle whose file could not be made ready (status s is returned). */
 static int output_abandon(hs_output *o, int s)
 {
+    hsi_keys_free(o->keys);
     if (o->runs >= 0) H5Gclose(o->runs);
     if (o->file >= 0) H5Fclose(o->file);
     free(o->path);
@@ -226,14 +228,15 @@ int hsi_output_identity(hid_t f, const char *path, const hs_study *st, const cha
     }
     int s = HS_SUCCESS;
     if (strcmp(c.text, st->text) != 0) {
-        s = hs_error(msg, msglen, HS_EINVAL, "%s was written from a different config than %s", path, st->path);
+        s = hs_error(msg, msglen, HSI_OTHER_CONFIG, "%s was written from a different config than %s", path, st->path);
     } else if (c.n != st->n_includes) {
-        s = hs_error(msg, msglen, HS_EINVAL, "%s was written from a config including %zu file%s; %s includes %zu", path,
-                     c.n, c.n == 1 ? "" : "s", st->path, st->n_includes);
+        s = hs_error(msg, msglen, HSI_OTHER_CONFIG,
+                     "%s was written from a config including %zu file%s; %s includes %zu", path, c.n,
+                     c.n == 1 ? "" : "s", st->path, st->n_includes);
     } else {
         for (size_t i = 0; !s && i < c.n; i++)
             if (strcmp(c.texts[i], st->include_texts[i]) != 0)
-                s = hs_error(msg, msglen, HS_EINVAL,
+                s = hs_error(msg, msglen, HSI_OTHER_CONFIG,
                              "the included file %s has changed since %s was written (it differs from the text "
                              "stored there)",
                              st->include_paths[i], path);
@@ -262,7 +265,7 @@ int hs_output_open(const char *path, const hs_study *study, const char *const *n
     int s = o->file < 0 ? HS_EINVAL : hsi_output_identity(o->file, path, study, names, n, shard, msg, msglen);
     if (!s && (o->runs = H5Gopen2(o->file, "runs", H5P_DEFAULT)) < 0)
         s = hs_error(msg, msglen, HS_EINVAL, "%s: has no /runs group", path);
-    if (s) return output_abandon(o, s == HSI_DAMAGED ? HS_EINVAL : s);
+    if (s) return output_abandon(o, s == HSI_DAMAGED || s == HSI_OTHER_CONFIG ? HS_EINVAL : s);
     *out = o;
     return HS_SUCCESS;
 }
@@ -274,6 +277,7 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
     errno = 0;
     if (H5Gclose(o->runs) < 0 || output_flush(o->file) || H5Fclose(o->file) < 0)
         s = hsi_h5_fail(msg, msglen, "cannot finish the results file", o->path);
+    hsi_keys_free(o->keys);
     free(o->path);
     free(o);
     return s;
@@ -399,6 +403,7 @@ int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen
         if (H5Aexists(g, outcome_attrs[i]) > 0) s = H5Adelete(g, outcome_attrs[i]) < 0;
     if (!s) s = hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_RUNNING));
     if (g >= 0) H5Gclose(g);
+    hsi_keys_remove_name(o->keys, name);
     if (!s) s = output_flush(o->file);
     return s ? hsi_h5_fail(msg, msglen, "cannot mark a run as running", o->path) : HS_SUCCESS;
 }
@@ -547,7 +552,57 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *key, const 
     }
     if (run >= 0) H5Gclose(run);
     if (!s) s = output_flush(o->file);
+    if (!s && o->keys && key && status == HS_RUN_COMPLETED && hsi_keys_add(o->keys, key, name, 0))
+        s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     return s ? hsi_h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
+}
+
+int hsi_output_completed_key(hs_output *o, const char *name, char key[HS_KEY_LEN])
+{
+    key[0] = '\0';
+    hs_run_status status;
+    if (hs_output_run_status(o, name, &status) || status != HS_RUN_COMPLETED) return HS_EINVAL;
+    hid_t g = H5Gopen2(o->runs, name, H5P_DEFAULT);
+    if (g < 0) return HS_EINVAL;
+    if (H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, HS_KEY_LEN);
+    H5Gclose(g);
+    return HS_SUCCESS;
+}
+
+/* The index of o's completed runs by key, read from the file once. */
+static int build_keys(hs_output *o)
+{
+    if (o->keys) return 0;
+    size_t n = 0;
+    char **names = hsi_output_links(o->runs, H5_INDEX_CRT_ORDER, &n);
+    hsi_keys *k = names ? hsi_keys_alloc() : NULL;
+    int s = k == NULL;
+    for (size_t i = 0; !s && i < n; i++) {
+        char key[HS_KEY_LEN];
+        if (strlen(names[i]) < HS_NAME_MAX && !hsi_output_completed_key(o, names[i], key) && key[0])
+            s = hsi_keys_add(k, key, names[i], 0);
+    }
+    hsi_h5_free_names(names, n);
+    if (s) {
+        hsi_keys_free(k);
+        return -1;
+    }
+    o->keys = k;
+    return 0;
+}
+
+const char *hsi_output_find_key(hs_output *o, const char *key, const char *not_name)
+{
+    if (build_keys(o)) return NULL;
+    return hsi_keys_find(o->keys, key, not_name, NULL);
+}
+
+int hsi_output_take_own(hs_output *o, const char *from, const char *to, char *msg, size_t msglen)
+{
+    /* the name first: `from` may be freed by the index's growth */
+    char src[HS_NAME_MAX];
+    snprintf(src, sizeof src, "%s", from);
+    return hsi_output_copy_run_as(o, o->runs, src, to, msg, msglen);
 }
 
 /* ---- copying a run between files ---- */
@@ -585,6 +640,11 @@ static herr_t add_size(hid_t g, const char *name, const H5O_info_t *info, void *
 
 int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *msg, size_t msglen)
 {
+    return hsi_output_copy_run_as(o, src_runs, name, name, msg, msglen);
+}
+
+int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const char *to, char *msg, size_t msglen)
+{
     hid_t src = H5Gopen2(src_runs, name, H5P_DEFAULT);
     unsigned long long bytes = 0;
     /* a run that cannot be sized fails in H5Ocopy's reading, before anything is written */
@@ -595,10 +655,20 @@ int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *ms
     if (hsi_h5_reserve(o->file, bytes + bytes / 8 + META_RESERVE))
         return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
     errno = 0;
-    if (H5Ocopy(src_runs, name, o->runs, name, H5P_DEFAULT, H5P_DEFAULT) < 0)
+    /* what o held under that name (pending, or a run whose case changed) goes first; its
+     * place in the creation order goes with it */
+    if (H5Lexists(o->runs, to, H5P_DEFAULT) > 0 && H5Ldelete(o->runs, to, H5P_DEFAULT) < 0)
         return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
-    hid_t g = H5Gopen2(o->runs, name, H5P_DEFAULT);
-    const int s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || hsi_output_scales(g);
+    hsi_keys_remove_name(o->keys, to);
+    if (H5Ocopy(src_runs, name, o->runs, to, H5P_DEFAULT, H5P_DEFAULT) < 0)
+        return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
+    hid_t g = H5Gopen2(o->runs, to, H5P_DEFAULT);
+    int s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || hsi_output_scales(g);
+    char key[HS_KEY_LEN] = "", text[32] = "";
+    if (!s && H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, sizeof key);
+    if (!s) hsi_h5_read_attr_str(g, "status", text, sizeof text);
     if (g >= 0) H5Gclose(g);
+    if (!s && o->keys && key[0] && strcmp(text, "completed") == 0 && hsi_keys_add(o->keys, key, to, 0))
+        return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     return s ? hsi_h5_fail(msg, msglen, "cannot copy a run", o->path) : HS_SUCCESS;
 }

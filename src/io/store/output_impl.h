@@ -15,10 +15,14 @@
 /* A status of the I/O layer only: a file's identity (program, config) cannot be read, as
  * opposed to one that reads and differs (HS_EINVAL). */
 #define HSI_DAMAGED 100
+/* A file's identity reads and its config differs from the study's (a resume then reuses its
+ * runs by key). */
+#define HSI_OTHER_CONFIG 101
 
 struct hs_output {
     hid_t file, runs;
     char *path;
+    struct hsi_keys *keys; /* its completed runs by key (keys.h), built at the first look-up */
 };
 
 struct hs_results {
@@ -53,7 +57,8 @@ typedef enum hsi_run_state { HSI_RUN_GOOD, HSI_RUN_REDO, HSI_RUN_DAMAGED } hsi_r
 typedef struct hsi_scan_run {
     char name[HS_NAME_MAX];
     hsi_run_state state;
-    char why[256]; /* DAMAGED: what cannot be read */
+    char key[HS_KEY_LEN]; /* GOOD: its key ("" in files before keys) */
+    char why[256];        /* DAMAGED: what cannot be read */
 } hsi_scan_run;
 typedef struct hsi_scan {
     hsi_scan_run *runs; /* in the file's order (r->names) */
@@ -65,8 +70,9 @@ void hsi_scan_free(hsi_scan *sc);
 void hsi_scan_names(const hsi_scan *sc, hsi_run_state state, char *out, size_t len);
 
 /* 0 if the file f was written from study st (its text and every included file's) and, for a
- * shard, is that shard of the same run table; HS_EINVAL with the difference, HSI_DAMAGED when
- * what it holds of its config cannot be read. */
+ * shard, is that shard of the same run table; HSI_OTHER_CONFIG when its config differs,
+ * HS_EINVAL with another difference, HSI_DAMAGED when what it holds of its config cannot be
+ * read. */
 int hsi_output_identity(hid_t f, const char *path, const hs_study *st, const char *const *names, size_t n,
                         const char *shard, char *msg, size_t msglen);
 
@@ -82,6 +88,9 @@ int hsi_output_run_digest(hid_t run, char out[HSI_DIGEST_LEN]);
 /* Copies run `name` of the group src_runs (another file's /runs) into o, with its dimension
  * scales made again there. */
 int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *msg, size_t msglen);
+/* The same under the name `to` (src_runs may be o's own /runs), replacing what o holds under
+ * that name (a pending run, or one whose case changed). */
+int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *from, const char *to, char *msg, size_t msglen);
 
 /* A new results file at path holding, in the scan's order, every GOOD run of r (copied) and
  * every other run declared pending; its config is st's, its run table names[0..n), its shard

@@ -12,9 +12,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <ctype.h>
+
 #include "family.h"
 #include "h5util.h"
 #include "hydroshell/error.h"
+#include "hydroshell/map_spec.h"
+#include "keys.h"
 #include "output_impl.h"
 
 /* A path the batch may create, rename over or replace: absent or a regular file. */
@@ -120,6 +124,159 @@ static void restore_tail(const char *src, long long size)
     (void)cut;
 }
 
+/* ---- a resume with an edited config: the runs reused by key ---- */
+
+/* 1 if name is a run of map `map` (hs_map_point_name, hs_map_threshold_name: the map's name,
+ * then "_" and digits, one or more times). */
+static int map_point_of(const char *name, const char *map)
+{
+    const size_t n = strlen(map);
+    if (strncmp(name, map, n) != 0 || name[n] != '_') return 0;
+    for (const char *p = name + n; *p;) {
+        if (*p++ != '_' || !isdigit((unsigned char)*p)) return 0;
+        while (isdigit((unsigned char)*p)) p++;
+    }
+    return 1;
+}
+
+static int in_maps(const hs_study *w, const char *name)
+{
+    for (size_t m = 0; m < w->n_maps; m++)
+        if (map_point_of(name, w->maps[m].name)) return 1;
+    return 0;
+}
+
+/* What an edited resume takes of the file: per case of the study, the run of the file that
+ * holds its results (-1: none, computed); per run of the file whether it goes into the new
+ * file (TAKEN by a case, KEPT as a point of one of the study's maps) or not. */
+enum { PLAN_LEFT, PLAN_TAKEN, PLAN_KEPT };
+typedef struct plan {
+    long *src_of;        /* per case of the whole study */
+    unsigned char *fate; /* per run of the scan */
+    size_t same, renamed, points, replaced, orphans, unfinished;
+    char orphan_names[512];
+} plan;
+
+static void plan_free(plan *p)
+{
+    free(p->src_of);
+    free(p->fate);
+}
+
+static int make_plan(const hs_study *w, const hsi_scan *sc, plan *p, char *msg, size_t msglen)
+{
+    memset(p, 0, sizeof *p);
+    p->src_of = malloc((w->n + 1) * sizeof *p->src_of);
+    p->fate = calloc(sc->n + 1, 1);
+    /* the file's runs by key and by name, the study's cases by name */
+    hsi_keys *by_key = hsi_keys_alloc(), *by_name = hsi_keys_alloc(), *cases = hsi_keys_alloc();
+    int s = p->src_of && p->fate && by_key && by_name && cases ? 0 : -1;
+    for (size_t i = 0; !s && i < sc->n; i++) {
+        if (sc->runs[i].state == HSI_RUN_GOOD && sc->runs[i].key[0])
+            s = hsi_keys_add(by_key, sc->runs[i].key, sc->runs[i].name, (int)i) ||
+                hsi_keys_add(by_name, sc->runs[i].name, sc->runs[i].name, (int)i);
+    }
+    for (size_t k = 0; !s && k < w->n; k++) s = hsi_keys_add(cases, w->cases[k].name, w->cases[k].name, (int)k);
+    if (s) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    /* a case keeps the run of its own name where the key agrees, so that an unchanged run
+     * is never moved; then the others take a run of their key, whatever its name */
+    for (int pass = 0; !s && pass < 2; pass++) {
+        for (size_t k = 0; k < w->n; k++) {
+            if (pass == 0) p->src_of[k] = -1;
+            if (p->src_of[k] >= 0) continue;
+            char key[HS_KEY_LEN];
+            hs_case_key(&w->cases[k], key);
+            int tag = -1;
+            if (pass == 0) {
+                if (hsi_keys_find(by_name, w->cases[k].name, NULL, &tag) == NULL || p->fate[tag] ||
+                    strcmp(sc->runs[tag].key, key) != 0)
+                    tag = -1;
+            } else if (hsi_keys_find(by_key, key, NULL, &tag) == NULL) {
+                tag = -1;
+            }
+            if (tag < 0) continue;
+            p->src_of[k] = tag;
+            p->fate[tag] = PLAN_TAKEN;
+            hsi_keys_remove_name(by_key, sc->runs[tag].name);
+            if (pass == 0)
+                p->same++;
+            else
+                p->renamed++;
+        }
+    }
+    hsi_keys_free(by_key);
+    hsi_keys_free(by_name);
+    /* the rest: replaced by an edited case of its name, a point a map of the study may use
+     * again (a map is re-derived from the points it has), or a run the study no longer has */
+    size_t used = 0;
+    for (size_t i = 0; !s && i < sc->n; i++) {
+        const hsi_scan_run *x = &sc->runs[i];
+        if (p->fate[i]) continue;
+        if (x->state != HSI_RUN_GOOD) {
+            p->unfinished += !hsi_keys_find(cases, x->name, NULL, NULL) && !in_maps(w, x->name);
+        } else if (hsi_keys_find(cases, x->name, NULL, NULL)) {
+            p->replaced++;
+        } else if (in_maps(w, x->name) && x->key[0]) {
+            p->fate[i] = PLAN_KEPT;
+            p->points++;
+        } else {
+            p->orphans++;
+            const size_t len = strlen(x->name) + 2;
+            if (used + len + 4 < sizeof p->orphan_names)
+                used += (size_t)snprintf(p->orphan_names + used, sizeof p->orphan_names - used, "%s%s",
+                                         used ? ", " : "", x->name);
+            else if (used + 4 < sizeof p->orphan_names)
+                used += (size_t)snprintf(p->orphan_names + used, sizeof p->orphan_names - used, "...");
+        }
+    }
+    hsi_keys_free(cases);
+    return s;
+}
+
+/* The new file of an edited resume: the study's config; in the study's order, each case's run
+ * copied under the case's name or, for the cases this batch runs, declared pending; then the
+ * map points kept and the study's maps' groups (written again when the maps run). */
+static int build_edited(const hsi_partial_req *q, const hs_results *r, const hsi_scan *sc, const plan *p,
+                        const char *path, hs_output **o, char *msg, size_t msglen)
+{
+    const hs_study *w = q->whole ? q->whole : q->st;
+    int s = hs_output_create(path, q->st, q->table, q->n_table, NULL, o, msg, msglen);
+    /* the batch's runs are a selection of the study's, in its order */
+    size_t j = 0;
+    for (size_t k = 0; !s && k < w->n; k++) {
+        const char *name = w->cases[k].name;
+        const int declared = j < q->n_declare && strcmp(q->declare[j], name) == 0;
+        j += declared;
+        if (p->src_of[k] >= 0)
+            s = hsi_output_copy_run_as(*o, r->runs, sc->runs[p->src_of[k]].name, name, msg, msglen);
+        else if (declared)
+            s = hs_output_run_declare(*o, name, msg, msglen);
+    }
+    for (size_t i = 0; !s && i < sc->n; i++)
+        if (p->fate[i] == PLAN_KEPT) s = hsi_output_copy_run(*o, r->runs, sc->runs[i].name, msg, msglen);
+    for (size_t i = 0; !s && i < q->n_declare; i++) s = hs_output_run_declare(*o, q->declare[i], msg, msglen);
+    if (!s && H5Lexists(r->file, "maps", H5P_DEFAULT) > 0) {
+        hid_t from = H5Gopen2(r->file, "maps", H5P_DEFAULT), to = -1;
+        for (size_t m = 0; !s && from >= 0 && m < w->n_maps; m++) {
+            if (H5Lexists(from, w->maps[m].name, H5P_DEFAULT) <= 0) continue;
+            if (to < 0) to = H5Gcreate2((*o)->file, "maps", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            s = to < 0 || H5Ocopy(from, w->maps[m].name, to, w->maps[m].name, H5P_DEFAULT, H5P_DEFAULT) < 0
+                    ? hsi_h5_fail(msg, msglen, "cannot copy a map's group", path)
+                    : 0;
+        }
+        if (to >= 0) H5Gclose(to);
+        if (from >= 0) H5Gclose(from);
+    }
+    if (!s) s = hsi_output_flush(*o, msg, msglen);
+    if (s && *o) {
+        char m2[256];
+        hs_output_close(*o, m2, sizeof m2);
+        *o = NULL;
+        unlink(path);
+    }
+    return s;
+}
+
 /* --resume of src (OUT.partial, or a complete OUT): checked read-only first (the config's
  * identity, every completed run verified), so that a refusal changes nothing; then continued
  * in place if every run is sound, or rebuilt from its sound runs if not. */
@@ -141,7 +298,22 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
     }
     hsi_scan sc = {0};
     int s = hsi_results_scan(r, &sc, msg, msglen);
-    const int id = s ? s : hsi_output_identity(r->file, src, st, q->table, q->n_table, shard, why, sizeof why);
+    int id = s ? s : hsi_output_identity(r->file, src, st, q->table, q->n_table, shard, why, sizeof why);
+    /* another config: the runs whose keys the study still has are reused, whatever their
+     * names; a shard's run table is what merge relies on, so a shard resumes only as written */
+    const int edited = !s && id == HSI_OTHER_CONFIG && !shard;
+    plan pl = {0};
+    if (edited) {
+        id = 0;
+        s = make_plan(q->whole ? q->whole : st, &sc, &pl, msg, msglen);
+        if (!s && pl.orphans && !q->force)
+            s = hs_error(msg, msglen, HS_EINVAL,
+                         "cannot resume: %s holds %zu completed run%s that the edited %s no longer has (%s); "
+                         "nothing was changed (add %s back, or resume with --resume --force, which drops %s from "
+                         "the new file; %s stays as it is until the study has ended)",
+                         src, pl.orphans, pl.orphans == 1 ? "" : "s", st->path, pl.orphan_names,
+                         pl.orphans == 1 ? "it" : "them", pl.orphans == 1 ? "it" : "them", q->out);
+    }
     if (!s && id) {
         /* refused: a damaged identity says what can still be saved, another config does not */
         char good[512];
@@ -176,6 +348,7 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
     if (s) {
         hs_results_close(r);
         hsi_scan_free(&sc);
+        plan_free(&pl);
         restore_tail(src, cut);
         return s;
     }
@@ -186,7 +359,47 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
                  "space back before it records the new end); padded to its recorded length, every run verified",
                  src, cut, recorded);
     char mwhy[320] = "";
-    if (sc.damaged || !r->listed || !r->table || maps_damaged(r, mwhy, sizeof mwhy)) {
+    const int damaged = sc.damaged || !r->listed || !r->table || maps_damaged(r, mwhy, sizeof mwhy);
+    if (edited) {
+        /* a new file of the runs reused, under the .partial's name when whole: OUT, or the
+         * .partial resumed, stays as it was until then (a damaged one is kept beside it) */
+        char *fresh = hsi_own_path(partial, HSI_SUFFIX_NEW), *keep = damaged ? damaged_name(src) : NULL;
+        if (fresh == NULL || (damaged && keep == NULL)) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+        if (!s) s = build_edited(q, r, &sc, &pl, fresh, o, msg, msglen);
+        hs_results_close(r);
+        r = NULL;
+        if (!s && keep && link(src, keep) != 0 && rename(src, keep) != 0)
+            s = hs_error(msg, msglen, HS_EINVAL, "cannot keep the damaged %s as %s: %s", src, keep, strerror(errno));
+        if (!s) s = hsi_output_rename(*o, partial, msg, msglen);
+        if (s && *o) {
+            char m2[256];
+            hs_output_close(*o, m2, sizeof m2);
+            *o = NULL;
+            unlink(fresh);
+        }
+        if (!s) {
+            int used = snprintf(notice, nlen,
+                                "%s was written from another config: %zu run%s reused by key (%zu under a new name)",
+                                src, pl.same + pl.renamed, pl.same + pl.renamed == 1 ? "" : "s", pl.renamed);
+            if (pl.points && used >= 0 && (size_t)used < nlen)
+                used += snprintf(notice + used, nlen - (size_t)used, ", %zu map point%s kept for the maps to reuse",
+                                 pl.points, pl.points == 1 ? "" : "s");
+            if (pl.replaced && used >= 0 && (size_t)used < nlen)
+                used += snprintf(notice + used, nlen - (size_t)used,
+                                 ", %zu whose inputs changed left to compute (or to take by key)", pl.replaced);
+            if (pl.orphans && used >= 0 && (size_t)used < nlen)
+                used += snprintf(notice + used, nlen - (size_t)used, "; dropped (--force): %s", pl.orphan_names);
+            if (pl.unfinished && used >= 0 && (size_t)used < nlen)
+                used += snprintf(notice + used, nlen - (size_t)used,
+                                 "; %zu unfinished run%s the study no longer has left out", pl.unfinished,
+                                 pl.unfinished == 1 ? "" : "s");
+            if (keep && used >= 0 && (size_t)used < nlen)
+                snprintf(notice + used, nlen - (size_t)used, "; %zu damaged run%s computed again, the file kept as %s",
+                         sc.damaged, sc.damaged == 1 ? "" : "s", keep);
+        }
+        free(fresh);
+        free(keep);
+    } else if (damaged) {
         /* a new .partial from the sound runs; the damaged file is kept beside it */
         char rwhy[320];
         snprintf(rwhy, sizeof rwhy, "%s", r->why[0] ? r->why : mwhy[0] ? mwhy : "its list of runs is damaged");
@@ -232,6 +445,7 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
     }
     hs_results_close(r);
     hsi_scan_free(&sc);
+    plan_free(&pl);
     if (!s && padnote[0]) {
         const size_t used = strlen(notice);
         snprintf(notice + used, nlen - used, "%s%s", used ? "; " : "", padnote);

@@ -12,6 +12,9 @@
 
 typedef struct hsi_partial_req {
     const hs_study *st;
+    /* The study whose runs and maps OUT holds (NULL: st): a batch of only some of them (a
+     * study's straight runs, a map's round) resumed with an edited config keeps the others. */
+    const hs_study *whole;
     const char *out;            /* OUT */
     const char *partial;        /* OUT.partial */
     int force, resume;          /* as hs_batch_options */
@@ -25,7 +28,11 @@ typedef struct hsi_partial_req {
 /* Opens OUT.partial for q: --resume continues OUT.partial, or a complete OUT (renamed to
  * OUT.partial), checked read-only first (the config's identity, every completed run verified,
  * /maps read whole) so that a refusal changes nothing, and rebuilt from its sound runs when
- * any part is damaged (the damaged file kept as <file>.damaged[.k], notice saying so);
+ * any part is damaged (the damaged file kept as <file>.damaged[.k], notice saying so). A file
+ * written from another config is rebuilt as a new OUT.partial from the runs whose keys the
+ * study has (renamed where their names changed) and the points of the study's maps, OUT left
+ * as it is until the study ends; completed runs the study has neither by name nor by key are
+ * refused, naming them, unless q->force (then left out);
  * otherwise a new OUT.partial, made whole under this process's own name and then renamed
  * (--force replaces an unfinished one; an existing OUT or OUT.partial without --force or
  * --resume is refused). OUT and OUT.partial must be regular files or absent. */

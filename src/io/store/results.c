@@ -390,6 +390,8 @@ int hsi_results_scan(const hs_results *r, hsi_scan *sc, char *msg, size_t msglen
         } else {
             char m[512];
             x->state = verify_group(g, r->names[i], r->path, m, sizeof m) ? HSI_RUN_DAMAGED : HSI_RUN_GOOD;
+            if (x->state == HSI_RUN_GOOD && H5Aexists(g, "key") > 0)
+                hsi_h5_read_attr_str(g, "key", x->key, sizeof x->key);
             if (x->state == HSI_RUN_DAMAGED) {
                 const char *why = strstr(m, "is damaged: ");
                 why = why ? why + 12 : m;
