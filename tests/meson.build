@@ -54,6 +54,9 @@ test('config_maps', config_maps_test, args : [meson.project_source_root() / 'doc
 # The threshold search and the adaptive map on synthetic regime functions (no physics).
 map_search_test = executable('test_map_search', 'test_map_search.c', dependencies : [hydroshell_io_dep])
 test('map_search', map_search_test, suite : 'unit')
+# A run's key: every member that decides the results, and nothing else (the name, build order).
+run_key_test = executable('test_run_key', 'test_run_key.c', dependencies : [hydroshell_io_dep])
+test('run_key', run_key_test, suite : 'unit')
 output_test = executable('test_output', 'test_output.c', dependencies : [hydroshell_io_dep])
 test('output', output_test, suite : 'unit', timeout : 300)
 
