@@ -3,10 +3,11 @@
 written for a bad config, no silent overwrite, a failed run's exit code, and crashes: a real
 batch killed with SIGKILL keeps its completed runs readable and --resume completes it to the
 same numbers as a straight run; SIGTERM marks the current run interrupted (exit 130); a full
-disk (a file-size limit) gives a clear error. Prints PASS/FAIL lines.
+disk (a file-size limit) gives a clear error; merge reconciles runs by name and key. Prints
+PASS/FAIL lines.
 
-Usage: test_cli.py HYDROSHELL [CUT_SHIM]   (CUT_SHIM: tests/shim/cut_at_flush.c built, for the
-kill inside HDF5's flush)"""
+Usage: test_cli.py HYDROSHELL [CUT_SHIM] [-k WORD]   (CUT_SHIM: tests/shim/cut_at_flush.c built,
+for the kill inside HDF5's flush; -k WORD: only the tests whose name holds WORD, e.g. merge)"""
 import functools
 import os
 import shutil
@@ -22,8 +23,13 @@ import numpy as np
 import hstest
 from hstest import check, results, write
 
-EXE = os.path.abspath(sys.argv[1])
-SHIM = os.path.abspath(sys.argv[2]) if len(sys.argv) > 2 else None
+ARGS = sys.argv[1:]
+# -k WORD: only the tests whose name holds WORD (as pytest -k), e.g. -k merge
+ONLY = ARGS[ARGS.index("-k") + 1] if "-k" in ARGS[:-1] else ""
+if "-k" in ARGS:
+    del ARGS[ARGS.index("-k"):ARGS.index("-k") + 2]
+EXE = os.path.abspath(ARGS[0])
+SHIM = os.path.abspath(ARGS[1]) if len(ARGS) > 1 else None
 
 
 
@@ -435,16 +441,107 @@ def series_off(d):
           "output.series = \"no\" is refused at its line: " + r.stderr.strip())
 
 
+def order(path):
+    with h5py.File(path, "r") as f:
+        return list(f["run_table"].asstr()[()]), sorted(f["runs"])
+
+
+def config_text(path):
+    with h5py.File(path, "r") as f:
+        return f["config"].asstr()[()]
+
+
+def merge_keys(d):
+    """merge reconciles runs by name and key: shards of one batch give the one batch's file,
+    shards of configs that differ by a comment merge, a run of one name with different keys (or
+    without a key to tell) is refused naming both files, a run in two inputs with equal keys is
+    taken once (a completed copy over a pending one), new names come after the first input's."""
+    base = os.path.join(d, "merge_keys")
+    os.makedirs(base)
+    at = functools.partial(os.path.join, base)
+    cfg = write(base, "small.cfg", SMALL)
+    one = at("one.h5")
+    r = run("run", cfg, "-o", one, "--quiet")
+    check(r.returncode == 0, "merge_keys: the one-batch file " + r.stderr.strip())
+    ref = datasets(one)
+    s0, s1 = at("s0.h5"), at("s1.h5")
+    for i, s in enumerate((s0, s1)):
+        run("run", cfg, "--shard", f"{i}/2", "-o", s, "--quiet")
+    r = run("merge", at("m.h5"), s0, s1)
+    check(r.returncode == 0 and "merged 2 files" in r.stdout and same(ref, datasets(at("m.h5")))
+          and order(at("m.h5")) == order(one) == (["a", "b"], ["a", "b"]),
+          "merge of two shards: the one batch's datasets bit for bit, in its order " + r.stderr.strip())
+
+    # a comment edited between the shards: other config text, the same runs and keys
+    edited = write(base, "edited.cfg", "# b's velocity checked again\n" + SMALL)
+    e1 = at("e1.h5")
+    run("run", edited, "--shard", "1/2", "-o", e1, "--quiet")
+    r = run("merge", at("me.h5"), s0, e1)
+    check(r.returncode == 0 and same(ref, datasets(at("me.h5"))) and config_text(at("me.h5")) == SMALL,
+          "shards of configs differing by a comment merge to the one batch's datasets, with the first's config "
+          + r.stderr.strip())
+
+    # b's velocity changed before its shard was written: one name, two runs
+    faster = write(base, "faster.cfg", SMALL.replace('velocity = "2 m/s"', 'velocity = "2.5 m/s"'))
+    f1 = at("f1.h5")
+    run("run", faster, "--shard", "1/2", "-o", f1, "--quiet")
+    for inputs, holder in (((s1, f1), s1), ((one, s0, f1), one)):
+        r = run("merge", at("mf.h5"), *inputs)
+        check(r.returncode == 1 and "run b" in r.stderr and holder in r.stderr and f1 in r.stderr
+              and "key" in r.stderr and not os.path.exists(at("mf.h5")),
+              f"a run of one name with different keys in {len(inputs)} inputs: refused naming it and both files, "
+              "nothing written: " + r.stderr.strip())
+    r = run("merge", at("m0f.h5"), s0, f1)
+    with h5py.File(f1, "r") as f, h5py.File(at("m0f.h5"), "r") as g:
+        taken = g["runs/b"].attrs["key"] == f["runs/b"].attrs["key"]
+    check(r.returncode == 0 and taken, "shards of configs differing in b's velocity, no name in both: merged "
+          + r.stderr.strip())
+
+    # the same runs in two inputs, keys equal: each taken once, from the first input
+    r = run("merge", at("m2.h5"), one, s0, s1)
+    check(r.returncode == 0 and same(ref, datasets(at("m2.h5"))) and order(at("m2.h5")) == order(one),
+          "the same runs in two inputs with equal keys: taken once " + r.stderr.strip())
+    # a pending copy (a merge of shard 0 alone leaves b pending) loses to a completed one
+    r = run("merge", at("pa.h5"), s0)
+    check(r.returncode == 0 and statuses(at("pa.h5")) == {"a": "completed", "b": "pending"},
+          "shard 0 alone: a completed, b pending " + r.stderr.strip())
+    r = run("merge", at("pb.h5"), at("pa.h5"), s1)
+    check(r.returncode == 0 and same(ref, datasets(at("pb.h5"))) and statuses(at("pb.h5")) == {"a": "completed",
+                                                                                               "b": "completed"},
+          "b pending in the first input, completed in the second: the completed one taken " + r.stderr.strip())
+
+    # a completed copy without a key (a file written before keys) cannot be told the same run
+    old = at("old.h5")
+    shutil.copy(one, old)
+    with h5py.File(old, "r+") as f:
+        del f["runs/b"].attrs["key"]
+    r = run("merge", at("mo.h5"), s1, old)
+    check(r.returncode == 1 and "run b" in r.stderr and "no key" in r.stderr and old in r.stderr
+          and not os.path.exists(at("mo.h5")), "a completed run without a key beside one with a key: refused "
+          + r.stderr.strip())
+
+    # another config's new names come after the first input's, the first input's config kept
+    other_text = 'defaults = { model = { modes = 6; }; solver = { end_time = "0.3 ms"; }; };\n' \
+                 'runs = ( { name = "c"; } );\n'
+    other = write(base, "other.cfg", other_text)
+    oc = at("c.h5")
+    run("run", other, "-o", oc, "--quiet")
+    r = run("merge", at("mc.h5"), one, oc)
+    check(r.returncode == 0 and order(at("mc.h5")) == (["a", "b", "c"], ["a", "b", "c"])
+          and config_text(at("mc.h5")) == SMALL and statuses(at("mc.h5"))["c"] == "completed",
+          "a file of another config: its new run after the first input's, the first's config " + r.stderr.strip())
+    r = run("merge", at("mc2.h5"), oc, one)
+    check(r.returncode == 0 and order(at("mc2.h5"))[0] == ["c", "a", "b"] and config_text(at("mc2.h5")) == other_text,
+          "... and in the other order, the other's first " + r.stderr.strip())
+
+
 def main():
-    shipped_configs()
+    if ONLY in "shipped_configs":
+        shipped_configs()
     with tempfile.TemporaryDirectory() as d:
-        series_off(d)
-        basics(d)
-        compression(d)
-        cut_in_flush(d)
-        wild_reference(d)
-        rigid_report(d)
-        crashes(d)
+        for test in (series_off, basics, compression, cut_in_flush, wild_reference, rigid_report, crashes, merge_keys):
+            if ONLY in test.__name__:
+                test(d)
     print(f"cli: {results['passed']} passed, {results['failed']} failed")
     return 1 if results["failed"] else 0
 

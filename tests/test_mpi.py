@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Batches over MPI and shards: `mpirun -n 3` writes the serial batch's file (same runs, same
 order, the same data bit for bit, provenance and wall times apart) for a study whose runs
-differ in cost; shards merged equal it too; merge refuses mismatched inputs; an MPI batch
+differ in cost; shards merged equal it too; merge reconciles runs by name and key; an MPI batch
 killed with SIGKILL leaves a file that --resume completes to the same numbers.
 Prints PASS/FAIL lines. Usage: test_mpi.py HYDROSHELL"""
 import os
@@ -128,17 +128,32 @@ def main():
         check(r.returncode == 0, "merge of the three shards " + r.stderr.strip())
         check(same(ref, content(merged)) and order(merged) == order(serial), "shards + merge give the serial file")
 
-        r = hydro("merge", os.path.join(d, "dup.h5"), shards[0], shards[0], shards[1])
-        check(r.returncode == 1 and "same shard" in r.stderr, "merge refuses a shard given twice: " + r.stderr.strip())
+        # runs are reconciled by name and key: a shard given twice holds the same runs, taken once
+        dup = os.path.join(d, "dup.h5")
+        r = hydro("merge", dup, shards[0], shards[0], shards[1])
+        with h5py.File(dup, "r") as f:
+            pending = sorted(k for k in f["runs"] if f["runs"][k].attrs["status"] == "pending")
+        check(r.returncode == 0 and order(dup) == order(serial) and pending == ["h0_001", "short"],
+              f"a shard given twice: its runs taken once, the third shard's pending {pending} " + r.stderr.strip())
         other_cfg = os.path.join(d, "other.cfg")
         with open(other_cfg, "w") as f:
             f.write(STUDY.replace('"5.1 mm"', '"5.2 mm"'))
-        other = os.path.join(d, "other.2.h5")
-        hydro("run", other_cfg, "--shard", "2/3", "-o", other, "--quiet")
-        r = hydro("merge", os.path.join(d, "mix.h5"), shards[0], shards[1], other)
-        check(r.returncode == 1 and "different configs" in r.stderr, "merge refuses mismatched configs: " + r.stderr.strip())
-        r = hydro("merge", os.path.join(d, "plain.h5"), serial)
-        check(r.returncode == 1 and "not a shard" in r.stderr, "merge refuses a file that is not a shard")
+        # h0_002, the run the other config changes, is in shard 0/3
+        other = os.path.join(d, "other.0.h5")
+        hydro("run", other_cfg, "--shard", "0/3", "-o", other, "--quiet")
+        mix = os.path.join(d, "mix.h5")
+        r = hydro("merge", mix, shards[1], other, shards[2])
+        with h5py.File(mix, "r") as f, h5py.File(other, "r") as g:
+            taken = f["runs/h0_002"].attrs["key"] == g["runs/h0_002"].attrs["key"]
+        check(r.returncode == 0 and taken, "shards of configs differing in one run, no name in two: merged, "
+              "that run from its shard " + r.stderr.strip())
+        r = hydro("merge", os.path.join(d, "clash.h5"), serial, other)
+        check(r.returncode == 1 and "run h0_002" in r.stderr and serial in r.stderr and other in r.stderr,
+              "merge refuses a run of one name with different keys, naming both files: " + r.stderr.strip())
+        plain = os.path.join(d, "plain.h5")
+        r = hydro("merge", plain, serial)
+        check(r.returncode == 0 and same(ref, content(plain)), "merge of a file that is not a shard copies it "
+              + r.stderr.strip())
         r = hydro("merge", merged, *shards)
         check(r.returncode == 1 and "exists" in r.stderr, "merge does not overwrite without --force")
 

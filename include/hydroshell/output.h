@@ -137,6 +137,8 @@ typedef struct hs_results_run {
     hs_event_kind end_event; /* HS_EVENT_COUNT: none recorded */
     double end_time;         /* [s]; NaN: none recorded */
     char message[256];
+    char key[HS_KEY_LEN];              /* the run's key (hs_case_key) as committed; "": none recorded (a
+                             pending run, a file written before keys) */
     int n_probes;                      /* 0: no strain series (rigid, pending) */
     double probe_angle[HS_PROBES_MAX]; /* [degree] */
     double peak_inner[HS_PROBES_MAX];  /* the inner strain of largest magnitude at each probe [1] */
@@ -155,12 +157,20 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *run, char
  * HS_EINVAL with "path: run NAME is damaged: what" if anything fails. */
 int hs_results_run_verify(const hs_results *r, size_t i, char *msg, size_t msglen);
 
-/* Combines shard files (hydroshell run --shard i/n) into out: the same groups, data and order
- * as one batch would have written. Refuses an output that is one of the inputs, inputs from
- * different configs or run tables, a shard given twice, a run present in two inputs and a run
- * that does not verify (hs_results_run_verify). Runs in no input are left "pending". out must
- * not exist unless force; it is written under a new name and renamed over out when whole, so
- * a failed merge leaves out and every input as they were. */
+/* Combines results files into out: the shards of one batch (hydroshell run --shard i/n) into
+ * the file one batch would have written (the same groups, data and order), or any hydroshell
+ * results files, written from one config or from several. The runs are reconciled by name and
+ * key (hs_case_key): out holds the union of the inputs' runs, in the order of the first input's
+ * run table, then each later input's names that no earlier one has. A name held by several
+ * inputs is taken once: from the first input where it is completed, else from the first that
+ * committed it (failed, interrupted, skipped), else from the first; pending and unfinished
+ * copies lose to a completed one. Refused, naming the run and both files: two copies of a name
+ * with different keys, and two completed copies of which one carries no key (a file written
+ * before keys). Runs in no input are left "pending". out's /config (and its includes) is the
+ * first input's. Also refused: an output that is one of the inputs and a run to be taken that
+ * does not verify (hs_results_run_verify). out must not exist unless force; it is written under
+ * a new name and renamed over out when whole, so a failed merge leaves out and every input as
+ * they were. */
 int hs_output_merge(const char *out, const char *const *inputs, size_t n, int force, char *msg, size_t msglen);
 
 /* What hs_output_salvage did with each run of the damaged file. */

@@ -48,10 +48,14 @@ static const struct command_help {
      "(thresholds, adaptive maps) run after its runs, level by level. SIGINT or\n"
      "SIGTERM stops the current run within one step (exit 130; continue with --resume)."},
     {"check", "check FILE", "validate FILE and print the expanded run table and the maps; computes nothing"},
-    {"merge", "merge OUT SHARD... [--force]",
-     "combine the shard files of one batch into OUT (a new file, renamed over OUT\n"
-     "when whole; never one of the shards). Every run is verified first: a damaged\n"
-     "one stops the merge, naming it"},
+    {"merge", "merge OUT FILE... [--force]",
+     "combine results files into OUT (a new file, renamed over OUT when whole;\n"
+     "never one of the inputs): the shards of one batch give the file one batch\n"
+     "writes. OUT holds every input's runs, in the first input's order, then the\n"
+     "others' new names, and the first input's config. A run in several inputs is\n"
+     "taken once (a completed copy first) when its keys agree; a run whose copies\n"
+     "differ (other settings: another key) stops the merge, naming it and both\n"
+     "files. Every run taken is verified first: a damaged one stops the merge"},
     {"info", "info OUT",
      "table of the runs in results file OUT: status, regime, end event, peak inner\n"
      "strain at each probe; every run verified (exit 1 if one is damaged); the\n"
@@ -423,7 +427,7 @@ static int cmd_merge(int argc, char **argv)
     }
     if (out == NULL || n == 0) {
         free(in);
-        return die_usage("%s", "merge needs OUT and at least one shard file");
+        return die_usage("%s", "merge needs OUT and at least one results file");
     }
     char msg[1024];
     const int s = hs_output_merge(out, in, n, force, msg, sizeof msg);
@@ -432,7 +436,7 @@ static int cmd_merge(int argc, char **argv)
         fprintf(stderr, "hydroshell: %s\n", msg);
         return EXIT_ERROR;
     }
-    printf("merged %zu shard%s into %s\n", n, n == 1 ? "" : "s", out);
+    printf("merged %zu file%s into %s\n", n, n == 1 ? "" : "s", out);
     return EXIT_OK;
 }
 

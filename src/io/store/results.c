@@ -294,6 +294,7 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
     if (!hsi_h5_read_attr_str(run, "end_event", text, sizeof text)) hs_event_parse(text, &info->end_event);
     hsi_h5_read_attr_double(run, "end_time", &info->end_time);
     hsi_h5_read_attr_str(run, "message", info->message, sizeof info->message);
+    if (hsi_h5_read_attr_str(run, "key", info->key, sizeof info->key)) info->key[0] = '\0';
     const int s = read_peaks(run, info);
     H5Gclose(run);
     if (s)
