@@ -243,12 +243,76 @@ def maps(d):
           "... its runs too, bit for bit but for their wall times")
 
 
+def map_group(path, name):
+    """Every dataset and attribute of /maps/<name>, bit for bit."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        g = f["maps"][name]
+        for k, v in g.attrs.items():
+            out["@" + k] = str(v)
+
+        def visit(sub, obj):
+            if isinstance(obj, h5py.Dataset):
+                out[sub] = bits(obj[()])
+        g.visititems(visit)
+    return out
+
+
+def run_names(path):
+    with h5py.File(path, "r") as f:
+        return sorted(f["runs"]), [s.decode() if isinstance(s, bytes) else s for s in f["run_table"][()]]
+
+
+def refined(d):
+    """A map given one level more: its runs are named on a finer lattice, so every earlier
+    point is found by its key; a threshold given a finer tolerance continues its bisection."""
+    two = MAP.replace("CAP", "")
+    three = two.replace("levels = 2;", "levels = 3;")
+    one = os.path.join(d, "three.h5")
+    r = run("run", write(d, "three.cfg", three), "-o", one, "--quiet")
+    total = len(run_names(one)[0])
+    out = os.path.join(d, "refined.h5")
+    r = run("run", write(d, "two.cfg", two), "-o", out, "--quiet")
+    had = computed(r)
+    r = run("run", write(d, "three.cfg", three), "-o", out, "--resume", "--quiet")
+    check(r.returncode == 0 and counts(r)[4] == had and computed(r) == total - had,
+          f"levels 2 -> 3: the {had} earlier points taken by key under their new names, only the "
+          f"{total - had} new ones computed ({r.stdout.strip().splitlines()[-1]})")
+    check(map_group(out, "tb") == map_group(one, "tb") and run_names(out) == run_names(one),
+          "... the map equal to the one computed in one go, the file holding its runs only, in its order")
+    r = run("run", write(d, "two.cfg", two), "-o", out, "--resume", "--quiet")
+    kept = len(run_names(out)[0])
+    check(r.returncode == 0 and computed(r) == 0 and kept == total and "does not use kept" in r.stderr,
+          "back to 2 levels: nothing computed, the finer points it does not use kept and said so: "
+          + r.stderr.strip()[-160:])
+    r = run("run", write(d, "two.cfg", two), "-o", out, "--resume", "--force", "--quiet")
+    check(r.returncode == 0 and computed(r) == 0 and len(run_names(out)[0]) == had and "dropped (--force)" in r.stderr,
+          f"... and with --force dropped: {len(run_names(out)[0])} runs left")
+
+    coarse = ('defaults = { model = { structure = "rigid"; }; impact = { velocity = "3.5 m/s"; };\n'
+              '             output = { sample_interval = "0.01 ms"; }; };\n'
+              'maps = ( { name = "theta"; threshold = { key = "model.max_contact_angle"; from = 0.3; to = 0.9;\n'
+              '           tolerance = 0.0375; }; over = ( { key = "water.depth"; values = ["5 mm", "10 mm"]; } ); } );\n')
+    fine = coarse.replace("0.0375", "0.009375")
+    one = os.path.join(d, "fine.h5")
+    run("run", write(d, "fine.cfg", fine), "-o", one, "--quiet")
+    out = os.path.join(d, "tightened.h5")
+    r = run("run", write(d, "coarse.cfg", coarse), "-o", out, "--quiet")
+    had = computed(r)
+    r = run("run", write(d, "fine.cfg", fine), "-o", out, "--resume", "--quiet")
+    total = len(run_names(one)[0])
+    check(r.returncode == 0 and computed(r) == total - had and map_group(out, "theta") == map_group(one, "theta"),
+          f"a threshold's tolerance made finer: only its {total - had} further steps computed, the threshold that of "
+          "the one computed in one go")
+
+
 def main():
     d = tempfile.mkdtemp(prefix="hs_reuse_")
     try:
         src, _ = edits(d)
         reuse(d, src)
         maps(d)
+        refined(d)
     finally:
         shutil.rmtree(d, ignore_errors=True)
     print(f"{results['passed']} passed, {results['failed']} failed")

@@ -35,9 +35,8 @@ typedef struct hsi_batch_ctx {
 
 /* Opens or creates opt->output + ".partial" as --force/--resume say (with the lock of
  * opt->output held), and declares the runs; a repair made by a resume is described in notice. */
-int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_batch_ctx *ctx,
-                   const hsi_selection *sel, const char *partial, hs_output **o, char *notice, size_t nlen, char *msg,
-                   size_t msglen);
+int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_batch_ctx *ctx, const hsi_selection *sel,
+                   const char *partial, hs_output **o, char *notice, size_t nlen, char *msg, size_t msglen);
 
 /* Whether case c needs computing: 1 (info says how) if --resume finds its run completed in o
  * with c's key (skipped), or the same case's run is taken by key from another run of o (under

@@ -14,6 +14,7 @@
 #include "hydroshell/error.h"
 #include "hydroshell/maps.h"
 #include "maps_impl.h"
+#include "store/store.h"
 
 #ifdef HS_HAVE_MPI
 #include <mpi.h>
@@ -240,10 +241,48 @@ static int eval_map(void *ctx, size_t n, hs_map_point *p)
     return s;
 }
 
-/* Rank 0 writes the map's group; every rank learns how that went. */
+/* Appends text to the study's notice, "; "-separated. */
+static void add_notice(driver *dv, const char *text)
+{
+    char *notice = dv->sum->notice;
+    const size_t used = strlen(notice), len = sizeof dv->sum->notice;
+    if (used + 3 < len) snprintf(notice + used, len - used, "%s%.*s", used ? "; " : "", (int)(len - used - 3), text);
+}
+
+/* After an edit of the map: its earlier points that it took under new names go, those it no
+ * longer has stay unless --force (store.h, hsi_output_prune_map). */
+static int prune(driver *dv)
+{
+    const char **names = calloc(dv->n_rec + 1, sizeof *names);
+    if (names == NULL) return hs_error(dv->msg, dv->msglen, HS_ENOMEM, "out of memory");
+    for (size_t i = 0; i < dv->n_rec; i++) names[i] = dv->rec[i].run;
+    size_t renamed, kept, dropped;
+    const int s = hsi_output_prune_map(dv->partial, dv->m->name, names, dv->n_rec, dv->opt->force, &renamed, &kept,
+                                       &dropped, dv->msg, dv->msglen);
+    free(names);
+    char text[512];
+    if (!s && kept) {
+        snprintf(text, sizeof text,
+                 "map %s: %zu earlier point%s that the edited map does not use kept in the file (--resume --force "
+                 "drops them)",
+                 dv->m->name, kept, kept == 1 ? "" : "s");
+        add_notice(dv, text);
+    }
+    if (!s && dropped) {
+        snprintf(text, sizeof text, "map %s: %zu earlier point%s that the edited map does not use dropped (--force)",
+                 dv->m->name, dropped, dropped == 1 ? "" : "s");
+        add_notice(dv, text);
+    }
+    (void)renamed; /* the same runs under the map's new names: nothing is lost */
+    return s;
+}
+
+/* Rank 0 writes the map's group (and drops what an edit of it left); every rank learns how
+ * that went. */
 static int write_report(driver *dv, const hsi_map_report *rep)
 {
     int s = dv->rank == 0 ? hsi_map_write(dv->partial, rep, dv->msg, dv->msglen) : HS_SUCCESS;
+    if (!s && dv->rank == 0) s = prune(dv);
     share(dv, &s, sizeof s);
     if (s && dv->rank != 0) hs_error(dv->msg, dv->msglen, HS_EINVAL, "the map failed (rank 0 reports why)");
     return s;

@@ -1,6 +1,7 @@
 /* The results file a batch writes: created or reopened, runs declared, marked running and
  * committed from their scratch files (layout in docs/output.md); the config's identity a
  * resume compares; a run's digest; copying a run between files (merge, salvage). */
+#include <ctype.h>
 #include <errno.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
@@ -671,4 +672,87 @@ int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const
     if (!s && o->keys && key[0] && strcmp(text, "completed") == 0 && hsi_keys_add(o->keys, key, to, 0))
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     return s ? hsi_h5_fail(msg, msglen, "cannot copy a run", o->path) : HS_SUCCESS;
+}
+
+/* ---- a map's earlier points ---- */
+
+/* hs_map_point_name and hs_map_threshold_name name a map's runs so (store.h) */
+int hsi_map_point_of(const char *name, const char *map)
+{
+    const size_t n = strlen(map);
+    if (strncmp(name, map, n) != 0 || name[n] != '_') return 0;
+    for (const char *p = name + n; *p;) {
+        if (*p++ != '_' || !isdigit((unsigned char)*p)) return 0;
+        while (isdigit((unsigned char)*p)) p++;
+    }
+    return 1;
+}
+
+/* The key of run `name` under runs if it is completed ("" otherwise). */
+static void completed_key(hid_t runs, const char *name, char key[HS_KEY_LEN])
+{
+    key[0] = '\0';
+    hid_t g = H5Gopen2(runs, name, H5P_DEFAULT);
+    if (g < 0) return;
+    char text[32] = "";
+    hsi_h5_read_attr_str(g, "status", text, sizeof text);
+    if (strcmp(text, "completed") == 0 && H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, HS_KEY_LEN);
+    H5Gclose(g);
+}
+
+int hsi_output_prune_map(const char *path, const char *map, const char *const *names, size_t n, int force,
+                         size_t *renamed, size_t *kept, size_t *dropped, char *msg, size_t msglen)
+{
+    *renamed = *kept = *dropped = 0;
+    /* a handle of the store's own on the file, for the run table's update */
+    hs_output tmp = {.file = -1, .runs = -1};
+    tmp.file = hsi_h5_open(path, 1, msg, msglen);
+    if (tmp.file < 0) return HS_EINVAL;
+    tmp.runs = H5Gopen2(tmp.file, "runs", H5P_DEFAULT);
+    hsi_keys *mine = hsi_keys_alloc(), *held = hsi_keys_alloc();
+    size_t nl = 0;
+    char **links = tmp.runs < 0 ? NULL : hsi_output_links(tmp.runs, H5_INDEX_CRT_ORDER, &nl);
+    int s = mine && held && links ? 0 : -1;
+    for (size_t i = 0; !s && i < n; i++) {
+        char key[HS_KEY_LEN];
+        completed_key(tmp.runs, names[i], key);
+        s = hsi_keys_add(mine, names[i], names[i], 0) || (key[0] && hsi_keys_add(held, key, names[i], 0));
+    }
+    size_t gone = 0;
+    for (size_t i = 0; !s && i < nl; i++) {
+        const char *name = links[i];
+        if (strlen(name) >= HS_NAME_MAX || !hsi_map_point_of(name, map) || hsi_keys_find(mine, name, NULL, NULL))
+            continue;
+        char key[HS_KEY_LEN];
+        completed_key(tmp.runs, name, key);
+        const int taken = key[0] && hsi_keys_find(held, key, NULL, NULL) != NULL;
+        /* an unfinished point of the earlier map holds nothing to keep */
+        char text[32] = "";
+        hid_t g = H5Gopen2(tmp.runs, name, H5P_DEFAULT);
+        if (g >= 0) hsi_h5_read_attr_str(g, "status", text, sizeof text), H5Gclose(g);
+        const int done = strcmp(text, "completed") == 0 || strcmp(text, "failed") == 0;
+        if (!taken && done && !force) {
+            (*kept)++;
+            continue;
+        }
+        errno = 0;
+        if (gone == 0 && hsi_h5_reserve(tmp.file, META_RESERVE)) s = -1;
+        if (!s) s = H5Ldelete(tmp.runs, name, H5P_DEFAULT) < 0;
+        gone++;
+        if (taken)
+            (*renamed)++;
+        else
+            (*dropped)++;
+    }
+    hsi_h5_free_names(links, nl);
+    hsi_keys_free(mine);
+    hsi_keys_free(held);
+    if (!s && gone) {
+        tmp.path = (char *)path;
+        char m2[256];
+        s = hs_output_update_table(&tmp, m2, sizeof m2) != HS_SUCCESS;
+    }
+    if (tmp.runs >= 0) H5Gclose(tmp.runs);
+    if (H5Fclose(tmp.file) < 0) s = -1;
+    return s ? hsi_h5_fail(msg, msglen, "cannot drop a map's earlier points", path) : HS_SUCCESS;
 }

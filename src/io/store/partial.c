@@ -12,14 +12,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <ctype.h>
-
 #include "family.h"
 #include "h5util.h"
 #include "hydroshell/error.h"
 #include "hydroshell/map_spec.h"
 #include "keys.h"
 #include "output_impl.h"
+#include "store.h"
 
 /* A path the batch may create, rename over or replace: absent or a regular file. */
 static int regular_or_absent(const char *path, char *msg, size_t msglen)
@@ -126,23 +125,10 @@ static void restore_tail(const char *src, long long size)
 
 /* ---- a resume with an edited config: the runs reused by key ---- */
 
-/* 1 if name is a run of map `map` (hs_map_point_name, hs_map_threshold_name: the map's name,
- * then "_" and digits, one or more times). */
-static int map_point_of(const char *name, const char *map)
-{
-    const size_t n = strlen(map);
-    if (strncmp(name, map, n) != 0 || name[n] != '_') return 0;
-    for (const char *p = name + n; *p;) {
-        if (*p++ != '_' || !isdigit((unsigned char)*p)) return 0;
-        while (isdigit((unsigned char)*p)) p++;
-    }
-    return 1;
-}
-
 static int in_maps(const hs_study *w, const char *name)
 {
     for (size_t m = 0; m < w->n_maps; m++)
-        if (map_point_of(name, w->maps[m].name)) return 1;
+        if (hsi_map_point_of(name, w->maps[m].name)) return 1;
     return 0;
 }
 

@@ -23,6 +23,17 @@ const char *hsi_output_find_key(hs_output *o, const char *key, const char *not_n
 /* Copies o's completed run `from` as `to` (what o held under `to` replaced). */
 int hsi_output_take_own(hs_output *o, const char *from, const char *to, char *msg, size_t msglen);
 
+/* 1 if `name` is a run of the map called `map` (its name, then "_" and digits, repeated). */
+int hsi_map_point_of(const char *name, const char *map);
+
+/* What a map whose definition changed leaves of its earlier points in the results file at
+ * path, once its group is written: the points `names[0..n)` are the map's; an earlier point of
+ * the map (hsi_map_point_of) outside them whose key one of them holds was taken under its new
+ * name and goes (*renamed counts them); one whose key none holds is a point the edited map no
+ * longer has: kept (*kept) unless force (then dropped, *dropped). The run table follows. */
+int hsi_output_prune_map(const char *path, const char *map, const char *const *names, size_t n, int force,
+                         size_t *renamed, size_t *kept, size_t *dropped, char *msg, size_t msglen);
+
 /* The names of the links of group g in creation order (NULL-terminated, malloc'd; NULL when out
  * of memory or unreadable), freed with hsi_h5_free_names(v, n). */
 char **hsi_output_links(hid_t g, H5_index_t order, size_t *n);
