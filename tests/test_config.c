@@ -183,6 +183,23 @@ static void sweeps(ht *t)
 static void errors(ht *t)
 {
     expect_error(t, "syntax", "defaults = {\n shell = { thickness = ; };\n};\n", 2, "syntax error", NULL);
+    expect_error(t, "an unquoted unit", "defaults = {\n water = { depth = 40 mm; };\n};\n", 2,
+                 "a value with a unit must be a quoted string", "write depth = \"40 mm\";");
+    expect_error(t, "an unquoted unit, no space", "defaults = {\n impact = { velocity = 3.5m/s; };\n};\n", 2,
+                 "quoted string", "write velocity = \"3.5 m/s\";");
+    expect_error(t, "an unquoted unit in a list", "defaults = { output = {\n probe_angles = [0 deg, 10 deg]; }; };\n",
+                 2, "quoted string", "write \"0 deg\"");
+    expect_error(t, "a 64-bit integer is no unit", "defaults = {\n model = { modes = 5L x; };\n};\n", 2, "syntax error",
+                 NULL);
+    expect_error(t, "a sweep over a key without its section",
+                 "sweeps = ( { name = \"s\";\n vary = \"thickness\"; values = [\"3 mm\"]; } );\n", 2,
+                 "a sweep varies a full key", "did you mean 'shell.thickness'?");
+    expect_error(t, "a sweep over a key two sections have",
+                 "sweeps = ( { name = \"s\";\n vary = \"density\"; values = [1000]; } );\n", 2,
+                 "'shell.density' or 'water.density'", NULL);
+    expect_error(t, "a sweep axis of a misspelt key without its section",
+                 "sweeps = ( { name = \"s\";\n vary = ( { key = \"velocty\"; values = [\"2 m/s\"]; } ); } );\n", 2,
+                 "velocty", "did you mean 'impact.velocity'");
     expect_error(t, "unknown key with suggestion", "defaults = {\n  shell = {\n    thicknes = \"1 mm\";\n  };\n};\n", 3,
                  "shell.thicknes", "did you mean 'shell.thickness'");
     expect_error(t, "key in the wrong section", "defaults = {\n  shell = { depth = \"1 mm\"; };\n};\n", 2,
@@ -247,6 +264,63 @@ static void errors(ht *t)
     const int st = hs_study_load("/nonexistent/dir/x.cfg", &s, msg, sizeof msg);
     ht_check(t, st == HS_EINVAL && s == NULL && strstr(msg, "/nonexistent/dir/x.cfg") && strstr(msg, "No such file"),
              "a missing config file: %s", msg);
+}
+
+/* Lines of the study's warnings that hold fragment. */
+static int warned(const hs_study *s, const char *fragment)
+{
+    int n = 0;
+    for (const char *p = s && s->warnings ? s->warnings : ""; (p = strstr(p, fragment)) != NULL; p++) n++;
+    return n;
+}
+
+static int lines_of(const char *text)
+{
+    int n = 0;
+    for (const char *p = text ? text : ""; *p; p++) n += *p == '\n';
+    return n;
+}
+
+/* A bare number for a key with a unit is read in SI and warned of, once per setting, at its
+ * line (an included file's own); none for a zero, a pure number or a quoted value; a config
+ * with many gets the first 20 and a line saying so. */
+static void bare_numbers(ht *t)
+{
+    char msg[1024] = "";
+    write_cfg("bare.inc", "\nimpact = { velocity = 2; };\n");
+    hs_study *s = load("defaults = {\n  shell = { thickness = 0.004; poisson_ratio = 0.3; };\n"
+                       "  solver = { max_step = 0; rtol = 1e-6; };\n  @include \"bare.inc\"\n};\n"
+                       "sweeps = ( { name = \"d\"; vary = \"water.depth\";\n  values = (0.02, \"30 mm\"); } );\n",
+                       msg, sizeof msg);
+    ht_check(t, s && s->n == 2 && s->cases[0].params.thickness == 0.004 && s->cases[0].params.depth == 0.02,
+             "bare numbers are read in SI: %s", msg);
+    ht_check(t, warned(s, ":2: shell.thickness = 0.004 is a bare number: read as 0.004 m (SI)") == 1,
+             "the thickness warned of once, at its line: %s", s ? s->warnings : msg);
+    ht_check(t, warned(s, "bare.inc:2: impact.velocity = 2 is a bare number: read as 2 m/s") == 1,
+             "in an @include: that file's line");
+    ht_check(t, warned(s, ":7: water.depth = 0.02") == 1, "a sweep's bare value: at its line");
+    ht_check(t,
+             s && lines_of(s->warnings) == 3 && !warned(s, "max_step") && !warned(s, "rtol") && !warned(s, "poisson"),
+             "nothing for a zero, a pure number or a quoted value: %s", s ? s->warnings : "");
+    hs_study_free(s);
+    s = load("sweeps = ( { name = \"h\"; vary = \"shell.thickness\"; values = [\"3 mm\", \"4 mm\"];\n"
+             "  water = { depth = 0.03; }; } );\n",
+             msg, sizeof msg);
+    ht_check(t, s && s->n == 2 && warned(s, "water.depth") == 1, "a setting that two runs apply: one warning (%s)",
+             s ? s->warnings : msg);
+    hs_study_free(s);
+    char text[4096] = "sweeps = ( { name = \"a\"; vary = \"shell.thickness\"; values = [";
+    for (int i = 0; i < 30; i++)
+        snprintf(text + strlen(text), sizeof text - strlen(text), "%s0.00%d", i ? "," : "", i % 5 + 1);
+    strcat(text, "]; } );\n");
+    s = load(text, msg, sizeof msg);
+    ht_check(t, s && lines_of(s->warnings) == 21 && warned(s, "(further warnings left out)") == 1,
+             "30 bare values: 20 warnings and a line saying more were left out (%d lines)",
+             s ? lines_of(s->warnings) : -1);
+    hs_study_free(s);
+    s = load("defaults = { shell = { thickness = \"4 mm\"; }; };\n", msg, sizeof msg);
+    ht_check(t, s && s->warnings == NULL, "quoted values: no warnings");
+    hs_study_free(s);
 }
 
 /* What a hostile or careless user writes, each once accepted and misread or failing only at
@@ -376,6 +450,7 @@ int main(int argc, char **argv)
     layering(&t);
     sweeps(&t);
     errors(&t);
+    bare_numbers(&t);
     hostile(&t);
     if (argc > 1) documented(&t, argv[1]);
     char cmd[128];

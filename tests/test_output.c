@@ -526,8 +526,10 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     hs_batch_options b7 = {.output = "/nonexistent/dir/out.h5"};
     msg[0] = '\0';
     s = hs_batch_run(st, &b7, &sum, msg, sizeof msg);
-    ht_check(t, s == HS_EINVAL && strstr(msg, "/nonexistent/dir/out.h5") && strstr(msg, "No such file"),
-             "unwritable output: %s", msg);
+    ht_check(t,
+             s == HS_EINVAL && strstr(msg, "/nonexistent/dir/out.h5") &&
+                 strstr(msg, "the folder /nonexistent/dir does not exist"),
+             "an output in a missing folder names the folder: %s", msg);
     hs_batch_summary_free(&sum);
 }
 

@@ -69,6 +69,9 @@ typedef struct hs_study {
     hs_case *cases; /* in expansion order: `runs` as written, then each sweep's product */
     size_t n_maps;
     struct hs_map_spec *maps; /* the `maps`, in order (maps.h): their runs are made as they go */
+    /* What the reader accepted but may not be what was meant ("file:line: ...", one a line,
+     * each setting once; NULL: none): a bare number for a key with a unit, read in SI. */
+    char *warnings;
 } hs_study;
 
 /* Reads and validates path. On error *out is NULL and msg holds "file:line: message" (or

@@ -126,6 +126,20 @@ static int read_axis(hsi_reader *r, axis *a, const config_setting_t *g, const ch
     memset(a, 0, sizeof *a);
     a->where = where;
     a->key = hsi_key_find(keypath);
+    if (a->key == NULL && strchr(keypath, '.') == NULL) {
+        /* a key's name without its section: every key of that name (density is two) */
+        char list[256] = "";
+        size_t nk, found = 0;
+        const hsi_key *keys = hsi_keys(&nk);
+        for (size_t k = 0; k < nk; k++)
+            if (strcmp(strchr(keys[k].path, '.') + 1, keypath) == 0) {
+                const size_t at = strlen(list);
+                snprintf(list + at, sizeof list - at, "%s'%s'", found++ ? " or " : "", keys[k].path);
+            }
+        if (found)
+            return hsi_config_fail(r, where, "unknown key '%s': a sweep varies a full key (did you mean %s?)", keypath,
+                                   list);
+    }
     if (a->key == NULL) return hsi_config_unknown_key(r, where, keypath);
     if (a->key->type == HSI_KEY_REAL_LIST || a->key->type == HSI_KEY_BOOL || a->key->batch_only)
         return hsi_config_fail(r, where, "%s cannot be swept", keypath);
@@ -275,6 +289,56 @@ static void stem_name(const char *path, char *out, size_t len)
     if (j == 0) snprintf(out, len, "run");
 }
 
+/* An unquoted quantity on line l ("depth = 40 mm;", "values = [3 mm, 4 mm]"): libconfig reads
+ * the number and stops at the unit with a bare "syntax error". 1 with the quantity (and the
+ * name it is given to, or "") found, outside strings. */
+static int unquoted_unit(const char *l, char *quantity, size_t qlen, char *name, size_t nlen)
+{
+    char last_name[128] = "";
+    for (const char *p = l; *p; p++) {
+        if (*p == '"') {
+            for (p++; *p && *p != '"'; p++)
+                if (*p == '\\' && p[1]) p++;
+            if (!*p) break;
+            continue;
+        }
+        if (*p == '#' || (p[0] == '/' && (p[1] == '/' || p[1] == '*'))) break;
+        if (isalpha((unsigned char)*p) && (p == l || !(isalnum((unsigned char)p[-1]) || p[-1] == '_'))) {
+            size_t n = 0;
+            while (isalnum((unsigned char)p[n]) || p[n] == '_' || p[n] == '-') n++;
+            if (n < sizeof last_name) snprintf(last_name, sizeof last_name, "%.*s", (int)n, p);
+            p += n - 1;
+            continue;
+        }
+        if (!(*p == '=' || *p == ':' || *p == '[' || *p == '(' || *p == ',')) continue;
+        const char *q = p + 1;
+        while (*q == ' ' || *q == '\t') q++;
+        const char *num = q;
+        if (*q == '+' || *q == '-') q++;
+        const char *digits = q;
+        while (isdigit((unsigned char)*q) || *q == '.') q++;
+        if (q == digits) continue;
+        if ((*q == 'e' || *q == 'E') &&
+            (isdigit((unsigned char)q[1]) || ((q[1] == '-' || q[1] == '+') && isdigit((unsigned char)q[2])))) {
+            q += 2;
+            while (isdigit((unsigned char)*q)) q++;
+        }
+        const char *num_end = q;
+        while (*q == ' ' || *q == '\t') q++;
+        /* 5L is libconfig's 64-bit integer, 0x1F its hexadecimal */
+        if (!(isalpha((unsigned char)*q) || *q == '%') || ((*q == 'L') && !isalnum((unsigned char)q[1])) ||
+            (*q == 'x' && num_end == digits + 1 && *digits == '0'))
+            continue;
+        const char *unit = q;
+        while (*q && *q != ';' && *q != ',' && *q != ']' && *q != ')' && *q != '}' && *q != '#') q++;
+        while (q > unit && (q[-1] == ' ' || q[-1] == '\t')) q--;
+        snprintf(quantity, qlen, "%.*s %.*s", (int)(num_end - num), num, (int)(q - unit), unit);
+        snprintf(name, nlen, "%s", *p == '=' || *p == ':' ? last_name : "");
+        return 1;
+    }
+    return 0;
+}
+
 /* libconfig's message for a syntax error, with the key named where libconfig names none. */
 static int syntax_error(hsi_reader *r)
 {
@@ -282,6 +346,20 @@ static int syntax_error(hsi_reader *r)
     unsigned line;
     hsi_expanded_where(&r->exp, (unsigned)config_error_line(&r->cfg), &file, &line);
     const char *text = config_error_text(&r->cfg);
+    /* an unquoted unit after a quoted value in a list is a mismatched type to libconfig */
+    if (text && (strcmp(text, "syntax error") == 0 || strcmp(text, "mismatched element type in array") == 0)) {
+        char l[512], quantity[160], name[128];
+        hsi_expanded_line(&r->exp, (unsigned)config_error_line(&r->cfg), l, sizeof l);
+        if (unquoted_unit(l, quantity, sizeof quantity, name, sizeof name)) {
+            if (name[0])
+                return hs_error(r->msg, r->msglen, HS_EINVAL,
+                                "%s:%u: syntax error: a value with a unit must be a quoted string: write %s = \"%s\";",
+                                file, line, name, quantity);
+            return hs_error(r->msg, r->msglen, HS_EINVAL,
+                            "%s:%u: syntax error: a value with a unit must be a quoted string: write \"%s\"", file,
+                            line, quantity);
+        }
+    }
     if (text && strcmp(text, "duplicate setting name") == 0) {
         /* the last name set on that line is the one given twice in its group */
         char l[512], name[128] = "";
@@ -418,6 +496,8 @@ int hsi_study_load_units(const char *path, hs_units *units, hs_study **out, char
     int s = load(&r, st, &t);
     config_destroy(&r.cfg);
     hsi_expanded_free(&r.exp);
+    free(r.warned);
+    st->warnings = r.warnings;
     free(t.slot);
     t.slot = NULL;
     if (s) {

@@ -42,6 +42,74 @@ int hsi_config_fail(hsi_reader *r, const config_setting_t *s, const char *fmt, .
     return hs_error(r->msg, r->msglen, HS_EINVAL, "%s: %s", file, text);
 }
 
+/* Past this many, a warning more is one line more the user scrolls past. */
+#define WARNINGS_MAX 20
+
+static void append_warning(hsi_reader *r, const char *line)
+{
+    const size_t n = strlen(line);
+    char *w = realloc(r->warnings, r->warnings_len + n + 2);
+    if (w == NULL) return; /* a warning lost to a full memory is no error of the config */
+    memcpy(w + r->warnings_len, line, n);
+    w[r->warnings_len + n] = '\n';
+    w[r->warnings_len + n + 1] = '\0';
+    r->warnings = w;
+    r->warnings_len += n + 1;
+}
+
+void hsi_config_warn(hsi_reader *r, const config_setting_t *s, const char *fmt, ...)
+{
+    for (size_t i = 0; i < r->n_warned; i++)
+        if (r->warned[i] == s) return;
+    if (r->n_warned == r->warned_cap) {
+        const size_t cap = r->warned_cap ? 2 * r->warned_cap : 8;
+        const config_setting_t **w = realloc(r->warned, cap * sizeof *w);
+        if (w == NULL) return;
+        r->warned = w, r->warned_cap = cap;
+    }
+    r->warned[r->n_warned++] = s;
+    if (r->n_warned > WARNINGS_MAX + 1) return;
+    if (r->n_warned == WARNINGS_MAX + 1) {
+        append_warning(r, "(further warnings left out)");
+        return;
+    }
+    char text[768], line_text[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    const char *file;
+    unsigned line;
+    where(r, s, &file, &line);
+    if (line > 0)
+        snprintf(line_text, sizeof line_text, "%s:%u: %s", file, line, text);
+    else
+        snprintf(line_text, sizeof line_text, "%s: %s", file, text);
+    append_warning(r, line_text);
+}
+
+/* A bare number for a key with a unit is read in SI, which for a thickness or a time is rarely
+ * what was meant (5 is 5 m, not 5 mm): accepted, with a warning. Zero is the same in every
+ * unit, and a pure number has none. */
+static void warn_bare(hsi_reader *r, const hsi_key *k, const config_setting_t *s, double v)
+{
+    if (strcmp(k->unit, "1") == 0 || v == 0.0) return;
+    static const struct {
+        const char *si, *meant;
+    } likely[] = {{"m", "mm"}, {"s", "ms"}, {"rad", "deg"}, {"Pa", "MPa"}};
+    const char *meant = NULL;
+    for (size_t i = 0; i < sizeof likely / sizeof likely[0]; i++)
+        if (strcmp(k->unit, likely[i].si) == 0) meant = likely[i].meant;
+    if (meant)
+        hsi_config_warn(r, s,
+                        "%s = %g is a bare number: read as %g %s (SI); write \"%g %s\" if %s was meant, or "
+                        "\"%g %s\" to say so",
+                        k->path, v, v, k->unit, v, meant, meant, v, k->unit);
+    else
+        hsi_config_warn(r, s, "%s = %g is a bare number: read as %g %s (SI); write \"%g %s\" to say so", k->path, v, v,
+                        k->unit, v, k->unit);
+}
+
 static int key_index(const hsi_key *k)
 {
     size_t n;
@@ -89,6 +157,7 @@ int hsi_config_real(hsi_reader *r, const hsi_key *k, const config_setting_t *s, 
     if (is_number(s)) {
         *v = config_setting_get_float(s);
         if (config_setting_type(s) != CONFIG_TYPE_FLOAT) *v = (double)config_setting_get_int64(s);
+        warn_bare(r, k, s, *v);
     } else if (config_setting_type(s) == CONFIG_TYPE_STRING) {
         char m[384];
         if (hs_units_parse(r->units, config_setting_get_string(s), k->unit, v, m, sizeof m))

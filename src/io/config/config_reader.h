@@ -22,6 +22,11 @@ struct hsi_reader {
     hsi_expanded exp; /* the text libconfig parses, and where each of its lines came from */
     char *msg;
     size_t msglen;
+    /* the warnings so far (hs_study.warnings: malloc'd, one a line), and the settings they
+     * name, each warned of once however many runs apply it */
+    char *warnings;
+    size_t warnings_len, n_warned, warned_cap;
+    const config_setting_t **warned;
 };
 
 /* A case being assembled, with where each key was last set (line 0: never) and in which order
@@ -40,6 +45,13 @@ extern const char *const hsi_config_sections[];
 
 /* HS_EINVAL with "file:line: message" for setting s (its file, or the config's). */
 int hsi_config_fail(hsi_reader *r, const config_setting_t *s, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* A warning "file:line: message" for setting s, once per setting (the first ones: a config
+ * that gets many says so and stops adding). */
+void hsi_config_warn(hsi_reader *r, const config_setting_t *s, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif

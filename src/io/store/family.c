@@ -44,6 +44,14 @@ int hsi_lock_take(const char *out, hsi_lock **lock, char *msg, size_t msglen)
         if (fd < 0) {
             const int e = errno;
             free(path);
+            /* the usual cause: a folder of the -o path not made yet, which the user should hear
+             * of rather than of a lock file */
+            if (e == ENOENT) {
+                const char *slash = strrchr(out, '/');
+                if (slash && slash != out)
+                    return hs_error(msg, msglen, HS_EINVAL, "%s: cannot write there: the folder %.*s does not exist",
+                                    out, (int)(slash - out), out);
+            }
             return hs_error(msg, msglen, HS_EINVAL, "%s: cannot create the lock file %s.lock: %s", out, out,
                             strerror(e));
         }

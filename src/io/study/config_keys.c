@@ -2,6 +2,7 @@
 
 #include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "suggest.h"
@@ -185,6 +186,12 @@ const char *hs_config_suggest(const char *key)
         if (dot && kd && strcmp(dot, kd) == 0 && d > 2) d = 2;
         /* and so is a truncated name ("shell.thick") */
         if (strlen(key) > 4 && strncmp(keys[i].path, key, strlen(key)) == 0 && d > 1) d = 1;
+        /* and a name without its section ("thickness", or misspelt, "thicknes"): one edit more
+         * than the name's own */
+        if (dot == NULL && kd) {
+            const size_t dn = hsi_edit_distance(key, kd + 1);
+            if (dn != SIZE_MAX && dn + 1 < d) d = dn + 1;
+        }
         hsi_suggest_offer_at(&sg, keys[i].path, d);
     }
     return sg.best;

@@ -39,6 +39,7 @@ void hs_study_free(hs_study *s)
     free(s->path);
     free(s->text);
     free(s->output_file);
+    free(s->warnings);
     free(s->cases);
     free(s->maps);
     for (size_t i = 0; i < s->n_includes; i++) {
