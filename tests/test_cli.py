@@ -435,16 +435,155 @@ def series_off(d):
           "output.series = \"no\" is refused at its line: " + r.stderr.strip())
 
 
+def new_user(d):
+    """The messages a new user meets: an unquoted unit names its line and the quoting; a run
+    into a missing folder or onto an existing output prints the error alone, no summary; a bare
+    number for a key with a unit is read in SI with a warning naming file, line and key (none for
+    a pure number, a zero or a quoted value), once however many runs apply it; a sweep over a
+    key without its section gets the full key."""
+    cfg = write(d, "user/unquoted.cfg", 'defaults = {\n  water = { depth = 40 mm; };\n};\n')
+    r = run("check", cfg)
+    check(r.returncode == 1 and f"{cfg}:2:" in r.stderr and "quoted string" in r.stderr and
+          'depth = "40 mm";' in r.stderr, "an unquoted unit: file:line, quote it: " + r.stderr.strip())
+    cfg = write(d, "user/unquoted_list.cfg", 'sweeps = ( { name = "s"; vary = "water.depth";\n'
+                '  values = [3 mm, 4mm]; } );\n')
+    r = run("check", cfg)
+    check(r.returncode == 1 and f"{cfg}:2:" in r.stderr and 'write "3 mm"' in r.stderr,
+          "an unquoted unit in a list: " + r.stderr.strip())
+    cfg = write(d, "user/unquoted_mixed.cfg", 'sweeps = ( { name = "s"; vary = "water.depth";\n'
+                '  values = ["3 mm", 4 mm]; } );\n')
+    r = run("check", cfg)
+    check(r.returncode == 1 and f"{cfg}:2:" in r.stderr and '"4 mm"' in r.stderr,
+          "an unquoted unit after a quoted one: " + r.stderr.strip())
+    cfg = write(d, "user/small.cfg", SMALL)
+    r = run("run", cfg, "-o", os.path.join(d, "user", "nosuchdir", "out.h5"))
+    check(r.returncode == 1 and r.stdout == "" and "nosuchdir does not exist" in r.stderr
+          and "lock" not in r.stderr, "a missing folder: named, and no summary: " + r.stderr.strip())
+    out = os.path.join(d, "user", "small.h5")
+    r = run("run", cfg, "-o", out, "--quiet")
+    check(r.returncode == 0, "the small study runs")
+    r = run("run", cfg, "-o", out)
+    check(r.returncode == 1 and r.stdout == "" and "exists" in r.stderr,
+          "a run refused on an existing output prints the error alone: " + repr(r.stdout[:80]))
+    bare = write(d, "user/bare.cfg", SMALL.replace("model = { modes = 6; };",
+                                                   "model = { modes = 6; };\n shell = { thickness = 0.004; poisson_ratio = 0.3; };\n"
+                                                   " water = { density = \"1000 kg/m3\"; };", 1).replace("solver = {", "solver = { max_step = 0;", 1)
+                 .replace('impact = { velocity = "2 m/s"; }', "impact = { velocity = 2; }"))
+    r = run("check", bare)
+    warn = [l for l in r.stderr.splitlines() if "warning" in l]
+    check(any(f"{bare}:3:" in l and "shell.thickness" in l and "bare number: read as 0.004 m (SI)" in l and '"0.004 mm"' in l
+              for l in warn) and any(f"{bare}:6:" in l and "impact.velocity" in l and "2 m/s" in l for l in warn)
+          and len(warn) == 2 and r.returncode == 0,
+          "check warns of each bare number with a unit at its line, not of a zero or a pure number: " + str(warn))
+    bare = write(d, "user/bare2.cfg", 'defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; };\n'
+                 '  shell = { thickness = 0.005; poisson_ratio = 0.3; }; };\n'
+                 'sweeps = ( { name = "v"; vary = "impact.velocity"; values = ["2 m/s", "3 m/s", "4 m/s"]; } );\n')
+    r = run("run", bare, "-o", os.path.join(d, "user", "bare2.h5"), "--quiet")
+    warn = [l for l in r.stderr.splitlines() if "warning" in l]
+    check(r.returncode == 0 and len(warn) == 1 and f"{bare}:2:" in warn[0] and "shell.thickness" in warn[0]
+          and "read as 0.005 m" in warn[0], "run warns once of a bare number a sweep applies to 3 runs; none for a "
+          "pure number: " + str(warn))
+    with h5py.File(os.path.join(d, "user", "bare2.h5"), "r") as f:
+        check(f["runs/v_000/parameters/thickness"][()] == 0.005, "the bare number is read in SI (0.005 m)")
+    r = run("check", cfg)
+    check(r.returncode == 0 and "warning" not in r.stderr, "quoted values: no warning " + r.stderr.strip())
+    sweep = write(d, "user/vary.cfg", 'sweeps = ( { name = "s";\n  vary = "thickness"; values = ["3 mm"]; } );\n')
+    r = run("check", sweep)
+    check(r.returncode == 1 and f"{sweep}:2:" in r.stderr and "'shell.thickness'" in r.stderr,
+          "vary = \"thickness\": did you mean shell.thickness: " + r.stderr.strip())
+    sweep = write(d, "user/vary2.cfg", 'sweeps = ( { name = "s";\n  vary = "density"; values = [1000]; } );\n')
+    r = run("check", sweep)
+    check(r.returncode == 1 and "'shell.density' or 'water.density'" in r.stderr,
+          "vary = \"density\": both full keys offered: " + r.stderr.strip())
+    sweep = write(d, "user/vary3.cfg", 'sweeps = ( { name = "s";\n  vary = "thicknes"; values = ["3 mm"]; } );\n')
+    r = run("check", sweep)
+    check(r.returncode == 1 and "did you mean 'shell.thickness'" in r.stderr,
+          "vary = \"thicknes\": did you mean shell.thickness: " + r.stderr.strip())
+    r = run("check", cfg)
+    header = r.stdout.splitlines()[1].split() if r.returncode == 0 else []
+    row = r.stdout.splitlines()[2].split() if r.returncode == 0 else []
+    check("flow" in header and len(row) == len(header) + 1 and row[header.index("flow")] == "thin_layer",
+          "check shows each run's flow: " + " ".join(row))
+
+
+def info_formats(d):
+    """info --format csv and json: one row (object) a run with its status, outcome, parameters
+    as stored under /runs/<name>/parameters (mm, m/s), integrator, key and peak inner strain per
+    probe in microstrain, equal to the file's peaks; a failed run's peaks left empty (null), and
+    shown as "-" by the table, which also has the flow, h0, h' and V columns; a bad format is
+    refused."""
+    import csv
+    import io
+    import json
+    cfg = write(d, "fmt/f.cfg", FAILING.replace("runs = (", 'runs = ( { name = "w"; model = { flow = "wagner"; }; '
+                                                 'water = { depth = "30 mm"; }; impact = { velocity = "2 m/s"; }; },', 1))
+    out = os.path.join(d, "fmt", "f.h5")
+    r = run("run", cfg, "-o", out, "--quiet")
+    check(r.returncode == 3, "the study with a failed run runs (exit 3)")
+    rc = run("info", out, "--format", "csv")
+    rj = run("info", out, "--format=json")
+    rt = run("info", out, "--format", "table")
+    rows = list(csv.DictReader(io.StringIO(rc.stdout))) if rc.returncode == 0 else []
+    try:
+        objs = json.loads(rj.stdout)
+    except ValueError:
+        objs = []
+    check(rc.returncode == 0 and len(rows) == 3 and rj.returncode == 0 and len(objs) == 3,
+          f"csv parses to 3 rows, json to 3 objects: exit {rc.returncode}, {rj.returncode}")
+    cols = ["name", "status", "regime", "end_event", "end_time_ms", "flow", "material", "thickness_mm", "radius_mm",
+            "depth_mm", "velocity", "modes", "integrator", "key"]
+    check(rows and list(rows[0])[:len(cols)] == cols and list(objs[0])[:len(cols)] == cols,
+          "the columns, in order: " + ",".join(list(rows[0]) if rows else []))
+    ok = len(rows) == 3
+    with h5py.File(out, "r") as f:
+        for row, obj in zip(rows, objs):
+            g = f["runs"][row["name"]]
+            p = g["parameters"]
+            want = {"status": g.attrs["status"], "regime": g.attrs["regime"], "end_event": g.attrs["end_event"],
+                    "flow": p.attrs["flow"], "material": p.attrs["material"],
+                    "integrator": g["solver"].attrs["integrator"], "key": g.attrs.get("key", "")}
+            nums = {"end_time_ms": g.attrs["end_time"] * 1e3, "thickness_mm": p["thickness"][()] * 1e3,
+                    "radius_mm": p["radius"][()] * 1e3, "depth_mm": p["depth"][()] * 1e3,
+                    "velocity": p["velocity"][()], "modes": p["modes"][()]}
+            angles = g["peaks/probe_angle"][()]
+            hi, lo = g["peaks/strain_inner_max"][()], g["peaks/strain_inner_min"][()]
+            for a, x, y in zip(angles, hi, lo):
+                nums[f"peak_inner_{a:g}deg"] = (y if abs(y) > abs(x) else x) * 1e6
+            for k, v in want.items():
+                v = v.decode() if isinstance(v, bytes) else v
+                ok = ok and row[k] == v and obj[k] == v
+            for k, v in nums.items():
+                if k.startswith("peak") and want["status"] != "completed":
+                    ok = ok and row[k] == "" and obj[k] is None
+                else:
+                    ok = ok and abs(float(row[k]) - v) <= 1e-12 * abs(v) and abs(obj[k] - v) <= 1e-12 * abs(v)
+            if not ok:
+                print("  differs:", row["name"], row, want, nums)
+                break
+    check(ok, "every field equals the file's: parameters, outcome, key, peaks (empty for the failed run)")
+    check([o["flow"] for o in objs] == ["wagner", "thin_layer", "thin_layer"] and objs[0]["depth_mm"] == 30 and
+          objs[0]["velocity"] == 2 and all(o["key"].startswith("fnv1a64:") for o in objs),
+          "the Wagner run's flow, h' and V; every run's key")
+    lines = {l.split()[0]: l.split() for l in rt.stdout.splitlines()[1:4]}
+    head = rt.stdout.splitlines()[0] if rt.stdout else ""
+    check(all(h in head for h in ("flow", "h0[mm]", "h'[mm]", "V[m/s]")) and lines.get("w", [])[5:9] ==
+          ["wagner", "5.1", "30", "2"] and all(x.endswith(":-") for x in lines.get("bad", [])[9:]) and
+          len(lines.get("bad", [])) > 9 and not any(x.endswith(":-") for x in lines.get("ok", [])),
+          "the table: flow, h0, h', V; a failed run's peaks '-': " + str(lines.get("bad")))
+    r = run("info", out, "--format", "xml")
+    check(r.returncode == 2 and "table, csv or json" in r.stderr, "--format xml refused: " + r.stderr.strip())
+    r = run("info", "--help")
+    check(r.returncode == 0 and "--format" in r.stdout, "info --help names --format")
+
+
 def main():
-    shipped_configs()
+    # HS_TEST_ONLY=name,name runs only those groups (for a quick check of one change)
+    only = [x for x in os.environ.get("HS_TEST_ONLY", "").split(",") if x]
     with tempfile.TemporaryDirectory() as d:
-        series_off(d)
-        basics(d)
-        compression(d)
-        cut_in_flush(d)
-        wild_reference(d)
-        rigid_report(d)
-        crashes(d)
+        for group in (shipped_configs, series_off, basics, new_user, info_formats, compression, cut_in_flush,
+                      wild_reference, rigid_report, crashes):
+            if not only or group.__name__ in only:
+                group() if group is shipped_configs else group(d)
     print(f"cli: {results['passed']} passed, {results['failed']} failed")
     return 1 if results["failed"] else 0
 

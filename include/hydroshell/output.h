@@ -140,6 +140,12 @@ typedef struct hs_results_run {
     int n_probes;                      /* 0: no strain series (rigid, pending) */
     double probe_angle[HS_PROBES_MAX]; /* [degree] */
     double peak_inner[HS_PROBES_MAX];  /* the inner strain of largest magnitude at each probe [1] */
+    /* From its parameters and solver groups (written when the run is stored): "" and NaN (modes
+     * -1) where absent, as for a pending run. */
+    char material[32], flow[32], structure[32], integrator[32];
+    double thickness, radius, depth, velocity; /* [m], [m/s] */
+    long modes;
+    char key[HS_KEY_LEN]; /* the run's key attribute; "" if absent (a file from before keys) */
 } hs_results_run;
 
 /* Opens a results file read-only: its provenance, /config, /run_table and the list of /runs.

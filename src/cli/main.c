@@ -47,15 +47,25 @@ static const struct command_help {
      "K processes; the file is the same as a serial run's. The config's maps\n"
      "(thresholds, adaptive maps) run after its runs, level by level. SIGINT or\n"
      "SIGTERM stops the current run within one step (exit 130; continue with --resume)."},
-    {"check", "check FILE", "validate FILE and print the expanded run table and the maps; computes nothing"},
+    {"check", "check FILE",
+     "validate FILE and print the expanded run table (material, h0, h', V, modes,\n"
+     "structure, flow, integrator and its tolerance or step) and the maps;\n"
+     "computes nothing. A bare number for a key with a unit (thickness = 5) is\n"
+     "read in SI (5 m): check and run warn of it, naming its file, line and key"},
     {"merge", "merge OUT SHARD... [--force]",
      "combine the shard files of one batch into OUT (a new file, renamed over OUT\n"
      "when whole; never one of the shards). Every run is verified first: a damaged\n"
      "one stops the merge, naming it"},
-    {"info", "info OUT",
-     "table of the runs in results file OUT: status, regime, end event, peak inner\n"
-     "strain at each probe; every run verified (exit 1 if one is damaged); the\n"
-     "thresholds and maps"},
+    {"info", "info OUT [--format table|csv|json]",
+     "table of the runs in results file OUT: status, regime, end event, flow, h0, h',\n"
+     "V, peak inner strain at each probe (completed runs only; \"-\" for the others);\n"
+     "every run verified (exit 1 if one is damaged); the thresholds and maps.\n"
+     "--format csv   one row a run, with a header: name, status, regime, end_event,\n"
+     "               end_time_ms, flow, material, thickness_mm, radius_mm, depth_mm,\n"
+     "               velocity (m/s), modes, integrator, key, then peak_inner_<A>deg\n"
+     "               (microstrain) for each probe angle A; empty where none\n"
+     "--format json  the same as a JSON array of objects (null where none)\n"
+     "The maps are printed with the table only (docs/output.md, \"hydroshell info\")"},
     {"salvage", "salvage DAMAGED OUT [--force]",
      "copy every readable completed run of a damaged results file into the new\n"
      "file OUT, the others declared pending: `run FILE -o OUT --resume` then\n"
@@ -150,6 +160,17 @@ static void describe_solver(const hs_case *c, char *integ, size_t ilen, char *to
     }
 }
 
+/* What the config reader accepted but a user may not have meant (hs_study.warnings). */
+static void print_warnings(const hs_study *st)
+{
+    for (const char *p = st->warnings; p && *p;) {
+        const char *nl = strchr(p, '\n');
+        const int n = nl ? (int)(nl - p) : (int)strlen(p);
+        fprintf(stderr, "hydroshell: warning: %.*s\n", n, p);
+        p += n + (nl != NULL);
+    }
+}
+
 static int cmd_check(const char *path)
 {
     hs_study *st;
@@ -158,16 +179,17 @@ static int cmd_check(const char *path)
         fprintf(stderr, "hydroshell: %s\n", msg);
         return EXIT_ERROR;
     }
+    print_warnings(st);
     printf("%s: %zu run%s\n", path, st->n, st->n == 1 ? "" : "s");
-    printf("%-20s %-9s %8s %8s %8s %6s %-7s %-17s %s\n", "run", "material", "h0[mm]", "h'[mm]", "V[m/s]", "modes",
-           "struct", "integrator", "tolerance/step");
+    printf("%-20s %-9s %8s %8s %8s %6s %-7s %-10s %-17s %s\n", "run", "material", "h0[mm]", "h'[mm]", "V[m/s]", "modes",
+           "struct", "flow", "integrator", "tolerance/step");
     for (size_t i = 0; i < st->n; i++) {
         const hs_case *c = &st->cases[i];
         char integ[48], tol[64];
         describe_solver(c, integ, sizeof integ, tol, sizeof tol);
-        printf("%-20s %-9s %8.4g %8.4g %8.4g %6d %-7s %-17s %s\n", c->name, c->material, c->params.thickness * 1e3,
-               c->params.depth * 1e3, c->params.velocity, c->params.modes, hs_structure_name(c->model.structure), integ,
-               tol);
+        printf("%-20s %-9s %8.4g %8.4g %8.4g %6d %-7s %-10s %-17s %s\n", c->name, c->material,
+               c->params.thickness * 1e3, c->params.depth * 1e3, c->params.velocity, c->params.modes,
+               hs_structure_name(c->model.structure), hs_flow_model_name(c->model.flow), integ, tol);
     }
     /* what a run will not record: snapshot times after its end time (the others, before it,
      * are refused by the reader) */
@@ -321,6 +343,13 @@ static void catch_signals(void)
 /* The summary table on stdout, and the exit status. */
 static int report(const hs_batch_summary *sum, const char *out, int status, const char *msg)
 {
+    if (status && sum->n == 0) {
+        /* refused before any run (an existing output, a missing folder, another process on it):
+         * a table of nothing would read as a batch that ran */
+        if (sum->notice[0]) fprintf(stderr, "hydroshell: note: %s\n", sum->notice);
+        fprintf(stderr, "hydroshell: %s\n", msg[0] ? msg : hs_strerror(status));
+        return EXIT_ERROR;
+    }
     printf("%-20s %-12s %-15s %-16s %12s %9s\n", "run", "status", "regime", "end event", "end [ms]", "wall [s]");
     for (size_t i = 0; i < sum->n; i++) {
         const hs_batch_run_info *r = &sum->runs[i];
@@ -368,6 +397,7 @@ static int cmd_run(int argc, char **argv, int rank, int size)
         free(a.only);
         return rc;
     }
+    if (rank == 0) print_warnings(st);
     char outbuf[4096];
     if (a.out == NULL) {
         default_output(st, outbuf, sizeof outbuf);
@@ -471,6 +501,36 @@ static int cmd_salvage(int argc, char **argv)
     return EXIT_OK;
 }
 
+static int cmd_info(int argc, char **argv)
+{
+    const char *file = NULL, *format = "table";
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--format") == 0) {
+            if (i + 1 >= argc) return die_usage("%s", "info: --format needs table, csv or json");
+            format = argv[++i];
+        } else if (strncmp(argv[i], "--format=", 9) == 0) {
+            format = argv[i] + 9;
+        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            return die_usage("info: unknown option '%s'", argv[i]);
+        } else if (file) {
+            return die_usage("info takes one results file (extra '%s')", argv[i]);
+        } else {
+            file = argv[i];
+        }
+    }
+    if (file == NULL) return die_usage("%s", "info takes one results file");
+    hs_info_format f;
+    if (strcmp(format, "table") == 0)
+        f = HS_INFO_TABLE;
+    else if (strcmp(format, "csv") == 0)
+        f = HS_INFO_CSV;
+    else if (strcmp(format, "json") == 0)
+        f = HS_INFO_JSON;
+    else
+        return die_usage("info: --format is table, csv or json, not '%s'", format);
+    return hs_cli_info(file, f) ? EXIT_ERROR : EXIT_OK;
+}
+
 static int dispatch(int argc, char **argv, int rank, int size);
 
 int main(int argc, char **argv)
@@ -527,10 +587,7 @@ static int dispatch(int argc, char **argv, int rank, int size)
         if (argc != 3) return die_usage("%s", "check takes one config file");
         return cmd_check(argv[2]);
     }
-    if (strcmp(cmd, "info") == 0) {
-        if (argc != 3) return die_usage("%s", "info takes one results file");
-        return hs_cli_info(argv[2]) ? EXIT_ERROR : EXIT_OK;
-    }
+    if (strcmp(cmd, "info") == 0) return cmd_info(argc - 2, argv + 2);
     if (strcmp(cmd, "materials") == 0) {
         if (argc != 2) return die_usage("%s", "materials takes no argument");
         return cmd_materials();

@@ -269,6 +269,49 @@ static int read_peaks(hid_t run, hs_results_run *info)
     return s ? -1 : 0;
 }
 
+/* A scalar numeric dataset of g as a double; NaN if absent or not one. */
+static double scalar(hid_t g, const char *name)
+{
+    double v = (double)NAN;
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d >= 0 ? H5Dget_space(d) : -1;
+    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+        v = (double)NAN;
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    return v;
+}
+
+/* What the run was computed with (info's columns): its parameters and its integrator; a run
+ * not yet stored has neither group, and keeps the blanks. */
+static void read_parameters(hid_t run, hs_results_run *info)
+{
+    hsi_h5_read_attr_str(run, "key", info->key, sizeof info->key);
+    if (H5Lexists(run, "parameters", H5P_DEFAULT) > 0) {
+        hid_t g = H5Gopen2(run, "parameters", H5P_DEFAULT);
+        if (g >= 0) {
+            hsi_h5_read_attr_str(g, "material", info->material, sizeof info->material);
+            hsi_h5_read_attr_str(g, "flow", info->flow, sizeof info->flow);
+            hsi_h5_read_attr_str(g, "structure", info->structure, sizeof info->structure);
+            info->thickness = scalar(g, "thickness");
+            info->radius = scalar(g, "radius");
+            info->depth = scalar(g, "depth");
+            info->velocity = scalar(g, "velocity");
+            const double m = scalar(g, "modes");
+            info->modes = isfinite(m) && m >= 0 && m < 1e9 ? (long)m : -1;
+            H5Gclose(g);
+        }
+    }
+    if (H5Lexists(run, "solver", H5P_DEFAULT) > 0) {
+        hid_t g = H5Gopen2(run, "solver", H5P_DEFAULT);
+        if (g >= 0) {
+            hsi_h5_read_attr_str(g, "integrator", info->integrator, sizeof info->integrator);
+            H5Gclose(g);
+        }
+    }
+}
+
 static int poisoned(const hs_results *r, size_t i, char *msg, size_t msglen)
 {
     return hs_error(msg, msglen, HS_EINVAL,
@@ -279,8 +322,15 @@ static int poisoned(const hs_results *r, size_t i, char *msg, size_t msglen)
 
 int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, char *msg, size_t msglen)
 {
-    *info = (hs_results_run){
-        .status = HS_RUN_STATUS_COUNT, .regime = HS_REGIME_COUNT, .end_event = HS_EVENT_COUNT, .end_time = (double)NAN};
+    *info = (hs_results_run){.status = HS_RUN_STATUS_COUNT,
+                             .regime = HS_REGIME_COUNT,
+                             .end_event = HS_EVENT_COUNT,
+                             .end_time = (double)NAN,
+                             .thickness = (double)NAN,
+                             .radius = (double)NAN,
+                             .depth = (double)NAN,
+                             .velocity = (double)NAN,
+                             .modes = -1};
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
     snprintf(info->name, sizeof info->name, "%s", r->names[i]);
     if (r->poison && r->poison[i]) return poisoned(r, i, msg, msglen);
@@ -294,6 +344,7 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
     if (!hsi_h5_read_attr_str(run, "end_event", text, sizeof text)) hs_event_parse(text, &info->end_event);
     hsi_h5_read_attr_double(run, "end_time", &info->end_time);
     hsi_h5_read_attr_str(run, "message", info->message, sizeof info->message);
+    read_parameters(run, info);
     const int s = read_peaks(run, info);
     H5Gclose(run);
     if (s)
