@@ -505,7 +505,7 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     ht_check(t, na > 0 && na == nb && memcmp(va, vb, na * sizeof *va) == 0, "resumed run identical to a straight run");
     free(va), free(vb);
     H5Fclose(fa), H5Fclose(fb);
-    /* a resume against a different config is refused */
+    /* a resume by a study that has none of the file's runs is refused (it would drop them) */
     hs_study *other = NULL;
     FILE *cf = fopen(path_in("other.cfg"), "w");
     fputs("defaults = { model = { modes = 5; }; };\n", cf);
@@ -513,7 +513,8 @@ static void reliability(ht *t, const hs_study *st, const char *out)
     hs_study_load(path_in("other.cfg"), &other, msg, sizeof msg);
     hs_batch_options b5 = {.output = out3, .resume = 1};
     s = other ? hs_batch_run(other, &b5, &sum, msg, sizeof msg) : -1;
-    ht_check(t, s == HS_EINVAL && strstr(msg, "different config"), "--resume with another config refused: %s", msg);
+    ht_check(t, s == HS_EINVAL && strstr(msg, "no longer has (elastic, rigid, after)"),
+             "--resume by a study without the file's runs refused, naming them: %s", msg);
     hs_batch_summary_free(&sum);
     hs_study_free(other);
     /* unknown --only name, unwritable path */

@@ -26,6 +26,8 @@ failing machine against the real command and checks what is left on disk:
                but OUT (and what is meant to stay: OUT.partial, OUT.damaged)
   kills        SIGKILL at random moments of a small batch; every trial resumes to the straight
                run's data
+  edit_kills   SIGKILL at random moments of a resume with an edited config: OUT stays as it was
+               until the resume ends, and the next resume ends with the edited study's data
   signals      SIGTERM, and SIGINT under BDF (its Jacobian's columns), honoured within a second at
                1000 modes; SIGXFSZ reported as the write error it is
   disk         file-size limits swept from 8 KiB to 2 MiB and a full filesystem (a small tmpfs):
@@ -707,6 +709,57 @@ def kills(d, n, ref_dir):
     counts["kills"] = tally
 
 
+def edit_kills(d, n):
+    """SIGKILL at random moments of a resume with an edited config (the study rebuilt as a new
+    OUT.partial from the runs it reuses, then its changed runs computed): OUT stays the earlier
+    study's file until the resume has ended, and the next resume ends with the data of the
+    edited study run straight."""
+    base = os.path.join(d, "edit_kills")
+    cfg = write(d, "edit_kills/tiny.cfg", TINY)
+    edited = write(d, "edit_kills/edited.cfg", "# edited: b faster, d thinner\n" + TINY.replace(
+        '"2 m/s"', '"2.5 m/s"').replace('"4 mm"', '"3 mm"'))
+    old = os.path.join(base, "old.h5")
+    run("run", cfg, "-o", old, "--quiet")
+    before = content(old)
+    straight = os.path.join(base, "straight.h5")
+    t0 = time.time()
+    run("run", edited, "-o", straight, "--quiet")
+    span = time.time() - t0
+    ref = content(straight)
+    rng = random.Random(ARGS.seed + 7)
+    tally = {"trials": 0, "finished_before_kill": 0, "resumed_equal": 0, "out_kept": 0, "failed": 0}
+    for i in range(n):
+        out = os.path.join(base, f"e{i}.h5")
+        shutil.copy(old, out)
+        delay = rng.uniform(0.0, span * 0.8)
+        p = subprocess.Popen([EXE, "run", edited, "-o", out, "--resume", "--quiet"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+        time.sleep(delay)
+        p.kill()
+        p.wait()
+        tally["trials"] += 1
+        now = content(out) if os.path.exists(out) else None
+        if p.returncode == 0:
+            tally["finished_before_kill"] += 1
+        # the earlier file, or (killed after the rename) the edited study's whole
+        kept = now is not None and (same(before, now, quiet=True) or same(ref, now, quiet=True))
+        tally["out_kept"] += kept
+        r = run("run", edited, "-o", out, "--resume", "--quiet")
+        ok = kept and r.returncode == 0 and same(ref, content(out), quiet=True)
+        if ok:
+            tally["resumed_equal"] += 1
+        else:
+            tally["failed"] += 1
+            check(False, f"edit kill trial {i} at {delay * 1e3:.0f} ms: OUT kept {kept}, resume exit {r.returncode}: "
+                  f"{r.stderr.strip()}")
+        for p2 in os.listdir(base):
+            if p2.startswith(f"e{i}."):
+                os.unlink(os.path.join(base, p2))
+    check(tally["failed"] == 0, f"{n} random SIGKILLs of a resume with an edited config ({span:.2f} s straight): OUT "
+          f"the earlier file until the end, every one resumed to the edited study's data: {tally}")
+    counts["edit_kills"] = tally
+
+
 def interrupt_big(d, name, solver, sig):
     """Runs one run at 1000 modes (samples 1 ms apart), sends sig 3 s in, and checks that it is
     honoured within a second with the run marked interrupted."""
@@ -975,7 +1028,8 @@ def main():
                          ("legacy", lambda: mutants(d, ARGS.legacy, legacy=True)),
                          ("superblock", lambda: superblock(d)),
                          ("skills", lambda: salvage_kills(d, ARGS.salvage_kills)),
-                         ("kills", lambda: kills(d, ARGS.kills, d)), ("signals", lambda: signals(d)),
+                         ("kills", lambda: kills(d, ARGS.kills, d)), ("edit_kills", lambda: edit_kills(d, ARGS.kills)),
+                         ("signals", lambda: signals(d)),
                          ("disk", lambda: disk(d)),
                          ("config", lambda: config(d)), ("messages", lambda: messages(d))):
             if want(name):

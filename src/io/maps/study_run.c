@@ -67,11 +67,11 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
      * between the rounds, and their runs are taken by rank 0 only) */
     hsi_batch_ctx ctx = {.whole = st};
     if (!s && rank == 0) s = hsi_pool_open(opt->reuse, opt->n_reuse, opt->output, &ctx.pool, msg, msglen);
-    if (held) {
-        int bad = s;
-        hsi_maps_share(use_mpi, &bad, sizeof bad);
-        if (bad && !s) s = hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
-    }
+    /* every rank learns whether they opened (the workers would otherwise wait for a batch
+     * rank 0 does not start) */
+    int bad = s;
+    hsi_maps_share(use_mpi, &bad, sizeof bad);
+    if (bad && !s) s = hs_error(msg, msglen, HS_EINVAL, "the study failed (rank 0 reports why)");
     if (!s)
         s = use_mpi ? hsi_batch_run_mpi_held(&runs, &ro, held, &ctx, sum, msg, msglen)
                     : hsi_batch_run_held(&runs, &ro, held, &ctx, sum, msg, msglen);
