@@ -115,6 +115,23 @@ def main():
         r = hydro("run", cfg, "-o", one, "--quiet", mpi=1)
         check(r.returncode == 3 and same(ref, content(one)), "mpirun -n 1 gives the serial file")
 
+        # an edited config resumed under mpirun: the runs it keeps reused by key, the one it
+        # changes computed by the ranks, the file the serial run of the edited study's
+        edited = os.path.join(d, "edited.cfg")
+        with open(edited, "w") as f:
+            f.write("# edited\n" + STUDY.replace('"1 ms"', '"1.5 ms"'))
+        ser2 = os.path.join(d, "serial_edited.h5")
+        hydro("run", edited, "-o", ser2, "--quiet")
+        r = hydro("run", edited, "-o", par, "--resume", "--reuse", serial, mpi=3)
+        check(r.returncode == 3 and "1 completed, 1 failed" in r.stdout and "5 runs reused" in r.stdout and
+              same(content(ser2), content(par)),
+              "mpirun -n 3 --resume of an edited config: 5 runs reused, the changed one (and the failing one) "
+              "computed, the serial file of the edited study: " + r.stdout.strip().splitlines()[-1])
+        fresh = os.path.join(d, "fresh.h5")
+        r = hydro("run", edited, "-o", fresh, "--reuse", serial, mpi=3)
+        check(r.returncode == 3 and "0 skipped, 5 reused" in r.stdout and same(content(ser2), content(fresh)),
+              "mpirun -n 3 --reuse of the earlier file into a new one: 5 runs taken by key, the file the serial one")
+
         shards = []
         for i in range(3):
             s = os.path.join(d, f"shard.{i}.h5")
