@@ -584,9 +584,9 @@ def new_user(d):
     r = run("check", bare)
     warn = [l for l in r.stderr.splitlines() if "warning" in l]
     check(any(f"{bare}:3:" in l and "shell.thickness" in l and "bare number: read as 0.004 m (SI)" in l and '"0.004 mm"' in l
-              for l in warn) and any(f"{bare}:6:" in l and "impact.velocity" in l and "2 m/s" in l for l in warn)
-          and len(warn) == 2 and r.returncode == 0,
-          "check warns of each bare number with a unit at its line, not of a zero or a pure number: " + str(warn))
+              for l in warn) and len(warn) == 1 and r.returncode == 0,
+          "check warns of a bare length at its line, not of a bare speed (m/s is what one writes), a zero or a pure "
+          "number: " + str(warn))
     bare = write(d, "user/bare2.cfg", 'defaults = { model = { modes = 6; }; solver = { end_time = "0.5 ms"; };\n'
                  '  shell = { thickness = 0.005; poisson_ratio = 0.3; }; };\n'
                  'sweeps = ( { name = "v"; vary = "impact.velocity"; values = ["2 m/s", "3 m/s", "4 m/s"]; } );\n')

@@ -281,27 +281,29 @@ static int lines_of(const char *text)
     return n;
 }
 
-/* A bare number for a key with a unit is read in SI and warned of, once per setting, at its
- * line (an included file's own); none for a zero, a pure number or a quoted value; a config
- * with many gets the first 20 and a line saying so. */
+/* A bare number for a length or a time is read in SI and warned of, once per setting, at its
+ * line (an included file's own); none for a speed, a zero, a pure number or a quoted value; a
+ * config with many gets the first 20 and a line saying so. */
 static void bare_numbers(ht *t)
 {
     char msg[1024] = "";
-    write_cfg("bare.inc", "\nimpact = { velocity = 2; };\n");
+    write_cfg("bare.inc", "\noutput = { sample_interval = 0.0001; };\n");
     hs_study *s = load("defaults = {\n  shell = { thickness = 0.004; poisson_ratio = 0.3; };\n"
-                       "  solver = { max_step = 0; rtol = 1e-6; };\n  @include \"bare.inc\"\n};\n"
+                       "  solver = { max_step = 0; rtol = 1e-6; }; impact = { velocity = 2; };\n"
+                       "  @include \"bare.inc\"\n};\n"
                        "sweeps = ( { name = \"d\"; vary = \"water.depth\";\n  values = (0.02, \"30 mm\"); } );\n",
                        msg, sizeof msg);
     ht_check(t, s && s->n == 2 && s->cases[0].params.thickness == 0.004 && s->cases[0].params.depth == 0.02,
              "bare numbers are read in SI: %s", msg);
     ht_check(t, warned(s, ":2: shell.thickness = 0.004 is a bare number: read as 0.004 m (SI)") == 1,
              "the thickness warned of once, at its line: %s", s ? s->warnings : msg);
-    ht_check(t, warned(s, "bare.inc:2: impact.velocity = 2 is a bare number: read as 2 m/s") == 1,
+    ht_check(t, warned(s, "bare.inc:2: output.sample_interval = 0.0001 is a bare number: read as 0.0001 s") == 1,
              "in an @include: that file's line");
     ht_check(t, warned(s, ":7: water.depth = 0.02") == 1, "a sweep's bare value: at its line");
     ht_check(t,
-             s && lines_of(s->warnings) == 3 && !warned(s, "max_step") && !warned(s, "rtol") && !warned(s, "poisson"),
-             "nothing for a zero, a pure number or a quoted value: %s", s ? s->warnings : "");
+             s && lines_of(s->warnings) == 3 && !warned(s, "max_step") && !warned(s, "rtol") && !warned(s, "poisson") &&
+                 !warned(s, "velocity"),
+             "nothing for a speed, a zero, a pure number or a quoted value: %s", s ? s->warnings : "");
     hs_study_free(s);
     s = load("sweeps = ( { name = \"h\"; vary = \"shell.thickness\"; values = [\"3 mm\", \"4 mm\"];\n"
              "  water = { depth = 0.03; }; } );\n",

@@ -36,6 +36,10 @@ import hstest
 from hstest import check, results, write
 
 EXE = os.path.abspath(sys.argv[1])
+# HDF5 leaks a few blocks of its own on its error paths through damaged files (tests/lsan.supp),
+# which the byte-flipped copies of the safety trials reach (H5Aexists on a damaged root header)
+SUPP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lsan.supp")
+os.environ["LSAN_OPTIONS"] = (os.environ.get("LSAN_OPTIONS", "") + f":suppressions={SUPP}").lstrip(":")
 REAL = "--real" in sys.argv[2:]
 
 RIGID = """

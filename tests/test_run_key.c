@@ -32,7 +32,7 @@ EDIT(e_poisson, c->params.poisson_ratio *= 1.01)
 EDIT(e_shell_density, c->params.shell_density *= 1.01)
 EDIT(e_water_density, c->params.water_density *= 1.01)
 /* the smallest change of a double: the key takes its bits, not a rounded decimal form */
-EDIT(e_velocity_ulp, c->params.velocity = nextafter(c->params.velocity, INFINITY))
+EDIT(e_velocity_ulp, c->params.velocity = nextafter(c->params.velocity, (double)INFINITY))
 EDIT(e_modes, c->params.modes += 1)
 EDIT(e_structure,
      c->model.structure = c->model.structure == HS_STRUCTURE_RIGID ? HS_STRUCTURE_ELASTIC : HS_STRUCTURE_RIGID)

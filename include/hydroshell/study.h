@@ -92,7 +92,8 @@ void hs_study_texts_digest(const char *text, size_t n_includes, char *const *inc
  * "Resuming and reusing runs"): raised by one in the change that makes any run's datasets or
  * outcome attributes differ, bit for bit, for the same resolved case (a new formula, another
  * default that a case does not name, a changed event or regime rule, a new dataset); not raised
- * by changes that leave every run's results as they were (speed, messages, other groups). */
+ * by changes that leave every run's results as they were (speed, messages, other groups); the
+ * check is scripts/same_results.sh against the revision before the change. */
 #define HS_NUMERICS_VERSION 1
 
 /* "fnv1a64:" and 16 hex digits, NUL-terminated */

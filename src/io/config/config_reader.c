@@ -88,15 +88,16 @@ void hsi_config_warn(hsi_reader *r, const config_setting_t *s, const char *fmt, 
     append_warning(r, line_text);
 }
 
-/* A bare number for a key with a unit is read in SI, which for a thickness or a time is rarely
- * what was meant (5 is 5 m, not 5 mm): accepted, with a warning. Zero is the same in every
- * unit, and a pure number has none. */
+/* A bare number for a length or a time is read in SI, which is rarely what was meant (a
+ * thickness of 5 is 5 m, not 5 mm; an end time of 20 is 20 s): accepted, with a warning. Where
+ * the SI value is the natural one to write (an angle in radians, E in Pa, a density, a speed in
+ * m/s) there is none, nor for zero, which is the same in every unit. */
 static void warn_bare(hsi_reader *r, const hsi_key *k, const config_setting_t *s, double v)
 {
-    if (strcmp(k->unit, "1") == 0 || v == 0.0) return;
+    if (v == 0.0) return;
     static const struct {
         const char *si, *meant;
-    } likely[] = {{"m", "mm"}, {"s", "ms"}, {"rad", "deg"}, {"Pa", "MPa"}};
+    } likely[] = {{"m", "mm"}, {"s", "ms"}};
     const char *meant = NULL;
     for (size_t i = 0; i < sizeof likely / sizeof likely[0]; i++)
         if (strcmp(k->unit, likely[i].si) == 0) meant = likely[i].meant;
@@ -105,9 +106,6 @@ static void warn_bare(hsi_reader *r, const hsi_key *k, const config_setting_t *s
                         "%s = %g is a bare number: read as %g %s (SI); write \"%g %s\" if %s was meant, or "
                         "\"%g %s\" to say so",
                         k->path, v, v, k->unit, v, meant, meant, v, k->unit);
-    else
-        hsi_config_warn(r, s, "%s = %g is a bare number: read as %g %s (SI); write \"%g %s\" to say so", k->path, v, v,
-                        k->unit, v, k->unit);
 }
 
 static int key_index(const hsi_key *k)
