@@ -108,6 +108,7 @@ int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_ba
     for (size_t i = 0; i < sel->n; i++) declare[i] = sel->runs[i]->name;
     const hsi_partial_req q = {.st = st,
                                .whole = ctx ? ctx->whole : NULL,
+                               .own = ctx ? ctx->own_partial : 0,
                                .out = opt->output,
                                .partial = partial,
                                .force = opt->force,

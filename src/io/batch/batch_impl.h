@@ -27,10 +27,13 @@ int hsi_batch_check_output(const char *out, char *msg, size_t msglen);
 struct hsi_pool;
 
 /* What a batch that is part of a study needs of the study (NULL members: the batch's own):
- * the study whose runs and maps the output holds, and the --reuse files, opened once. */
+ * the study whose runs and maps the output holds, the --reuse files, opened once, and whether
+ * OUT.partial is the study's own by now (its runs' batch opened it, every run verified, and the
+ * lock has been held since): a map's round then continues it without verifying every run again. */
 typedef struct hsi_batch_ctx {
     const hs_study *whole;
     struct hsi_pool *pool;
+    int own_partial;
 } hsi_batch_ctx;
 
 /* Opens or creates opt->output + ".partial" as --force/--resume say (with the lock of

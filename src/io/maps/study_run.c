@@ -77,6 +77,7 @@ int hs_study_run(const hs_study *st, const hs_batch_options *opt, int use_mpi, h
                     : hsi_batch_run_held(&runs, &ro, held, &ctx, sum, msg, msglen);
     /* from here on OUT.partial is this study's: a map that fails leaves it for --resume */
     const int ours = !s;
+    ctx.own_partial = held && ours;
     /* every rank must know whether the runs' batch ended before the maps begin */
     if (!s && use_mpi) {
         int partial_left = sum->partial;

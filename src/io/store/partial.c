@@ -447,6 +447,10 @@ int hsi_partial_open(const hsi_partial_req *q, hs_output **o, char *notice, size
     if (!s) s = regular_or_absent(partial, msg, msglen);
     if (s) return s;
     const char *src = hsi_partial_exists(partial) ? partial : hsi_partial_exists(out) ? out : NULL;
+    /* nothing but this process has written it since it was verified: verifying every run again
+     * at each of a map's rounds would cost rounds x runs reads */
+    if (q->own && q->resume && src == partial)
+        return hs_output_open(partial, q->st, q->table, q->n_table, q->shard, o, msg, msglen);
     if (q->resume && src) return resume_from(q, src, o, notice, nlen, msg, msglen);
     if (src && !q->force)
         return hs_error(msg, msglen, HS_EINVAL,

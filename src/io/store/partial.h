@@ -23,6 +23,9 @@ typedef struct hsi_partial_req {
     const char *const *declare; /* the runs a new file declares (this process's shard of them) */
     size_t n_declare;
     const char *shard; /* "i/n", or NULL */
+    /* 1: OUT.partial is this process's own, opened and verified earlier under the lock it still
+     * holds (a map's rounds after the study's runs): continued as it is */
+    int own;
 } hsi_partial_req;
 
 /* Opens OUT.partial for q: --resume continues OUT.partial, or a complete OUT (renamed to
