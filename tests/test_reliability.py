@@ -28,6 +28,8 @@ failing machine against the real command and checks what is left on disk:
                run's data
   edit_kills   SIGKILL at random moments of a resume with an edited config: OUT stays as it was
                until the resume ends, and the next resume ends with the edited study's data
+  listing_crash  a file a kill left whose /runs index crashes HDF5 when listed (tests/data/):
+               info, salvage and --resume without a signal exit, the resume rebuilding it
   signals      SIGTERM, and SIGINT under BDF (its Jacobian's columns), honoured within a second at
                1000 modes; SIGXFSZ reported as the write error it is
   disk         file-size limits swept from 8 KiB to 2 MiB and a full filesystem (a small tmpfs):
@@ -41,6 +43,7 @@ Prints PASS/FAIL lines; the counts of the trials at the end."""
 import argparse
 import functools
 import hashlib
+import lzma
 import os
 import random
 import re
@@ -709,6 +712,33 @@ def kills(d, n, ref_dir):
     counts["kills"] = tally
 
 
+def listing_crash(d):
+    """A file HDF5 crashes listing (tests/data/listing_crash.h5.partial.xz: the OUT.partial a
+    SIGKILL left 0.18 s into the map study of test_maps.py, whose /runs index makes HDF5 1.10.8
+    free an invalid pointer in H5Literate): info refuses it with a message, salvage copies what
+    it can, and --resume rebuilds it from its sound runs and completes the study, each without a
+    signal exit."""
+    base = os.path.join(d, "listing_crash")
+    os.makedirs(base)
+    src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "listing_crash.h5.partial.xz")
+    out = os.path.join(base, "out.h5")
+    with lzma.open(src) as f, open(out + ".partial", "wb") as g:
+        g.write(f.read())
+    with h5py.File(out + ".partial", "r") as f:
+        text = f["config"][()]
+    cfg = write(d, "listing_crash/study.cfg", text.decode() if isinstance(text, bytes) else text)
+    r = run("info", out + ".partial")
+    check(r.returncode == 1 and "damaged" in r.stderr, "info on a file whose listing crashes HDF5: a message, exit 1 "
+          f"(exit {r.returncode}): " + r.stderr.strip()[-160:])
+    r = run("salvage", out + ".partial", os.path.join(base, "saved.h5"))
+    check(r.returncode in (0, 1), f"salvage of it: no signal exit (exit {r.returncode}) " + r.stderr.strip()[-160:])
+    r = run("run", cfg, "-o", out, "--resume", "--quiet")
+    i = run("info", out)
+    check(r.returncode == 0 and "rebuilt" in r.stderr and i.returncode == 0 and os.path.exists(out),
+          f"--resume of it: rebuilt from its sound runs, the study completed (exit {r.returncode}, info {i.returncode}): "
+          + r.stderr.strip()[-200:])
+
+
 def edit_kills(d, n):
     """SIGKILL at random moments of a resume with an edited config (the study rebuilt as a new
     OUT.partial from the runs it reuses, then its changed runs computed): OUT stays the earlier
@@ -1029,6 +1059,7 @@ def main():
                          ("superblock", lambda: superblock(d)),
                          ("skills", lambda: salvage_kills(d, ARGS.salvage_kills)),
                          ("kills", lambda: kills(d, ARGS.kills, d)), ("edit_kills", lambda: edit_kills(d, ARGS.kills)),
+                         ("listing_crash", lambda: listing_crash(d)),
                          ("signals", lambda: signals(d)),
                          ("disk", lambda: disk(d)),
                          ("config", lambda: config(d)), ("messages", lambda: messages(d))):

@@ -93,10 +93,8 @@ int hsi_isolate(const char *path, const hsi_trial *trial, void *ctx, unsigned ch
         }
         if (done && WIFEXITED(status)) break;
         if (!listed) {
-            return hs_error(msg, msglen, HS_EINVAL,
-                            "%s: HDF5 %s opening this file, which is in the format "
-                            "before checksums and damaged; it cannot be read",
-                            path, WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM ? "does not return" : "crashes");
+            return hs_error(msg, msglen, HS_EINVAL, "%s: HDF5 %s opening this damaged file; it cannot be read", path,
+                            WIFSIGNALED(status) && WTERMSIG(status) == SIGALRM ? "does not return" : "crashes");
         }
         /* the run the child did not come back from; the next child goes on after it */
         if (begun < 0) break; /* it died before its first run this time: nothing more to learn */

@@ -2,10 +2,13 @@
  * or a salvage keeps. Every value is validated (type, rank, counts) before it is used, so a
  * damaged file gives a message; a run is verified (every byte read, so that HDF5 checks every
  * checksum, and its digest) before it is trusted. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "hydroshell/error.h"
@@ -56,13 +59,16 @@ typedef struct rehearsal {
     hs_output *o;
     char tmp[64];
     int made;
+    int by_table; /* the runs named by the run table, the listing left alone */
 } rehearsal;
+
+static int open_raw(const char *path, int lenient, int by_table, hs_results **out, char *msg, size_t msglen);
 
 static long rehearse_open(void *ctx, const char *path)
 {
     rehearsal *h = ctx;
     char msg[512];
-    if (hsi_results_open_raw(path, 1, &h->r, msg, sizeof msg)) return -1;
+    if (open_raw(path, 1, h->by_table, &h->r, msg, sizeof msg)) return -1;
     snprintf(h->tmp, sizeof h->tmp, "/tmp/hydroshell-rehearsal-XXXXXX");
     const int t = mkstemp(h->tmp);
     if (t >= 0) {
@@ -97,17 +103,47 @@ static void rehearse_close(void *ctx)
     if (h->made) unlink(h->tmp);
 }
 
+/* 1 if HDF5 crashes or hangs listing the runs of the file at path, tried in a child process.
+ * The format's checksums guard what HDF5 reads, not every structure it frees: a kill inside
+ * HDF5's flush can leave the index of /runs so that iterating it frees an invalid pointer
+ * (H5G__dense_iterate, HDF5 1.10.8; a map study killed at random, about 1 in 100). */
+static int listing_crashes(const char *path)
+{
+    struct stat sb;
+    const unsigned seconds = 10 + (stat(path, &sb) == 0 ? (unsigned)((unsigned long long)sb.st_size >> 20) : 0);
+    fflush(NULL);
+    const pid_t pid = fork();
+    if (pid < 0) return 0; /* no child possible: read directly, as before */
+    if (pid == 0) {
+        alarm(seconds);
+        char msg[256];
+        hid_t f = hsi_h5_open(path, 0, msg, sizeof msg);
+        hid_t g = f >= 0 && H5Lexists(f, "runs", H5P_DEFAULT) > 0 ? H5Gopen2(f, "runs", H5P_DEFAULT) : -1;
+        size_t n = 0;
+        if (g >= 0) hsi_h5_free_names(hsi_output_links(g, H5_INDEX_CRT_ORDER, &n), n);
+        _exit(0);
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    /* a signal, or a sanitizer's report of HDF5's invalid free (an exit status of its own) */
+    return !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
 int hsi_results_open(const char *path, int lenient, hs_results **out, char *msg, size_t msglen)
 {
     *out = NULL;
     unsigned char *poison = NULL;
     size_t np = 0;
-    /* no checksums in this format: HDF5 could crash or hang on its damage */
+    /* no checksums in the format before them: HDF5 could crash or hang on any damage, so every
+     * run is rehearsed; in the later format, a listing that crashes is the damage a kill can
+     * leave, and the runs are then rehearsed by the run table's names */
     const int v = hsi_h5_superblock_version(path);
     static const hsi_trial trial = {.open = rehearse_open, .item = rehearse_run, .close = rehearse_close};
-    rehearsal h = {0};
-    if ((v == 0 || v == 1) && hsi_isolate(path, &trial, &h, &poison, &np, msg, msglen)) return HS_EINVAL;
-    int s = hsi_results_open_raw(path, lenient, out, msg, msglen);
+    const int by_table = v >= 2 && listing_crashes(path);
+    rehearsal h = {.by_table = by_table};
+    if ((v == 0 || v == 1 || by_table) && hsi_isolate(path, &trial, &h, &poison, &np, msg, msglen)) return HS_EINVAL;
+    int s = open_raw(path, lenient, by_table, out, msg, msglen);
     if (s == HS_SUCCESS && poison) {
         hs_results *r = *out;
         r->poison = calloc(r->n + 1, 1);
@@ -124,6 +160,13 @@ int hsi_results_open(const char *path, int lenient, hs_results **out, char *msg,
 }
 
 int hsi_results_open_raw(const char *path, int lenient, hs_results **out, char *msg, size_t msglen)
+{
+    return open_raw(path, lenient, 0, out, msg, msglen);
+}
+
+/* by_table: the runs are named by the run table, the listing of /runs (which crashes HDF5:
+ * listing_crashes) left alone. */
+static int open_raw(const char *path, int lenient, int by_table, hs_results **out, char *msg, size_t msglen)
 {
     *out = NULL;
     hs_results *r = calloc(1, sizeof *r);
@@ -150,6 +193,8 @@ int hsi_results_open_raw(const char *path, int lenient, hs_results **out, char *
         missing(r, "its /run_table cannot be read");
     if (H5Lexists(r->file, "runs", H5P_DEFAULT) <= 0 || (r->runs = H5Gopen2(r->file, "runs", H5P_DEFAULT)) < 0)
         missing(r, "its /runs group cannot be opened");
+    else if (by_table)
+        missing(r, "HDF5 crashes listing its /runs group (a kill inside HDF5's flush can leave its index so)");
     else if ((r->names = hsi_output_links(r->runs, H5_INDEX_CRT_ORDER, &r->n)) == NULL)
         missing(r, "its /runs group cannot be listed");
     else
