@@ -552,7 +552,7 @@ def new_user(d):
     into a missing folder or onto an existing output prints the error alone, no summary; a bare
     number for a key with a unit is read in SI with a warning naming file, line and key (none for
     a pure number, a zero or a quoted value), once however many runs apply it; a sweep over a
-    key without its section gets the full key."""
+    key without its section gets the full key; Wagner's flow takes a depth beyond the radius."""
     cfg = write(d, "user/unquoted.cfg", 'defaults = {\n  water = { depth = 40 mm; };\n};\n')
     r = run("check", cfg)
     check(r.returncode == 1 and f"{cfg}:2:" in r.stderr and "quoted string" in r.stderr and
@@ -616,6 +616,16 @@ def new_user(d):
     row = r.stdout.splitlines()[2].split() if r.returncode == 0 else []
     check("flow" in header and len(row) == len(header) + 1 and row[header.index("flow")] == "thin_layer",
           "check shows each run's flow: " + " ".join(row))
+    # a depth beyond the radius: Wagner's flow takes it (h' is its unit of length), the thin layer not
+    deep = ('defaults = { model = { modes = 6; flow = "wagner"; }; water = { depth = "200 mm"; };\n'
+            '             solver = { end_time = "0.5 ms"; }; };\n')
+    cfg = write(d, "user/deep_wagner.cfg", deep)
+    r = run("run", cfg, "-o", os.path.join(d, "user", "deep.h5"), "--quiet")
+    check(r.returncode == 0, "flow = \"wagner\" with a depth (200 mm) beyond the radius runs: " + r.stderr.strip())
+    cfg = write(d, "user/deep_thin.cfg", deep.replace(' flow = "wagner";', ""))
+    r = run("check", cfg)
+    check(r.returncode == 1 and f"{cfg}:1:" in r.stderr and "water.depth" in r.stderr and "wagner" in r.stderr,
+          "the thin layer refuses it at the depth's line, naming Wagner's flow as the way: " + r.stderr.strip())
 
 
 def info_formats(d):

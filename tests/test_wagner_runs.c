@@ -182,33 +182,50 @@ static void elastic(ht *t)
              "free fall: the exponential integrator refuses it (%s)", rf.message);
 }
 
-/* Wagner's flow has no depth: h' is only the unit of length, so runs at h' = 25 and 100 mm that
- * start at the same instant (1 ns) give the same dimensional c(t) and strain at the same
- * instants (samples every 0.1 ms, to 3.05 ms). */
+/* Wagner's flow has no depth: h' is only the unit of length, so runs at h' = 25 mm and at 100
+ * and 300 mm (deeper than the shell's radius, 156 mm, which the thin layer refuses) that start at
+ * the same instant (1 ns) give the same dimensional c(t) and strain at the same instants (samples
+ * every 0.1 ms, to 3.05 ms). */
 static void depth_free(ht *t)
 {
-    hs_params a = hs_params_steel_default(), b = a;
-    b.depth = 0.1;
-    hs_nondim na, nb;
-    hs_params_nondim(&a, &na, NULL, 0);
-    hs_params_nondim(&b, &nb, NULL, 0);
-    hs_run_options oa = tight(3.05e-3 / na.time_scale), ob = tight(3.05e-3 / nb.time_scale);
-    oa.t0 = 1e-9 / na.time_scale;
-    ob.t0 = 1e-9 / nb.time_scale;
-    run(&a, HS_STRUCTURE_ELASTIC, oa, 1e-4 / na.time_scale, &sa);
-    run(&b, HS_STRUCTURE_ELASTIC, ob, 1e-4 / nb.time_scale, &sb);
-    double ec = 0.0, es = 0.0, bs = 0.0, et = 0.0;
-    const int n = sa.n < sb.n ? sa.n : sb.n;
-    for (int i = 0; i < n; i++) {
-        et = fmax(et, fabs(sa.t[i] * na.time_scale - sb.t[i] * nb.time_scale));
-        ec = fmax(ec, fabs(sa.c[i] * na.length_scale - sb.c[i] * nb.length_scale) / (sb.c[i] * nb.length_scale));
-        es = fmax(es, fabs(sa.strain[i] - sb.strain[i]));
-        bs = fmax(bs, fabs(sb.strain[i]));
+    const double depths[] = {0.1, 0.3};
+    for (size_t k = 0; k < sizeof depths / sizeof depths[0]; k++) {
+        hs_params a = hs_params_steel_default(), b = a;
+        b.depth = depths[k];
+        hs_nondim na, nb;
+        hs_params_nondim(&a, &na, NULL, 0);
+        hs_params_nondim(&b, &nb, NULL, 0);
+        hs_run_options oa = tight(3.05e-3 / na.time_scale), ob = tight(3.05e-3 / nb.time_scale);
+        oa.t0 = 1e-9 / na.time_scale;
+        ob.t0 = 1e-9 / nb.time_scale;
+        run(&a, HS_STRUCTURE_ELASTIC, oa, 1e-4 / na.time_scale, &sa);
+        run(&b, HS_STRUCTURE_ELASTIC, ob, 1e-4 / nb.time_scale, &sb);
+        double ec = 0.0, es = 0.0, bs = 0.0, et = 0.0;
+        const int n = sa.n < sb.n ? sa.n : sb.n;
+        for (int i = 0; i < n; i++) {
+            et = fmax(et, fabs(sa.t[i] * na.time_scale - sb.t[i] * nb.time_scale));
+            ec = fmax(ec, fabs(sa.c[i] * na.length_scale - sb.c[i] * nb.length_scale) / (sb.c[i] * nb.length_scale));
+            es = fmax(es, fabs(sa.strain[i] - sb.strain[i]));
+            bs = fmax(bs, fabs(sb.strain[i]));
+        }
+        const double mm = depths[k] * 1e3;
+        ht_check(t, sa.n == sb.n && sa.n == 32 && et < 1e-15, "depth %g mm: 32 samples at the same instants (%d, %d)",
+                 mm, sa.n, sb.n);
+        ht_check(t, ec < 1e-7, "depth: c in metres the same at h' 25 and %g mm (rel %.2g)", mm, ec);
+        ht_check(t, es < 1e-6 * bs, "depth: inner strain the same at h' 25 and %g mm (rel %.2g)", mm, es / bs);
     }
-    ht_check(t, sa.n == sb.n && sa.n == 32 && et < 1e-15, "depth: 32 samples at the same instants (%d, %d)", sa.n,
-             sb.n);
-    ht_check(t, ec < 1e-7, "depth: c in metres the same at h' 25 and 100 mm (rel %.2g)", ec);
-    ht_check(t, es < 1e-6 * bs, "depth: inner strain the same at h' 25 and 100 mm (rel %.2g)", es / bs);
+    /* the thin layer keeps its bound, named on the depth */
+    hs_params p = hs_params_steel_default();
+    p.depth = 0.3;
+    hs_model_options thin = hs_model_options_default(), deep = thin;
+    deep.flow = HS_FLOW_WAGNER;
+    const char *field = NULL;
+    char msg[256] = "";
+    ht_check(t,
+             hs_flow_depth_check(&p, &thin, &field, msg, sizeof msg) == HS_EINVAL && field && !strcmp(field, "depth") &&
+                 strstr(msg, "smaller than the radius"),
+             "the thin layer refuses a depth beyond the radius, naming the depth: %s", msg);
+    ht_check(t, hs_flow_depth_check(&p, &deep, NULL, NULL, 0) == HS_SUCCESS, "Wagner's flow takes it");
 }
 
 /* The peak inner strain at theta = 0 over the first 6 ms converges in the number of modes: each

@@ -65,6 +65,9 @@ hs_model_options hs_model_options_default(void);
 /* Checks o (enum values, the quadrature range); on failure HS_EINVAL, the member in *field
  * (error.h) and a message naming it. */
 int hs_model_options_check(const hs_model_options *o, const char **field, char *msg, size_t msglen);
+/* The thin layer's own bound on p: a depth smaller than the radius (Wagner's flow has no depth,
+ * only a unit of length, and takes any); HS_EINVAL with "depth" in *field otherwise. */
+int hs_flow_depth_check(const hs_params *p, const hs_model_options *o, const char **field, char *msg, size_t msglen);
 
 /* Offsets of the state blocks. For the rigid structure only `c` and `size` are meaningful; for
  * the freely falling one `a` is z, `da` is z', then c. */

@@ -141,14 +141,32 @@ static inline double dot8(const double *restrict a, const double *restrict b, si
     return ((s[0] + s[4]) + (s[1] + s[5])) + ((s[2] + s[6]) + (s[3] + s[7]));
 }
 
-static int check_nondim(const hs_nondim *nd, char *msg, size_t msglen)
+static int check_nondim(const hs_nondim *nd, const hs_model_options *o, char *msg, size_t msglen)
 {
     if (nd->modes < 1 || nd->modes > HS_MODES_MAX)
         return hs_error(msg, msglen, HS_EINVAL, "modes = %d is out of range: it must lie in [1, %d]", nd->modes,
                         HS_MODES_MAX);
     if (!(nd->R > 0.0) || !(nd->alpha > 0.0) || !(nd->beta > 0.0) || !(nd->gamma > 0.0))
         return hs_error(msg, msglen, HS_EINVAL, "nondimensional parameters R, alpha, beta, gamma must be positive");
+    /* the thin-layer model (R = radius / depth large): a layer as deep as the shell is wide
+     * leaves nothing of it, and the start state falls outside the geometry; Wagner's deep
+     * water has no depth, h' is only its unit of length */
+    if (o->flow == HS_FLOW_THIN_LAYER && !(nd->R > 1.0))
+        return hs_error(msg, msglen, HS_EINVAL,
+                        "R = radius / depth = %g: the thin-layer model needs a layer thinner than the radius (R > 1); "
+                        "flow = \"wagner\" takes any depth",
+                        nd->R);
     return HS_SUCCESS;
+}
+
+int hs_flow_depth_check(const hs_params *p, const hs_model_options *o, const char **field, char *msg, size_t msglen)
+{
+    if (o->flow != HS_FLOW_THIN_LAYER || p->depth < p->radius) return HS_SUCCESS;
+    return hs_check_fail("depth", field, msg, msglen,
+                         "depth (%g m) must be smaller than the radius (%g m): the thin-layer model is one of a layer "
+                         "thin against the shell (flow = \"wagner\" takes any depth: there it is only the unit of "
+                         "length)",
+                         p->depth, p->radius);
 }
 
 /* Offsets of the state blocks (model.h). */
@@ -259,7 +277,7 @@ int hs_model_alloc(const hs_nondim *nd, const hs_model_options *opt, hs_model **
     *out = NULL;
     hs_model_options o = opt ? *opt : hs_model_options_default();
     int s = hs_model_options_check(&o, NULL, msg, msglen);
-    if (!s) s = check_nondim(nd, msg, msglen);
+    if (!s) s = check_nondim(nd, &o, msg, msglen);
     if (s) return s;
 
     hs_model *m = calloc(1, sizeof *m);

@@ -60,12 +60,6 @@ int hs_params_check(const hs_params *p, const char **field, char *msg, size_t le
     if (!(p->thickness < p->radius))
         return hs_check_fail("thickness", field, msg, len, "thickness (%g m) must be smaller than the radius (%g m)",
                              p->thickness, p->radius);
-    /* the model is one of a thin layer (R = radius / depth large); a layer as deep as the
-     * shell is wide leaves nothing of it, and the start state falls outside the geometry */
-    if (!(p->depth < p->radius))
-        return hs_check_fail("depth", field, msg, len,
-                             "depth (%g m) must be smaller than the radius (%g m): the model is one of a thin layer",
-                             p->depth, p->radius);
     if (p->modes < 1 || p->modes > HS_MODES_MAX)
         return hs_check_fail("modes", field, msg, len, "modes = %d is out of range: it must lie in [1, %d]", p->modes,
                              HS_MODES_MAX);

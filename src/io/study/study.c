@@ -145,6 +145,7 @@ int hs_case_setup(const hs_case *c, hs_nondim *nd, hs_run_options *ro, double *s
     int s = hs_params_check(&c->params, field, msg, msglen);
     if (!s) s = hs_params_nondim(&c->params, nd, msg, msglen);
     if (!s) s = hs_model_options_check(&c->model, field, msg, msglen);
+    if (!s) s = hs_flow_depth_check(&c->params, &c->model, field, msg, msglen);
     if (s) return s;
     const double T = nd->time_scale, L = nd->length_scale;
     *ro = c->run;
