@@ -131,11 +131,11 @@ int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_ba
     return s;
 }
 
-/* Appends text to the notice, "; "-separated (truncated where it is full). */
-static void add_notice(char *notice, size_t nlen, const char *text)
+void hsi_batch_note(char *notice, size_t nlen, const char *text)
 {
     const size_t used = strlen(notice);
-    if (used + 3 < nlen) snprintf(notice + used, nlen - used, "%s%s", used ? "; " : "", text);
+    if (text[0] && used + 3 < nlen)
+        snprintf(notice + used, nlen - used, "%s%.*s", used ? "; " : "", (int)(nlen - used - 3), text);
 }
 
 int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, hsi_pool *pool, const hs_case *c,
@@ -161,7 +161,7 @@ int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, hsi_pool *p
     if (why[0]) {
         char text[1024];
         snprintf(text, sizeof text, "%s; %s computed again", why, c->name);
-        add_notice(notice, nlen, text);
+        hsi_batch_note(notice, nlen, text);
     }
     info->status = HS_RUN_SKIPPED;
     return 0;

@@ -48,6 +48,9 @@ int hsi_batch_open(const hs_study *st, const hs_batch_options *opt, const hsi_ba
 int hsi_batch_done_before(hs_output *o, const hs_batch_options *opt, struct hsi_pool *pool, const hs_case *c,
                           hs_batch_run_info *info, char *notice, size_t nlen, char *msg, size_t msglen);
 
+/* Appends text to a summary's notice, "; "-separated (cut where the notice is full). */
+void hsi_batch_note(char *notice, size_t nlen, const char *text);
+
 /* The pool of opt->reuse (NULL when none), for a batch not given one by its study. */
 int hsi_batch_pool(const hs_batch_options *opt, const hsi_batch_ctx *ctx, struct hsi_pool **own, char *msg,
                    size_t msglen);

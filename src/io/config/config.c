@@ -289,6 +289,15 @@ static void stem_name(const char *path, char *out, size_t len)
     if (j == 0) snprintf(out, len, "run");
 }
 
+/* The closing quote of the string that opens at p (or its line's end): what a scan of a
+ * config line steps over. */
+static const char *string_end(const char *p)
+{
+    for (p++; *p && *p != '"'; p++)
+        if (*p == '\\' && p[1]) p++;
+    return p;
+}
+
 /* An unquoted quantity on line l ("depth = 40 mm;", "values = [3 mm, 4 mm]"): libconfig reads
  * the number and stops at the unit with a bare "syntax error". 1 with the quantity (and the
  * name it is given to, or "") found, outside strings. */
@@ -297,9 +306,7 @@ static int unquoted_unit(const char *l, char *quantity, size_t qlen, char *name,
     char last_name[128] = "";
     for (const char *p = l; *p; p++) {
         if (*p == '"') {
-            for (p++; *p && *p != '"'; p++)
-                if (*p == '\\' && p[1]) p++;
-            if (!*p) break;
+            if (!*(p = string_end(p))) break;
             continue;
         }
         if (*p == '#' || (p[0] == '/' && (p[1] == '/' || p[1] == '*'))) break;
@@ -366,9 +373,7 @@ static int syntax_error(hsi_reader *r)
         hsi_expanded_line(&r->exp, (unsigned)config_error_line(&r->cfg), l, sizeof l);
         for (const char *p = l; *p; p++) {
             if (*p == '"') {
-                for (p++; *p && *p != '"'; p++)
-                    if (*p == '\\' && p[1]) p++;
-                if (!*p) break;
+                if (!*(p = string_end(p))) break;
                 continue;
             }
             if (!(isalpha((unsigned char)*p) || *p == '*') ||

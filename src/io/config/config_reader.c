@@ -28,6 +28,18 @@ static void where(const hsi_reader *r, const config_setting_t *s, const char **f
     if (l > 0) hsi_expanded_where(&r->exp, l, file, line);
 }
 
+/* text prefixed with "file:line: " (or "file: " where no line applies) into out. */
+static void located(hsi_reader *r, const config_setting_t *s, const char *text, char *out, size_t len)
+{
+    const char *file;
+    unsigned line;
+    where(r, s, &file, &line);
+    if (line > 0)
+        snprintf(out, len, "%s:%u: %s", file, line, text);
+    else
+        snprintf(out, len, "%s: %s", file, text);
+}
+
 int hsi_config_fail(hsi_reader *r, const config_setting_t *s, const char *fmt, ...)
 {
     char text[768];
@@ -35,11 +47,8 @@ int hsi_config_fail(hsi_reader *r, const config_setting_t *s, const char *fmt, .
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    const char *file;
-    unsigned line;
-    where(r, s, &file, &line);
-    if (line > 0) return hs_error(r->msg, r->msglen, HS_EINVAL, "%s:%u: %s", file, line, text);
-    return hs_error(r->msg, r->msglen, HS_EINVAL, "%s: %s", file, text);
+    if (r->msg && r->msglen) located(r, s, text, r->msg, r->msglen);
+    return HS_EINVAL;
 }
 
 /* Past this many, a warning more is one line more the user scrolls past. */
@@ -78,13 +87,7 @@ void hsi_config_warn(hsi_reader *r, const config_setting_t *s, const char *fmt, 
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    const char *file;
-    unsigned line;
-    where(r, s, &file, &line);
-    if (line > 0)
-        snprintf(line_text, sizeof line_text, "%s:%u: %s", file, line, text);
-    else
-        snprintf(line_text, sizeof line_text, "%s: %s", file, text);
+    located(r, s, text, line_text, sizeof line_text);
     append_warning(r, line_text);
 }
 

@@ -73,10 +73,7 @@ static int tally(hs_batch_summary *sum, const hs_batch_summary *add)
     sum->completed += add->completed, sum->failed += add->failed;
     sum->interrupted += add->interrupted, sum->skipped += add->skipped, sum->reused += add->reused;
     /* what the rounds' resumes noticed (damaged runs of a --reuse file) */
-    const size_t used = strlen(sum->notice);
-    if (add->notice[0] && used + 3 < sizeof sum->notice)
-        snprintf(sum->notice + used, sizeof sum->notice - used, "%s%.*s", used ? "; " : "",
-                 (int)(sizeof sum->notice - used - 3), add->notice);
+    hsi_batch_note(sum->notice, sizeof sum->notice, add->notice);
     return HS_SUCCESS;
 }
 
@@ -241,14 +238,6 @@ static int eval_map(void *ctx, size_t n, hs_map_point *p)
     return s;
 }
 
-/* Appends text to the study's notice, "; "-separated. */
-static void add_notice(driver *dv, const char *text)
-{
-    char *notice = dv->sum->notice;
-    const size_t used = strlen(notice), len = sizeof dv->sum->notice;
-    if (used + 3 < len) snprintf(notice + used, len - used, "%s%.*s", used ? "; " : "", (int)(len - used - 3), text);
-}
-
 /* After an edit of the map: its earlier points that it took under new names go, those it no
  * longer has stay unless --force (store.h, hsi_output_prune_map). */
 static int prune(driver *dv)
@@ -266,12 +255,12 @@ static int prune(driver *dv)
                  "map %s: %zu earlier point%s that the edited map does not use kept in the file (--resume --force "
                  "drops them)",
                  dv->m->name, kept, kept == 1 ? "" : "s");
-        add_notice(dv, text);
+        hsi_batch_note(dv->sum->notice, sizeof dv->sum->notice, text);
     }
     if (!s && dropped) {
         snprintf(text, sizeof text, "map %s: %zu earlier point%s that the edited map does not use dropped (--force)",
                  dv->m->name, dropped, dropped == 1 ? "" : "s");
-        add_notice(dv, text);
+        hsi_batch_note(dv->sum->notice, sizeof dv->sum->notice, text);
     }
     (void)renamed; /* the same runs under the map's new names: nothing is lost */
     return s;

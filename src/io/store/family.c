@@ -162,3 +162,9 @@ void hsi_lock_clean(const char *out)
     }
     closedir(d);
 }
+
+int hsi_same_file(const char *a, const char *b)
+{
+    struct stat x, y;
+    return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+}

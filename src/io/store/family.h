@@ -47,4 +47,7 @@ char *hsi_own_path(const char *out, const char *suffix);
 /* A member's name: path + suffix (malloc'd; NULL when out of memory). */
 char *hsi_family_path(const char *path, const char *suffix);
 
+/* 1 if a and b name the same file (both existing): an output that is one of its inputs. */
+int hsi_same_file(const char *a, const char *b);
+
 #endif

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "study/digest.h"
+
 typedef struct entry {
     char key[HS_NAME_MAX]; /* a key, or a run's name (an index by name) */
     char name[HS_NAME_MAX];
@@ -21,9 +23,9 @@ struct hsi_keys {
 
 static uint64_t hash_of(const char *key)
 {
-    uint64_t h = 14695981039346656037ULL;
-    for (const unsigned char *p = (const unsigned char *)key; *p; p++) h = (h ^ *p) * 1099511628211ULL;
-    return h;
+    hsi_digest d = hsi_digest_begin();
+    hsi_digest_bytes(&d, key, strlen(key));
+    return d.h;
 }
 
 hsi_keys *hsi_keys_alloc(void) { return calloc(1, sizeof(hsi_keys)); }

@@ -168,13 +168,6 @@ static int write_merged(const char *path, hs_results *const *in, const char *con
     return s;
 }
 
-/* 1 if a and b name the same file (both existing). */
-static int same_file(const char *a, const char *b)
-{
-    struct stat x, y;
-    return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
-}
-
 /* Opens the inputs, finds the merged file's names and the copy each takes, and verifies every
  * copy taken (every byte and digest), so that merge never carries damaged data into a file that
  * looks whole; then writes the merged file at tmp. */
@@ -210,7 +203,7 @@ int hs_output_merge(const char *out, const char *const *inputs, size_t n, int fo
     /* before anything: an output that is one of the inputs would be replaced by the merge of
      * itself (or, before, deleted when a later input failed) */
     for (size_t i = 0; i < n; i++)
-        if (same_file(out, inputs[i]))
+        if (hsi_same_file(out, inputs[i]))
             return hs_error(msg, msglen, HS_EINVAL, "merge: the output %s is also an input (%s); give a new name", out,
                             inputs[i]);
     struct stat sb;

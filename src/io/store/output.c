@@ -558,16 +558,24 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *key, const 
     return s ? hsi_h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
 }
 
-int hsi_output_completed_key(hs_output *o, const char *name, char key[HS_KEY_LEN])
+int hsi_run_key(hid_t runs, const char *name, hs_run_status *status, char key[HS_KEY_LEN])
 {
     key[0] = '\0';
-    hs_run_status status;
-    if (hs_output_run_status(o, name, &status) || status != HS_RUN_COMPLETED) return HS_EINVAL;
-    hid_t g = H5Gopen2(o->runs, name, H5P_DEFAULT);
-    if (g < 0) return HS_EINVAL;
-    if (H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, HS_KEY_LEN);
+    *status = HS_RUN_STATUS_COUNT;
+    if (H5Lexists(runs, name, H5P_DEFAULT) <= 0) return -1;
+    hid_t g = H5Gopen2(runs, name, H5P_DEFAULT);
+    if (g < 0) return -1;
+    char text[32];
+    const int s = hsi_h5_read_attr_str(g, "status", text, sizeof text) || hs_run_status_parse(text, status);
+    if (!s && *status == HS_RUN_COMPLETED && H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, HS_KEY_LEN);
     H5Gclose(g);
-    return HS_SUCCESS;
+    return s ? -1 : 0;
+}
+
+int hsi_output_completed_key(hs_output *o, const char *name, char key[HS_KEY_LEN])
+{
+    hs_run_status status;
+    return hsi_run_key(o->runs, name, &status, key) || status != HS_RUN_COMPLETED ? HS_EINVAL : HS_SUCCESS;
 }
 
 /* The index of o's completed runs by key, read from the file once. */
@@ -664,12 +672,11 @@ int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const
     if (H5Ocopy(src_runs, name, o->runs, to, H5P_DEFAULT, H5P_DEFAULT) < 0)
         return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
     hid_t g = H5Gopen2(o->runs, to, H5P_DEFAULT);
-    int s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || hsi_output_scales(g);
-    char key[HS_KEY_LEN] = "", text[32] = "";
-    if (!s && H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, sizeof key);
-    if (!s) hsi_h5_read_attr_str(g, "status", text, sizeof text);
+    const int s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || hsi_output_scales(g);
     if (g >= 0) H5Gclose(g);
-    if (!s && o->keys && key[0] && strcmp(text, "completed") == 0 && hsi_keys_add(o->keys, key, to, 0))
+    char key[HS_KEY_LEN];
+    hs_run_status status;
+    if (!s && o->keys && !hsi_run_key(o->runs, to, &status, key) && key[0] && hsi_keys_add(o->keys, key, to, 0))
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     return s ? hsi_h5_fail(msg, msglen, "cannot copy a run", o->path) : HS_SUCCESS;
 }
@@ -688,18 +695,6 @@ int hsi_map_point_of(const char *name, const char *map)
     return 1;
 }
 
-/* The key of run `name` under runs if it is completed ("" otherwise). */
-static void completed_key(hid_t runs, const char *name, char key[HS_KEY_LEN])
-{
-    key[0] = '\0';
-    hid_t g = H5Gopen2(runs, name, H5P_DEFAULT);
-    if (g < 0) return;
-    char text[32] = "";
-    hsi_h5_read_attr_str(g, "status", text, sizeof text);
-    if (strcmp(text, "completed") == 0 && H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, HS_KEY_LEN);
-    H5Gclose(g);
-}
-
 int hsi_output_prune_map(const char *path, const char *map, const char *const *names, size_t n, int force,
                          size_t *renamed, size_t *kept, size_t *dropped, char *msg, size_t msglen)
 {
@@ -715,7 +710,8 @@ int hsi_output_prune_map(const char *path, const char *map, const char *const *n
     int s = mine && held && links ? 0 : -1;
     for (size_t i = 0; !s && i < n; i++) {
         char key[HS_KEY_LEN];
-        completed_key(tmp.runs, names[i], key);
+        hs_run_status status;
+        hsi_run_key(tmp.runs, names[i], &status, key);
         s = hsi_keys_add(mine, names[i], names[i], 0) || (key[0] && hsi_keys_add(held, key, names[i], 0));
     }
     size_t gone = 0;
@@ -724,13 +720,11 @@ int hsi_output_prune_map(const char *path, const char *map, const char *const *n
         if (strlen(name) >= HS_NAME_MAX || !hsi_map_point_of(name, map) || hsi_keys_find(mine, name, NULL, NULL))
             continue;
         char key[HS_KEY_LEN];
-        completed_key(tmp.runs, name, key);
+        hs_run_status status;
+        hsi_run_key(tmp.runs, name, &status, key);
         const int taken = key[0] && hsi_keys_find(held, key, NULL, NULL) != NULL;
         /* an unfinished point of the earlier map holds nothing to keep */
-        char text[32] = "";
-        hid_t g = H5Gopen2(tmp.runs, name, H5P_DEFAULT);
-        if (g >= 0) hsi_h5_read_attr_str(g, "status", text, sizeof text), H5Gclose(g);
-        const int done = strcmp(text, "completed") == 0 || strcmp(text, "failed") == 0;
+        const int done = status == HS_RUN_COMPLETED || status == HS_RUN_FAILED;
         if (!taken && done && !force) {
             (*kept)++;
             continue;

@@ -85,6 +85,11 @@ int hsi_output_read_includes(hid_t f, char ***paths, char ***texts, size_t *n);
  * committed, checked when it is verified. */
 int hsi_output_run_digest(hid_t run, char out[HSI_DIGEST_LEN]);
 
+/* The status of run `name` of the group runs and, when it is completed, its key ("" when it
+ * predates keys or is not completed): 0, or -1 when the run is absent or its status unreadable
+ * (*status HS_RUN_STATUS_COUNT). */
+int hsi_run_key(hid_t runs, const char *name, hs_run_status *status, char key[HS_KEY_LEN]);
+
 /* Copies run `name` of the group src_runs (another file's /runs) into o, with its dimension
  * scales made again there. */
 int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *msg, size_t msglen);

@@ -240,7 +240,6 @@ static int build_edited(const hsi_partial_req *q, const hs_results *r, const hsi
     }
     for (size_t i = 0; !s && i < sc->n; i++)
         if (p->fate[i] == PLAN_KEPT) s = hsi_output_copy_run(*o, r->runs, sc->runs[i].name, msg, msglen);
-    for (size_t i = 0; !s && i < q->n_declare; i++) s = hs_output_run_declare(*o, q->declare[i], msg, msglen);
     if (!s && H5Lexists(r->file, "maps", H5P_DEFAULT) > 0) {
         hid_t from = H5Gopen2(r->file, "maps", H5P_DEFAULT), to = -1;
         for (size_t m = 0; !s && from >= 0 && m < w->n_maps; m++) {
@@ -259,6 +258,26 @@ static int build_edited(const hsi_partial_req *q, const hs_results *r, const hsi
         hs_output_close(*o, m2, sizeof m2);
         *o = NULL;
         unlink(path);
+    }
+    return s;
+}
+
+/* The new file `fresh` (open in *o, after status s of its making) in the place of the .partial.
+ * A second name for the damaged src first (keep, NULL when src is sound), then the new file
+ * renamed over the .partial: a kill at any moment leaves a file to resume under the .partial's
+ * name or OUT's (a file system without hard links: moved away, a short window without a
+ * .partial). On failure the new file goes. */
+static int take_place(int s, const char *src, const char *keep, const char *fresh, const char *partial, hs_output **o,
+                      char *msg, size_t msglen)
+{
+    if (!s && keep && link(src, keep) != 0 && rename(src, keep) != 0)
+        s = hs_error(msg, msglen, HS_EINVAL, "cannot keep the damaged %s as %s: %s", src, keep, strerror(errno));
+    if (!s) s = hsi_output_rename(*o, partial, msg, msglen);
+    if (s && *o) {
+        char m2[256];
+        hs_output_close(*o, m2, sizeof m2);
+        *o = NULL;
+        unlink(fresh);
     }
     return s;
 }
@@ -354,15 +373,7 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
         if (!s) s = build_edited(q, r, &sc, &pl, fresh, o, msg, msglen);
         hs_results_close(r);
         r = NULL;
-        if (!s && keep && link(src, keep) != 0 && rename(src, keep) != 0)
-            s = hs_error(msg, msglen, HS_EINVAL, "cannot keep the damaged %s as %s: %s", src, keep, strerror(errno));
-        if (!s) s = hsi_output_rename(*o, partial, msg, msglen);
-        if (s && *o) {
-            char m2[256];
-            hs_output_close(*o, m2, sizeof m2);
-            *o = NULL;
-            unlink(fresh);
-        }
+        s = take_place(s, src, keep, fresh, partial, o, msg, msglen);
         if (!s) {
             int used = snprintf(notice, nlen,
                                 "%s was written from another config: %zu run%s reused by key (%zu under a new name)",
@@ -394,18 +405,7 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
         if (!s) s = hsi_output_rebuild(r, &sc, fresh, st, q->table, q->n_table, shard, o, msg, msglen);
         hs_results_close(r);
         r = NULL;
-        /* a second name for the damaged file first, then the new one renamed over the .partial:
-         * a kill at any moment leaves a file to resume under the .partial's name or OUT's (a
-         * file system without hard links: moved away, a short window without a .partial) */
-        if (!s && link(src, keep) != 0 && rename(src, keep) != 0)
-            s = hs_error(msg, msglen, HS_EINVAL, "cannot keep the damaged %s as %s: %s", src, keep, strerror(errno));
-        if (!s) s = hsi_output_rename(*o, partial, msg, msglen);
-        if (s && *o) {
-            char m2[256];
-            hs_output_close(*o, m2, sizeof m2);
-            *o = NULL;
-            unlink(fresh);
-        }
+        s = take_place(s, src, keep, fresh, partial, o, msg, msglen);
         if (!s) {
             char bad[512];
             hsi_scan_names(&sc, HSI_RUN_DAMAGED, bad, sizeof bad);

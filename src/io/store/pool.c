@@ -34,25 +34,15 @@ void hsi_pool_free(hsi_pool *p)
     free(p);
 }
 
-static int same_file(const char *a, const char *b)
-{
-    struct stat x, y;
-    return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
-}
-
 /* Indexes the completed runs of file f that carry a key. */
 static int index_file(hsi_pool *p, size_t f)
 {
     const hs_results *r = p->files[f];
     for (size_t i = 0; r->runs >= 0 && i < r->n; i++) {
         if (strlen(r->names[i]) >= HS_NAME_MAX || (r->poison && r->poison[i])) continue;
-        hid_t g = H5Gopen2(r->runs, r->names[i], H5P_DEFAULT);
-        if (g < 0) continue;
-        char status[32] = "", key[HS_KEY_LEN] = "";
-        hsi_h5_read_attr_str(g, "status", status, sizeof status);
-        if (H5Aexists(g, "key") > 0) hsi_h5_read_attr_str(g, "key", key, sizeof key);
-        H5Gclose(g);
-        if (strcmp(status, "completed") != 0 || key[0] == '\0') continue;
+        char key[HS_KEY_LEN];
+        hs_run_status status;
+        if (hsi_run_key(r->runs, r->names[i], &status, key) || key[0] == '\0') continue;
         if (p->n == p->cap) {
             const size_t cap = p->cap ? 2 * p->cap : 64;
             where *v = realloc(p->at, cap * sizeof *v);
@@ -78,7 +68,7 @@ int hsi_pool_open(const char *const *paths, size_t n, const char *out, hsi_pool 
     for (size_t i = 0; !s && i < n; i++) {
         /* the output's own runs are reused by --resume, under its lock; read here they could
          * change under the reader */
-        if (same_file(paths[i], out) || same_file(paths[i], partial)) {
+        if (hsi_same_file(paths[i], out) || hsi_same_file(paths[i], partial)) {
             s = hs_error(msg, msglen, HS_EINVAL,
                          "--reuse %s: that is the output (or its .partial); --resume reuses its runs", paths[i]);
             break;

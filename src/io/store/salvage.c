@@ -120,17 +120,10 @@ static char *private_copy(const char *path, const char *out, char *note, size_t 
     return copy;
 }
 
-/* 1 if a and b name the same file. */
-static int same_file(const char *a, const char *b)
-{
-    struct stat x, y;
-    return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
-}
-
 int hs_output_salvage(const char *in, const char *out, int force, hs_salvage_report *rep, char *msg, size_t msglen)
 {
     memset(rep, 0, sizeof *rep);
-    if (same_file(in, out))
+    if (hsi_same_file(in, out))
         return hs_error(msg, msglen, HS_EINVAL, "salvage: %s is the damaged file itself; give a new name", out);
     hsi_lock *lock;
     if (hsi_lock_take(out, &lock, msg, msglen)) return HS_EINVAL;
