@@ -8,7 +8,7 @@ io_sources = {
   'search' : ['map_search.c'],
   'study' : ['suggest.c', 'config_keys.c', 'study.c', 'run_key.c', 'map_spec.c'],
   'config' : ['units.c', 'config_include.c', 'config_reader.c', 'config.c', 'config_maps.c'],
-  'store' : ['h5util.c', 'keys.c', 'pool.c', 'output.c', 'run_writer.c', 'results.c', 'isolate.c', 'merge.c', 'salvage.c', 'family.c', 'partial.c'],
+  'store' : ['h5util.c', 'keys.c', 'pool.c', 'output.c', 'run_writer.c', 'results.c', 'isolate.c', 'merge.c', 'salvage.c', 'family.c', 'partial.c', 'study_table.c'],
   'batch' : ['batch.c', 'batch_mpi.c'],
   'maps' : ['map_output.c', 'maps.c', 'study_run.c'],
 }

@@ -19,6 +19,7 @@
 #include "keys.h"
 #include "output_impl.h"
 #include "study/digest.h"
+#include "study_table.h"
 
 HS_NAMES_DEFINE(hs_run_status, hs_run_status, HS_RUN_STATUS_LIST, HS_RUN_STATUS_COUNT, "run status")
 
@@ -73,6 +74,7 @@ static hs_output *output_new(const char *path, hs_output **out)
 static int output_abandon(hs_output *o, int s)
 {
     hsi_keys_free(o->keys);
+    hsi_study_free(o->study);
     if (o->runs >= 0) H5Gclose(o->runs);
     if (o->file >= 0) H5Fclose(o->file);
     free(o->path);
@@ -276,9 +278,11 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
     if (o == NULL) return HS_SUCCESS;
     int s = HS_SUCCESS;
     errno = 0;
-    if (H5Gclose(o->runs) < 0 || output_flush(o->file) || H5Fclose(o->file) < 0)
+    const int table = hsi_study_sync(o);
+    if (H5Gclose(o->runs) < 0 || output_flush(o->file) || H5Fclose(o->file) < 0 || table)
         s = hsi_h5_fail(msg, msglen, "cannot finish the results file", o->path);
     hsi_keys_free(o->keys);
+    hsi_study_free(o->study);
     free(o->path);
     free(o);
     return s;
@@ -287,7 +291,9 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
 int hsi_output_flush(hs_output *o, char *msg, size_t msglen)
 {
     errno = 0;
-    return output_flush(o->file) ? hsi_h5_fail(msg, msglen, "cannot write the results file", o->path) : HS_SUCCESS;
+    return hsi_study_sync(o) || output_flush(o->file)
+               ? hsi_h5_fail(msg, msglen, "cannot write the results file", o->path)
+               : HS_SUCCESS;
 }
 
 int hsi_output_rename(hs_output *o, const char *to, char *msg, size_t msglen)
@@ -325,8 +331,9 @@ int hs_output_run_declare(hs_output *o, const char *name, char *msg, size_t msgl
     errno = 0;
     if (hsi_h5_reserve(o->file, META_RESERVE)) return hsi_h5_fail(msg, msglen, "cannot create a run group", o->path);
     hid_t g = H5Gcreate2(o->runs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const int s = g < 0 || hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_PENDING));
+    int s = g < 0 || hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_PENDING));
     if (g >= 0) H5Gclose(g);
+    if (!s) s = hsi_study_put(o, name);
     return s ? hsi_h5_fail(msg, msglen, "cannot create a run group", o->path) : HS_SUCCESS;
 }
 
@@ -405,7 +412,7 @@ int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen
     if (!s) s = hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_RUNNING));
     if (g >= 0) H5Gclose(g);
     hsi_keys_remove_name(o->keys, name);
-    if (!s) s = output_flush(o->file);
+    if (!s) s = hsi_study_put(o, name) || hsi_study_sync(o) || output_flush(o->file);
     return s ? hsi_h5_fail(msg, msglen, "cannot mark a run as running", o->path) : HS_SUCCESS;
 }
 
@@ -552,7 +559,8 @@ int hs_output_run_commit(hs_output *o, const char *name, const char *key, const 
         s = hsi_output_run_digest(run, digest) || hsi_h5_attr_str(run, "digest", digest);
     }
     if (run >= 0) H5Gclose(run);
-    if (!s) s = output_flush(o->file);
+    /* the run's row in the same flush: a file a kill leaves has the rows of its committed runs */
+    if (!s) s = hsi_study_put(o, name) || hsi_study_sync(o) || output_flush(o->file);
     if (!s && o->keys && key && status == HS_RUN_COMPLETED && hsi_keys_add(o->keys, key, name, 0))
         s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     return s ? hsi_h5_fail(msg, msglen, "cannot store a run", o->path) : HS_SUCCESS;
@@ -652,6 +660,54 @@ int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *ms
     return hsi_output_copy_run_as(o, src_runs, name, name, msg, msglen);
 }
 
+/* Every attribute of src onto dst, as it is (type and value). */
+static herr_t copy_attr(hid_t src, const char *name, const H5A_info_t *info, void *data)
+{
+    (void)info;
+    const hid_t dst = *(hid_t *)data;
+    hid_t a = H5Aopen(src, name, H5P_DEFAULT), t = a < 0 ? -1 : H5Aget_type(a), sp = a < 0 ? -1 : H5Aget_space(a);
+    const hssize_t n = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+    const size_t size = t < 0 ? 0 : H5Tget_size(t);
+    void *buf = n >= 0 && n <= 4096 && size > 0 ? calloc((size_t)(n ? n : 1), size) : NULL;
+    int s = buf == NULL || H5Aread(a, t, buf) < 0;
+    if (!s) {
+        if (H5Aexists(dst, name) > 0) s = H5Adelete(dst, name) < 0;
+        hid_t b = s ? -1 : H5Acreate2(dst, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+        s = b < 0 || H5Awrite(b, t, buf) < 0;
+        if (b >= 0) H5Aclose(b);
+        if (H5Tdetect_class(t, H5T_VLEN) > 0 || H5Tdetect_class(t, H5T_STRING) > 0)
+            H5Dvlen_reclaim(t, sp, H5P_DEFAULT, buf);
+    }
+    free(buf);
+    if (sp >= 0) H5Sclose(sp);
+    if (t >= 0) H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
+    return s ? -1 : 0;
+}
+
+/* Run `name` of src_runs into the group `to` that o already holds (a pending run, or one whose
+ * case changed), emptied first: the group keeps its place in /runs' creation order, so that
+ * the runs, and the rows of /study, stay in the study's order. */
+static int copy_into(hs_output *o, hid_t src_runs, const char *name, const char *to)
+{
+    hid_t g = H5Gopen2(o->runs, to, H5P_DEFAULT), src = g < 0 ? -1 : H5Gopen2(src_runs, name, H5P_DEFAULT);
+    int s = g < 0 || src < 0;
+    size_t n = 0;
+    char **links = s ? NULL : hsi_output_links(g, H5_INDEX_NAME, &n);
+    if (!s && links == NULL) s = 1;
+    for (size_t i = 0; !s && i < n; i++) s = H5Ldelete(g, links[i], H5P_DEFAULT) < 0;
+    hsi_h5_free_names(links, n);
+    H5O_info_t info;
+    while (!s && H5Oget_info2(g, &info, H5O_INFO_NUM_ATTRS) >= 0 && info.num_attrs > 0)
+        s = H5Adelete_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, 0, H5P_DEFAULT) < 0;
+    hsize_t idx = 0;
+    if (!s) s = H5Literate(src, H5_INDEX_NAME, H5_ITER_NATIVE, NULL, copy_child, &g) < 0;
+    if (!s) s = H5Aiterate2(src, H5_INDEX_NAME, H5_ITER_NATIVE, &idx, copy_attr, &g) < 0;
+    if (src >= 0) H5Gclose(src);
+    if (g >= 0) H5Gclose(g);
+    return s ? -1 : 0;
+}
+
 int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const char *to, char *msg, size_t msglen)
 {
     hid_t src = H5Gopen2(src_runs, name, H5P_DEFAULT);
@@ -664,12 +720,9 @@ int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const
     if (hsi_h5_reserve(o->file, bytes + bytes / 8 + META_RESERVE))
         return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
     errno = 0;
-    /* what o held under that name (pending, or a run whose case changed) goes first; its
-     * place in the creation order goes with it */
-    if (H5Lexists(o->runs, to, H5P_DEFAULT) > 0 && H5Ldelete(o->runs, to, H5P_DEFAULT) < 0)
-        return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
     hsi_keys_remove_name(o->keys, to);
-    if (H5Ocopy(src_runs, name, o->runs, to, H5P_DEFAULT, H5P_DEFAULT) < 0)
+    const int held = H5Lexists(o->runs, to, H5P_DEFAULT) > 0;
+    if (held ? copy_into(o, src_runs, name, to) : H5Ocopy(src_runs, name, o->runs, to, H5P_DEFAULT, H5P_DEFAULT) < 0)
         return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
     hid_t g = H5Gopen2(o->runs, to, H5P_DEFAULT);
     const int s = g < 0 || H5Ovisit(g, H5_INDEX_NAME, H5_ITER_NATIVE, strip_one, NULL) < 0 || hsi_output_scales(g);
@@ -678,6 +731,7 @@ int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const
     hs_run_status status;
     if (!s && o->keys && !hsi_run_key(o->runs, to, &status, key) && key[0] && hsi_keys_add(o->keys, key, to, 0))
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    if (!s && hsi_study_put(o, to)) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     return s ? hsi_h5_fail(msg, msglen, "cannot copy a run", o->path) : HS_SUCCESS;
 }
 
@@ -744,8 +798,11 @@ int hsi_output_prune_map(const char *path, const char *map, const char *const *n
     if (!s && gone) {
         tmp.path = (char *)path;
         char m2[256];
-        s = hs_output_update_table(&tmp, m2, sizeof m2) != HS_SUCCESS;
+        /* the rows of the runs that went: the table made again without them */
+        s = hsi_study_rebuild(&tmp) || hsi_study_sync(&tmp) || output_flush(tmp.file) ||
+            hs_output_update_table(&tmp, m2, sizeof m2) != HS_SUCCESS;
     }
+    hsi_study_free(tmp.study);
     if (tmp.runs >= 0) H5Gclose(tmp.runs);
     if (H5Fclose(tmp.file) < 0) s = -1;
     return s ? hsi_h5_fail(msg, msglen, "cannot drop a map's earlier points", path) : HS_SUCCESS;

@@ -22,7 +22,8 @@
 struct hs_output {
     hid_t file, runs;
     char *path;
-    struct hsi_keys *keys; /* its completed runs by key (keys.h), built at the first look-up */
+    struct hsi_keys *keys;   /* its completed runs by key (keys.h), built at the first look-up */
+    struct hsi_study *study; /* its /study table (study_table.h), read at the first change */
 };
 
 struct hs_results {
@@ -94,7 +95,7 @@ int hsi_run_key(hid_t runs, const char *name, hs_run_status *status, char key[HS
  * scales made again there. */
 int hsi_output_copy_run(hs_output *o, hid_t src_runs, const char *name, char *msg, size_t msglen);
 /* The same under the name `to` (src_runs may be o's own /runs), replacing what o holds under
- * that name (a pending run, or one whose case changed). */
+ * that name (a pending run, or one whose case changed) in its place of /runs' order. */
 int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *from, const char *to, char *msg, size_t msglen);
 
 /* A new results file at path holding, in the scan's order, every GOOD run of r (copied) and

@@ -19,6 +19,7 @@
 #include "keys.h"
 #include "output_impl.h"
 #include "store.h"
+#include "study_table.h"
 
 /* A path the batch may create, rename over or replace: absent or a regular file. */
 static int regular_or_absent(const char *path, char *msg, size_t msglen)
@@ -428,6 +429,9 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
         if (strcmp(src, partial) != 0 && rename(src, partial))
             s = hs_error(msg, msglen, HS_EINVAL, "%s: cannot rename to %s: %s", src, partial, strerror(errno));
         if (!s) s = hs_output_open(partial, st, q->table, q->n_table, shard, o, msg, msglen);
+        /* a kill inside a flush can leave the table behind its runs: made again from them (the
+         * runs were all read already), written with the batch's first flush */
+        if (!s && hsi_study_rebuild(*o)) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
     }
     hs_results_close(r);
     hsi_scan_free(&sc);
