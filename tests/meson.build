@@ -79,6 +79,8 @@ test('reuse', system_python, args : [files('test_reuse.py'), hydroshell_exe], su
 # scripts/stress.sh runs the long version).
 test('reliability', system_python, args : [files('test_reliability.py'), hydroshell_exe], suite : 'cli',
   timeout : 1200)
+# /study: its rows against the run groups in every file a path writes, read by xarray's engines.
+test('study', system_python, args : [files('test_study.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 # tools/plot on small results files (matplotlib from Debian's python3-matplotlib).
 test('plot', system_python, args : [files('test_plot.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 
