@@ -279,10 +279,11 @@ int hs_output_close(hs_output *o, char *msg, size_t msglen)
     int s = HS_SUCCESS;
     errno = 0;
     const int table = hsi_study_sync(o);
+    /* its open columns first, so that closing the file closes it */
+    hsi_study_free(o->study);
     if (H5Gclose(o->runs) < 0 || output_flush(o->file) || H5Fclose(o->file) < 0 || table)
         s = hsi_h5_fail(msg, msglen, "cannot finish the results file", o->path);
     hsi_keys_free(o->keys);
-    hsi_study_free(o->study);
     free(o->path);
     free(o);
     return s;
@@ -412,6 +413,7 @@ int hs_output_run_begin(hs_output *o, const char *name, char *msg, size_t msglen
     if (!s) s = hsi_h5_attr_str(g, "status", hs_run_status_name(HS_RUN_RUNNING));
     if (g >= 0) H5Gclose(g);
     hsi_keys_remove_name(o->keys, name);
+    /* its row too, so that the table a kill leaves says which run was running */
     if (!s) s = hsi_study_put(o, name) || hsi_study_sync(o) || output_flush(o->file);
     return s ? hsi_h5_fail(msg, msglen, "cannot mark a run as running", o->path) : HS_SUCCESS;
 }

@@ -113,11 +113,21 @@ struct hsi_study {
     size_t n_angles;
     study_row *staged;
     size_t n_staged, cap_staged;
+    /* the group and its columns, open from the first write on (a commit then opens none) */
+    hid_t group, ds[NCOLUMNS], angle;
+    /* writes with a conversion buffer of a few rows: HDF5's default zeroes 1 MiB (and as much
+     * again for the background) at every write of strings, which dwarfed the rest of a commit */
+    hid_t dxpl;
 };
 
 void hsi_study_free(hsi_study *s)
 {
     if (s == NULL) return;
+    for (size_t c = 0; c < NCOLUMNS; c++)
+        if (s->ds[c] >= 0) H5Dclose(s->ds[c]);
+    if (s->angle >= 0) H5Dclose(s->angle);
+    if (s->group >= 0) H5Gclose(s->group);
+    if (s->dxpl >= 0) H5Pclose(s->dxpl);
     hsi_keys_free(s->rows);
     free(s->angles);
     free(s->staged);
@@ -370,7 +380,13 @@ static hsi_study *study_load(hs_output *o, int rebuild)
 {
     if (o->study) return o->study;
     hsi_study *s = calloc(1, sizeof *s);
-    if (s == NULL || (s->rows = hsi_keys_alloc()) == NULL) {
+    if (s) {
+        s->group = s->angle = -1;
+        for (size_t c = 0; c < NCOLUMNS; c++) s->ds[c] = -1;
+        s->dxpl = H5Pcreate(H5P_DATASET_XFER);
+    }
+    if (s == NULL || s->dxpl < 0 || H5Pset_buffer(s->dxpl, 4096, NULL, NULL) < 0 ||
+        (s->rows = hsi_keys_alloc()) == NULL) {
         hsi_study_free(s);
         return NULL;
     }
@@ -476,7 +492,7 @@ static long angle_at(const double *v, size_t n, double a)
 
 /* The probe angles of the staged rows joined to the table's: where that adds any, the scale
  * grows and the (run x probe_angle) columns already written are laid out again. */
-static int grow_angles(hsi_study *s, hid_t g)
+static int grow_angles(hsi_study *s)
 {
     size_t m = s->n_angles, cap = m + 1;
     double *u = malloc(cap * sizeof *u);
@@ -507,8 +523,8 @@ static int grow_angles(hsi_study *s, hid_t g)
     if ((n && old && from == NULL) || (n && to == NULL)) bad = 1;
     for (size_t c = 0; !bad && c < NCOLUMNS; c++) {
         if (columns[c].kind != COL_PROBE) continue;
-        hid_t d = H5Dopen2(g, columns[c].name, H5P_DEFAULT);
-        bad = d < 0 || (from && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, from) < 0);
+        const hid_t d = s->ds[c];
+        bad = from && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, from) < 0;
         const hsize_t dims[2] = {n, m};
         if (!bad) bad = H5Dset_extent(d, dims) < 0;
         for (size_t i = 0; !bad && i < n * m; i++) to[i] = (double)NAN;
@@ -517,16 +533,13 @@ static int grow_angles(hsi_study *s, hid_t g)
             for (size_t i = 0; i < n; i++) to[i * m + (size_t)k] = from[i * old + j];
         }
         if (!bad && n) bad = H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, to) < 0;
-        if (d >= 0) H5Dclose(d);
     }
     free(from);
     free(to);
-    hid_t d = bad ? -1 : H5Dopen2(g, "probe_angle", H5P_DEFAULT);
     const hsize_t dm = m;
     if (!bad)
-        bad =
-            d < 0 || H5Dset_extent(d, &dm) < 0 || H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, u) < 0;
-    if (d >= 0) H5Dclose(d);
+        bad = H5Dset_extent(s->angle, &dm) < 0 ||
+              H5Dwrite(s->angle, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, u) < 0;
     if (bad) {
         free(u);
         return -1;
@@ -538,16 +551,11 @@ static int grow_angles(hsi_study *s, hid_t g)
 }
 
 /* Rows r[0..k) (consecutive indices) into column c. */
-static int write_block(hid_t g, const column *c, const study_row *r, size_t k, const hsi_study *s, void *buf)
+static int write_block(hid_t d, const column *c, const study_row *r, size_t k, const hsi_study *s, void *buf)
 {
-    hid_t d = H5Dopen2(g, c->name, H5P_DEFAULT);
-    if (d < 0) return -1;
     const size_t m = s->n_angles;
     const int rank = c->kind == COL_PROBE ? 2 : 1;
-    if (rank == 2 && m == 0) {
-        H5Dclose(d);
-        return 0;
-    }
+    if (rank == 2 && m == 0) return 0;
     hsize_t off[2] = {r[0].index, 0}, count[2] = {k, m};
     hid_t fs = H5Dget_space(d), ms = H5Screate_simple(rank, count, NULL), mt = -1;
     for (size_t i = 0; i < k; i++) {
@@ -566,11 +574,10 @@ static int write_block(hid_t g, const column *c, const study_row *r, size_t k, c
     }
     mt = c->kind == COL_STR ? hsi_h5_str_type() : H5Tcopy(c->kind == COL_HINT ? H5T_NATIVE_SCHAR : H5T_NATIVE_DOUBLE);
     const int bad = fs < 0 || ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, off, NULL, count, NULL) < 0 ||
-                    H5Dwrite(d, mt, ms, fs, H5P_DEFAULT, buf) < 0;
+                    H5Dwrite(d, mt, ms, fs, s->dxpl, buf) < 0;
     H5Tclose(mt);
     if (ms >= 0) H5Sclose(ms);
     if (fs >= 0) H5Sclose(fs);
-    H5Dclose(d);
     return bad ? -1 : 0;
 }
 
@@ -590,8 +597,11 @@ int hsi_study_sync(hs_output *o)
         if (table_create(o->file)) return -1;
         s->have_table = 1;
     }
-    hid_t g = H5Gopen2(o->file, "study", H5P_DEFAULT);
-    int bad = g < 0 || grow_angles(s, g);
+    if (s->group < 0 && (s->group = H5Gopen2(o->file, "study", H5P_DEFAULT)) < 0) return -1;
+    for (size_t c = 0; c < NCOLUMNS; c++)
+        if (s->ds[c] < 0 && (s->ds[c] = H5Dopen2(s->group, columns[c].name, H5P_DEFAULT)) < 0) return -1;
+    if (s->angle < 0 && (s->angle = H5Dopen2(s->group, "probe_angle", H5P_DEFAULT)) < 0) return -1;
+    int bad = grow_angles(s);
     /* the latest staging of each row, in row order */
     size_t k = 0;
     if (!bad && s->n_staged) {
@@ -605,10 +615,8 @@ int hsi_study_sync(hs_output *o)
     }
     const size_t rows = k && s->staged[k - 1].index + 1 > s->n_file ? s->staged[k - 1].index + 1 : s->n_file;
     for (size_t c = 0; !bad && rows > s->n_file && c < NCOLUMNS; c++) {
-        hid_t d = H5Dopen2(g, columns[c].name, H5P_DEFAULT);
         const hsize_t dims[2] = {rows, s->n_angles};
-        bad = d < 0 || H5Dset_extent(d, dims) < 0;
-        if (d >= 0) H5Dclose(d);
+        bad = H5Dset_extent(s->ds[c], dims) < 0;
     }
     const size_t width = s->n_angles > 1 ? s->n_angles : 1;
     void *buf = bad || k == 0 ? NULL : malloc(k * width * sizeof(double) + k * sizeof(char *));
@@ -616,11 +624,11 @@ int hsi_study_sync(hs_output *o)
     for (size_t i = 0; !bad && i < k;) {
         size_t j = i + 1;
         while (j < k && s->staged[j].index == s->staged[j - 1].index + 1) j++;
-        for (size_t c = 0; !bad && c < NCOLUMNS; c++) bad = write_block(g, &columns[c], s->staged + i, j - i, s, buf);
+        for (size_t c = 0; !bad && c < NCOLUMNS; c++)
+            bad = write_block(s->ds[c], &columns[c], s->staged + i, j - i, s, buf);
         i = j;
     }
     free(buf);
-    if (g >= 0) H5Gclose(g);
     if (bad) return -1;
     s->n_file = rows;
     s->n_staged = 0;
