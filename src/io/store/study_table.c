@@ -374,6 +374,38 @@ static int table_create(hid_t file)
     return s ? -1 : 0;
 }
 
+typedef struct listing {
+    char **v;
+    size_t n, cap;
+} listing;
+
+static herr_t list_one(hid_t g, const char *name, const H5L_info_t *info, void *data)
+{
+    (void)g, (void)info;
+    listing *l = data;
+    if (l->n == l->cap) {
+        const size_t cap = l->cap ? 2 * l->cap : 64;
+        char **v = realloc(l->v, cap * sizeof *v);
+        if (v == NULL) return -1;
+        l->v = v, l->cap = cap;
+    }
+    return (l->v[l->n] = strdup(name)) != NULL ? (l->n++, 0) : -1;
+}
+
+/* The names of /runs in creation order (NULL when they cannot be listed). */
+static char **list_runs(hid_t runs, size_t *n)
+{
+    listing l = {0};
+    *n = 0;
+    if (H5Literate(runs, H5_INDEX_CRT_ORDER, H5_ITER_INC, NULL, list_one, &l) < 0 ||
+        (l.v == NULL && !(l.v = malloc(sizeof *l.v)))) {
+        hsi_h5_free_names(l.v, l.n);
+        return NULL;
+    }
+    *n = l.n;
+    return l.v;
+}
+
 /* The state of o's table, read once: its rows are /runs' names in creation order where the
  * table holds as many (every change writes both in one flush); otherwise it is rebuilt. */
 static hsi_study *study_load(hs_output *o, int rebuild)
@@ -391,7 +423,7 @@ static hsi_study *study_load(hs_output *o, int rebuild)
         return NULL;
     }
     size_t n = 0;
-    char **names = hsi_output_links(o->runs, H5_INDEX_CRT_ORDER, &n);
+    char **names = list_runs(o->runs, &n);
     if (names == NULL) {
         hsi_study_free(s);
         return NULL;
