@@ -293,6 +293,32 @@ def killed(d):
     return cfg, out
 
 
+def flip(path, at):
+    with open(path, "r+b") as f:
+        f.seek(at)
+        b = f.read(1)
+        f.seek(at)
+        f.write(bytes([b[0] ^ 0x5A]))
+
+
+def damaged_table(d, cfg, out):
+    """A damaged table never makes a sound file fail: info verifies it, --resume writes the table
+    again from the runs (a numeric chunk whose checksum fails, a string's heap reference)."""
+    for col, at in [("thickness", 3), ("status", 12)]:
+        bad = os.path.join(d, "kill", f"bad_{col}.h5")
+        shutil.copy(out, bad)
+        with h5py.File(bad, "r") as f:
+            info = f["study/" + col].id.get_chunk_info(0)
+        flip(bad, info.byte_offset + at)
+        r = run("info", bad)
+        check(r.returncode == 0, f"info of a file whose /study/{col} is damaged: exit 0, the runs verified "
+              + r.stderr.strip()[-200:])
+        r = run("run", cfg, "-o", bad, "--resume", "--quiet")
+        check(r.returncode == 0 and "study" in r.stderr, f"--resume of it: the table written again from the runs: "
+              + r.stderr.strip()[-240:])
+        table_matches(bad, f"... the table made again after /study/{col} was damaged")
+
+
 def edited(d, cfg, out):
     # a value changed (one run computed), a run renamed (taken by key), the order changed
     text0 = open(cfg).read()
@@ -359,6 +385,7 @@ def main():
     try:
         mcfg, mout = mixed(d)
         cfg, out = killed(d)
+        damaged_table(d, cfg, out)
         edited(d, cfg, out)
         m = merged(d, cfg)
         salvaged(d, m)

@@ -138,24 +138,15 @@ static int collection_has(const unsigned char *c, size_t n, unsigned idx, unsign
     return 0;
 }
 
-/* 1 if every heap reference of the contiguous variable-length string dataset d (m elements)
- * names an object its collection holds. HDF5 1.10 takes a reference's index on trust: one past
- * the collection's objects, or of a slot no object fills, makes H5HG_read copy from a wild
- * pointer (a crash, found by the results-file fuzzer). A contiguous dataset's data carries no
- * checksum, so a damaged index is possible there; a compact one's lies in its checksummed
- * header. The references are read from the file itself, 16 bytes each (length, collection
- * address, index), each collection once while the references stay in it. */
-static int references_sound(hid_t d, hid_t file, hsize_t m)
+/* 1 if each of the m heap references at refs (16 bytes each: length, collection address, index)
+ * names an object its collection holds, read from the file's descriptor fd (eoa: its allocated
+ * end), each collection once while the references stay in it. HDF5 1.10 takes a reference's
+ * index on trust: one past the collection's objects, or of a slot no object fills, makes
+ * H5HG_read copy from a wild pointer (a crash, found by the results-file fuzzer). */
+static int refs_sound(int fd, haddr_t eoa, const unsigned char *refs, hsize_t m)
 {
-    hid_t pl = H5Dget_create_plist(d);
-    const H5D_layout_t layout = pl < 0 ? H5D_LAYOUT_ERROR : H5Pget_layout(pl);
-    if (pl >= 0) H5Pclose(pl);
-    if (layout == H5D_COMPACT || m == 0) return 1;
-    haddr_t eoa, at = H5Dget_offset(d);
-    const int fd = sec2_fd(file, &eoa);
-    if (layout != H5D_CONTIGUOUS || at == HADDR_UNDEF || fd < 0 || at + 16 * m > eoa) return 0;
-    unsigned char *refs = malloc((size_t)m * 16), *c = NULL;
-    int ok = refs != NULL && pread(fd, refs, (size_t)m * 16, (off_t)at) == (ssize_t)(m * 16);
+    unsigned char *c = NULL;
+    int ok = 1;
     unsigned long long have = 0; /* the collection in c */
     size_t n = 0;
     for (hsize_t i = 0; ok && i < m; i++) {
@@ -178,7 +169,58 @@ static int references_sound(hid_t d, hid_t file, hsize_t m)
         ok = ok && idx > 0 && idx <= 0xffffu && collection_has(c, n, idx, len);
     }
     free(c);
-    free(refs);
+    return ok;
+}
+
+/* 1 if every heap reference of the variable-length string dataset d (m elements) is sound
+ * (refs_sound). A contiguous or chunked dataset's data carries no checksum (HDF5 allows no
+ * filter on variable-length types), so a damaged index is possible there; a compact one's lies
+ * in its checksummed header. The references are read from the file itself, a chunk at a time. */
+static int references_sound(hid_t d, hid_t file, hsize_t m)
+{
+    hid_t pl = H5Dget_create_plist(d);
+    const H5D_layout_t layout = pl < 0 ? H5D_LAYOUT_ERROR : H5Pget_layout(pl);
+    if (pl >= 0) H5Pclose(pl);
+    if (layout == H5D_COMPACT || m == 0) return 1;
+    haddr_t eoa, at = layout == H5D_CONTIGUOUS ? H5Dget_offset(d) : 0;
+    const int fd = sec2_fd(file, &eoa);
+    if (fd < 0 || (layout != H5D_CONTIGUOUS && layout != H5D_CHUNKED)) return 0;
+    if (layout == H5D_CONTIGUOUS) {
+        if (at == HADDR_UNDEF || at + 16 * m > eoa) return 0;
+        unsigned char *refs = malloc((size_t)m * 16);
+        const int ok = refs != NULL && pread(fd, refs, (size_t)m * 16, (off_t)at) == (ssize_t)(m * 16) &&
+                       refs_sound(fd, eoa, refs, m);
+        free(refs);
+        return ok;
+    }
+    hsize_t chunks = 0;
+    hid_t sp = H5Dget_space(d);
+    int ok = sp >= 0 && H5Dget_num_chunks(d, sp, &chunks) >= 0;
+    for (hsize_t k = 0; ok && k < chunks; k++) {
+        hsize_t off[H5S_MAX_RANK];
+        unsigned mask = 0;
+        haddr_t addr = HADDR_UNDEF;
+        hsize_t size = 0;
+        ok = H5Dget_chunk_info(d, sp, k, off, &mask, &addr, &size) >= 0 && addr != HADDR_UNDEF && size % 16 == 0 &&
+             size <= ((hsize_t)64 << 20) && addr + size <= eoa;
+        unsigned char *refs = ok ? malloc((size_t)size + 1) : NULL;
+        ok = ok && refs != NULL && pread(fd, refs, (size_t)size, (off_t)addr) == (ssize_t)size &&
+             refs_sound(fd, eoa, refs, size / 16);
+        free(refs);
+    }
+    if (sp >= 0) H5Sclose(sp);
+    return ok;
+}
+
+int hsi_h5_strings_sound(hid_t d)
+{
+    hid_t sp = H5Dget_space(d), t = H5Dget_type(d), file = H5Iget_file_id(d);
+    const hssize_t m = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+    const int vstr = t >= 0 && H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0;
+    const int ok = !vstr || (m >= 0 && file >= 0 && references_sound(d, file, (hsize_t)m));
+    if (file >= 0) H5Fclose(file);
+    if (t >= 0) H5Tclose(t);
+    if (sp >= 0) H5Sclose(sp);
     return ok;
 }
 

@@ -92,6 +92,11 @@ hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk, int deflate);
 int hsi_h5_write_names(hid_t loc, const char *name, const char *const *names, size_t n);
 char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n);
 void hsi_h5_free_names(char **v, size_t n);
+/* 1 if every heap reference of dataset d (a variable-length string dataset; any other is
+ * sound) names an object its global heap collection holds: HDF5 1.10 follows a damaged one to
+ * a wild pointer, so a string dataset whose data carries no checksum (contiguous, chunked) is
+ * checked so before it is read. */
+int hsi_h5_strings_sound(hid_t d);
 /* A scalar string dataset, malloc'd into *out. */
 int hsi_h5_read_text(hid_t loc, const char *name, char **out);
 

@@ -93,6 +93,32 @@ static int maps_damaged(const hs_results *r, char *why, size_t len)
     return bad;
 }
 
+/* 1 (why says where) when the file's /study table cannot be read whole (its strings' heap
+ * references checked before they are read). The table is derived from the runs: the file is
+ * rebuilt from them, which writes it again, rather than a damaged table be deleted in place. */
+static int study_damaged(const hs_results *r, char *why, size_t len)
+{
+    if (hsi_h5_superblock_version(r->path) < 2 || H5Lexists(r->file, "study", H5P_DEFAULT) <= 0) return 0;
+    hid_t g = H5Gopen2(r->file, "study", H5P_DEFAULT);
+    size_t n = 0;
+    char **names = g < 0 ? NULL : hsi_output_links(g, H5_INDEX_NAME, &n);
+    char what[256] = "";
+    int bad = names == NULL;
+    for (size_t i = 0; !bad && i < n; i++) {
+        hid_t d = H5Dopen2(g, names[i], H5P_DEFAULT);
+        bad = d < 0 || !hsi_h5_strings_sound(d);
+        if (bad) snprintf(what, sizeof what, "%s", names[i]);
+        if (d >= 0) H5Dclose(d);
+    }
+    hsi_h5_free_names(names, n);
+    if (!bad) bad = hsi_h5_verify(g, what, sizeof what) != 0;
+    if (g >= 0) H5Gclose(g);
+    if (bad)
+        snprintf(why, len, "its /study table cannot be read (%s; the table is derived from the runs and written again)",
+                 what[0] ? what : "its group");
+    return bad;
+}
+
 /* The most a kill inside HDF5's flush can have cut off a file's end (pad_cut_tail). */
 #define HSI_CUT_TAIL_MAX (64u * 1024u)
 
@@ -365,7 +391,8 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
                  "space back before it records the new end); padded to its recorded length, every run verified",
                  src, cut, recorded);
     char mwhy[320] = "";
-    const int damaged = sc.damaged || !r->listed || !r->table || maps_damaged(r, mwhy, sizeof mwhy);
+    const int damaged = sc.damaged || !r->listed || !r->table || maps_damaged(r, mwhy, sizeof mwhy) ||
+                        study_damaged(r, mwhy, sizeof mwhy);
     if (edited) {
         /* a new file of the runs reused, under the .partial's name when whole: OUT, or the
          * .partial resumed, stays as it was until then (a damaged one is kept beside it) */
@@ -431,7 +458,7 @@ static int resume_from(const hsi_partial_req *q, const char *src, hs_output **o,
         if (!s) s = hs_output_open(partial, st, q->table, q->n_table, shard, o, msg, msglen);
         /* a kill inside a flush can leave the table behind its runs: made again from them (the
          * runs were all read already), written with the batch's first flush */
-        if (!s && hsi_study_rebuild(*o)) s = hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+        if (!s && hsi_study_rebuild(*o)) s = hsi_h5_fail(msg, msglen, "cannot write the /study table", partial);
     }
     hs_results_close(r);
     hsi_scan_free(&sc);
