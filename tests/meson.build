@@ -15,6 +15,7 @@ unit_tests = {
   'jacobian' : 'test_jacobian.c',
   'strain' : 'test_strain.c',
   'peaks' : 'test_peaks.c',
+  'validity' : 'test_validity.c',
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src,
@@ -74,6 +75,8 @@ test('maps', system_python, args : [files('test_maps.py'), hydroshell_exe], suit
 test('maps_steel', system_python, args : [files('test_maps.py'), hydroshell_exe, '--real'], suite : 'integration',
   timeout : 900)
 # Studies that grow: runs reused by key after an edited config, --reuse, a map's raised cap.
+# The file as netCDF-4 readers see it (xarray, h5netcdf and netCDF4 from Debian's packages).
+test('netcdf', system_python, args : [files('test_netcdf.py'), hydroshell_exe], suite : 'cli', timeout : 300)
 test('reuse', system_python, args : [files('test_reuse.py'), hydroshell_exe], suite : 'cli', timeout : 600)
 # No data lost: locking, replacement, damaged files, signals, random kills (bounded counts here;
 # scripts/stress.sh runs the long version).

@@ -628,6 +628,29 @@ def new_user(d):
           "the thin layer refuses it at the depth's line, naming Wagner's flow as the way: " + r.stderr.strip())
 
 
+def map_progress(d):
+    """A map's progress counts its runs on across its rounds and levels, with the most it can
+    take (max_runs, or a threshold's bisection steps: both ends, then a halving to the
+    tolerance), where a round's own counter would start again at 1."""
+    cfg = write(d, "progress/maps.cfg",
+                'defaults = { shell = { material = "aluminium"; radius = "0.5 m"; thickness = "5 mm"; };\n'
+                '             water = { depth = "40 mm"; }; model = { modes = 6; }; };\n'
+                'maps = ( { name = "thr"; threshold = { key = "impact.velocity"; from = "1 m/s"; to = "6 m/s";\n'
+                '           tolerance = "0.5 m/s"; }; },\n'
+                '         { name = "grid"; map = ( { key = "impact.velocity"; from = "1 m/s"; to = "6 m/s"; steps = 3; },\n'
+                '           { key = "water.depth"; from = "20 mm"; to = "80 mm"; steps = 3; } ); levels = 1;\n'
+                '           max_runs = 20; } );\n')
+    r = run("run", cfg, "-o", os.path.join(d, "progress", "maps.h5"))
+    thr = [l for l in r.stderr.splitlines() if l.startswith("[map thr: ")]
+    grid = [l for l in r.stderr.splitlines() if l.startswith("[map grid: ")]
+    # thr: 5 m/s over 0.5 m/s is 4 halvings, so 2 + 4 runs at most on its one line
+    want = [f"[map thr: {i} of at most 6]" for i in range(1, len(thr) + 1)]
+    check(r.returncode == 0 and 4 <= len(thr) <= 6 and [l.split("]")[0] + "]" for l in thr] == want,
+          "a threshold's counter runs on over its rounds, of at most 6: " + " | ".join(thr))
+    check(len(grid) >= 5 and all(l.startswith(f"[map grid: {i} of at most 20]") for i, l in enumerate(grid, 1)),
+          "a map's counter runs on over its levels, of at most its max_runs: " + " | ".join(grid[:2] + grid[-1:]))
+
+
 def info_formats(d):
     """info --format csv and json: one row (object) a run with its status, outcome, parameters
     as stored under /runs/<name>/parameters (mm, m/s), integrator, key and peak inner strain per
@@ -703,7 +726,7 @@ def main():
     # quick check of one change)
     only = [x for x in os.environ.get("HS_TEST_ONLY", "").split(",") if x]
     with tempfile.TemporaryDirectory() as d:
-        for group in (shipped_configs, series_off, basics, new_user, info_formats, compression, cut_in_flush,
+        for group in (shipped_configs, series_off, basics, new_user, map_progress, info_formats, compression, cut_in_flush,
                       wild_reference, rigid_report, crashes, merge_keys):
             if (not only or group.__name__ in only) and ONLY in group.__name__:
                 group() if group is shipped_configs else group(d)

@@ -220,11 +220,11 @@ def rigid(d):
         check(not missing and ok, f"/maps/tb: every dataset has units ({missing}); its points are its completed runs")
         g = f["maps/tb"]
         p = g["points"]
-        te, h = p["solver.end_time"][()], p["water.depth"][()]
+        te, h = p["solver_end_time"][()], p["water_depth"][()]
         regs = [s(x) for x in p["regime"][()]]
         want = ["time_limit" if a < 0.999 * b / 3.5 else "bottom_centre" for a, b in zip(te, h)]
         check(regs == want, f"every point of the map ends as the closed form says ({len(regs)} points)")
-        cells_t, cells_h = g["cells/solver.end_time"][()], g["cells/water.depth"][()]
+        cells_t, cells_h = g["cells/solver_end_time"][()], g["cells/water_depth"][()]
         crossed = all(c0 < 0.999 * h1 / 3.5 and c1 > 0.999 * h0 / 3.5 for (c0, c1), (h0, h1) in zip(cells_t, cells_h))
         check(len(cells_t) > 0 and crossed, f"each of the {len(cells_t)} boundary cells holds end_time = 0.999 h'/V")
         # the uniform grid of the finest resolution (17 x 9), run as sweep g: its cells whose corners differ

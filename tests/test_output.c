@@ -340,12 +340,10 @@ static void check_integrity(ht *t, hid_t f, hid_t runs)
     H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, integrity, &c);
     ht_check(t, c.datasets > 100 && c.unchecked == 0, "%d datasets, every one checked on reading (%d unchecked)",
              c.datasets, c.unchecked);
-    hid_t d = H5Dopen2(runs, "elastic/events", H5P_DEFAULT), ty = H5Dget_type(d);
-    const int k = H5Tget_member_index(ty, "kind");
-    hid_t kt = k >= 0 ? H5Tget_member_type(ty, (unsigned)k) : -1;
-    ht_check(t, kt >= 0 && H5Tget_class(kt) == H5T_STRING && H5Tis_variable_str(kt) > 0,
-             "events.kind is a variable-length string");
-    if (kt >= 0) H5Tclose(kt);
+    hid_t d = H5Dopen2(runs, "elastic/events/kind", H5P_DEFAULT), ty = H5Dget_type(d);
+    ht_check(
+        t, ty >= 0 && H5Tget_class(ty) == H5T_STRING && H5Tis_variable_str(ty) > 0 && H5Tget_cset(ty) == H5T_CSET_UTF8,
+        "events/kind is a variable-length UTF-8 string");
     H5Tclose(ty);
     H5Dclose(d);
     hid_t g = H5Gopen2(runs, "elastic", H5P_DEFAULT);

@@ -37,6 +37,11 @@ typedef struct hs_progress {
     const char *name;
     double time;                   /* simulated time [s] */
     const hs_batch_run_info *done; /* non-NULL when the run has just ended */
+    /* A map's round: the map's name (NULL otherwise); index and count then count the map's
+     * runs so far, across its rounds and levels, and bound is the most it can take (its
+     * max_runs, or a threshold's bisection steps), 0 where nothing bounds it. */
+    const char *map;
+    size_t bound;
 } hs_progress;
 
 typedef void (*hs_progress_fn)(void *ctx, const hs_progress *p);

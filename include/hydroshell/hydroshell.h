@@ -16,6 +16,7 @@
 #include "hydroshell/run.h"
 #include "hydroshell/shell.h"
 #include "hydroshell/strain.h"
+#include "hydroshell/validity.h"
 #include "hydroshell/version.h"
 
 #endif

@@ -129,7 +129,12 @@ typedef struct hs_run_peaks {
     hs_extreme ovalisation;     /* largest |a_2| (units of h') */
     hs_extreme force;           /* largest vertical force (hs_model_force), where F was evaluated */
     hs_extreme centre_pressure; /* largest p(0), likewise */
-    int located;                /* 1: strain extremes located on the continuous extension */
+    hs_extreme contact;         /* largest c (units of h'), at the step ends and the end */
+    /* The modal series' tail (validity.h): the largest n^2 max(|a_n|, |b_n|) over the step ends
+     * among the top quarter of the modes (n >= N - N/4 = ceil(3N/4)), over the largest for n >= 2. NaN: rigid,
+     * or fewer than 4 modes. */
+    double mode_tail;
+    int located; /* 1: strain extremes located on the continuous extension */
 } hs_run_peaks;
 
 typedef struct hs_stats {

@@ -237,6 +237,17 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* "3/12", or for a map "map m: 14 of at most 40" (its runs so far, across rounds and levels). */
+static void counter(const hs_progress *p, char *out, size_t len)
+{
+    if (p->map == NULL)
+        snprintf(out, len, "%zu/%zu", p->index + 1, p->count);
+    else if (p->bound > 0)
+        snprintf(out, len, "map %s: %zu of at most %zu", p->map, p->index + 1, p->bound);
+    else
+        snprintf(out, len, "map %s: %zu", p->map, p->index + 1);
+}
+
 static void progress(void *ctx, const hs_progress *p)
 {
     progress_state *ps = ctx;
@@ -246,19 +257,24 @@ static void progress(void *ctx, const hs_progress *p)
         ps->done++;
         const hs_batch_run_info *d = p->done;
         if (ps->tty) fprintf(stderr, "\r\033[K");
-        fprintf(stderr, "[%zu/%zu] %s: %s, %s at %.4g ms (%.2f s)\n", p->index + 1, p->count, d->name,
-                hs_run_status_name(d->status), hs_regime_name(d->regime), d->end_time * 1e3, d->wall_seconds);
+        char where[128];
+        counter(p, where, sizeof where);
+        fprintf(stderr, "[%s] %s: %s, %s at %.4g ms (%.2f s)\n", where, d->name, hs_run_status_name(d->status),
+                hs_regime_name(d->regime), d->end_time * 1e3, d->wall_seconds);
         return;
     }
     if (!ps->tty || t - ps->last < 0.2) return;
     ps->last = t;
     const double elapsed = t - ps->start;
-    char eta[32] = "";
+    char eta[48] = "", where[128];
     if (ps->done > 0) {
-        const double left = elapsed / (double)ps->done * (double)(p->count - p->index);
-        snprintf(eta, sizeof eta, ", ETA %.0f s", left);
+        /* a map's rounds are not known ahead: its bound, where it has one, bounds the time */
+        const size_t to = p->map ? p->bound : p->count;
+        const double left = elapsed / (double)ps->done * (double)(to > p->index ? to - p->index : 0);
+        if (!p->map || p->bound > 0) snprintf(eta, sizeof eta, ", ETA %s%.0f s", p->map ? "at most " : "", left);
     }
-    fprintf(stderr, "\r\033[K[%zu/%zu] %s  t = %.4f ms%s", p->index + 1, p->count, p->name, p->time * 1e3, eta);
+    counter(p, where, sizeof where);
+    fprintf(stderr, "\r\033[K[%s] %s  t = %.4f ms%s", where, p->name, p->time * 1e3, eta);
 }
 
 static void default_output(const hs_study *st, char *out, size_t len)

@@ -14,6 +14,7 @@ hydroshell_sources = files(
   'run.c',
   'run_context.c',
   'peaks.c',
+  'validity.c',
   'integrate_cvode.c',
   'integrate_rk4.c',
   'oscillator.c',

@@ -24,7 +24,9 @@ int hsi_peaks_alloc(hsi_run_ctx *ctx)
                           .margin = unseen,
                           .ovalisation = unseen,
                           .force = unseen,
-                          .centre_pressure = unseen};
+                          .centre_pressure = unseen,
+                          .contact = unseen,
+                          .mode_tail = (double)NAN};
     for (size_t i = 0; i < HS_RUN_PROBES_MAX; i++)
         out->inner_max[i] = out->inner_min[i] = out->outer_max[i] = out->outer_min[i] = unseen;
     memset(pk, 0, sizeof *pk);
@@ -36,6 +38,11 @@ int hsi_peaks_alloc(hsi_run_ctx *ctx)
     pk->nc = 2 * N + 1;
     pk->nf = 2 * pk->np + (N >= 2);
     pk->w_max = hs_shell_max_frequency(nd);
+    if (N >= 4) {
+        pk->mode_amp = calloc(N + 1, sizeof *pk->mode_amp);
+        if (pk->mode_amp == NULL) return HS_ENOMEM;
+        pk->modes = N;
+    }
     if (pk->nf == 0) return HS_SUCCESS;
     double *p = calloc(pk->nf * pk->nc + 5 * pk->nf + 2 * ctx->n, sizeof *p);
     if (p == NULL) return HS_ENOMEM;
@@ -67,6 +74,36 @@ void hsi_peaks_free(hsi_run_ctx *ctx)
 {
     free(ctx->pk.coef);
     ctx->pk.coef = NULL;
+    free(ctx->pk.mode_amp);
+    ctx->pk.mode_amp = NULL;
+}
+
+/* The modes' amplitudes at y, for the tail: the step ends are enough for an indicator whose
+ * limit is a share, not a value to the integration's accuracy. */
+static void note_modes(hsi_run_ctx *ctx, const double *y)
+{
+    hsi_peaks *pk = &ctx->pk;
+    if (pk->modes == 0) return;
+    const hs_layout l = hs_model_layout(ctx->m);
+    for (size_t n = 1; n <= pk->modes; n++) {
+        const double v = fmax(fabs(y[l.a + n]), fabs(y[l.b + n - 1]));
+        if (v > pk->mode_amp[n]) pk->mode_amp[n] = v;
+    }
+}
+
+void hsi_peaks_finish(hsi_run_ctx *ctx)
+{
+    const hsi_peaks *pk = &ctx->pk;
+    if (pk->modes == 0) return;
+    const size_t N = pk->modes, top = N - N / 4;
+    double all = 0.0, tail = 0.0;
+    for (size_t n = 2; n <= N; n++) {
+        /* n^2: the strains follow the curvature, n^2 a_n of each mode (strain.h) */
+        const double v = (double)(n * n) * pk->mode_amp[n];
+        all = fmax(all, v);
+        if (n >= top) tail = fmax(tail, v);
+    }
+    ctx->res->peaks.mode_tail = all > 0.0 ? tail / all : (double)NAN;
 }
 
 /* The forms at y (rate: 0, values of the displacements; 1, rates from the velocities). */
@@ -131,6 +168,7 @@ hsi_point hsi_run_point(const hsi_run_ctx *ctx, double t, int evaluated)
     hsi_point p = {.t = t, .margin = (double)NAN, .force = (double)NAN, .centre_pressure = (double)NAN};
     const hs_flow *fl = hs_model_flow(ctx->m);
     p.margin = fl->c * fl->c_dot / (3.0 * hs_model_nondim(ctx->m)->R);
+    p.contact = fl->c;
     double v;
     if (evaluated >= 1 && hs_model_force(ctx->m, &v) == HS_SUCCESS) p.force = v;
     if (evaluated >= 2 && hs_model_pressure(ctx->m, 0.0, &v) == HS_SUCCESS) p.centre_pressure = v;
@@ -143,6 +181,8 @@ void hsi_run_note_point(hsi_run_ctx *ctx, const hsi_point *p, const double *y)
     keep_min(&out->margin, p->margin, p->t);
     keep_max(&out->force, p->force, p->t);
     keep_max(&out->centre_pressure, p->centre_pressure, p->t);
+    keep_max(&out->contact, p->contact, p->t);
+    if (y != NULL) note_modes(ctx, y);
     if (y == NULL || ctx->pk.nf == 0) return;
     forms(ctx, y, 0, ctx->pk.v);
     for (size_t f = 0; f < ctx->pk.nf; f++) note_form(ctx, f, ctx->pk.v[f], p->t);
@@ -191,6 +231,7 @@ void hsi_run_note_step(hsi_run_ctx *ctx, double t, double h, double sigma_end, c
 {
     hsi_peaks *pk = &ctx->pk;
     ctx->res->peaks.located = 1;
+    if (sigma_end > 0.0) note_modes(ctx, y1);
     if (pk->nf == 0 || !(sigma_end > 0.0)) return;
     /* pieces no longer than pi / w_max, the spacing of the fastest mode's extrema: a rate that
      * changes sign twice inside one is a ripple of less than the fastest mode's period */

@@ -239,6 +239,7 @@ int hs_run(hs_model *m, const hs_run_options *opt, double sample_interval, hs_ob
     s = steppers[o->integrator]->run(&ctx, o->t0, y);
     res->stats.wall_seconds = wall_now() - w0;
     finish(&ctx, y);
+    hsi_peaks_finish(&ctx);
     hsi_peaks_free(&ctx);
     free(ctx.work);
     return s;

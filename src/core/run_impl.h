@@ -17,6 +17,8 @@ typedef struct hsi_peaks {
     double *v0, *v1, *v; /* nf values there, and scratch */
     double *ys;          /* n: a state of the continuous extension */
     double w_max;        /* the ring's highest in-vacuo frequency: a step's pieces are pi / w_max long */
+    double *mode_amp;    /* N + 1: the largest max(|a_n|, |b_n|) seen so far (elastic, N >= 4) */
+    size_t modes;        /* N where mode_amp is tracked, else 0 */
     int at_outputs;      /* note the points where samples are due (an integrator without steps of its own) */
 } hsi_peaks;
 
@@ -94,6 +96,8 @@ void hsi_run_note_gap(hsi_run_ctx *ctx, double lowest);
  * HS_ENOMEM or HS_SUCCESS. hsi_peaks_free frees it. */
 int hsi_peaks_alloc(hsi_run_ctx *ctx);
 void hsi_peaks_free(hsi_run_ctx *ctx);
+/* Sets the peaks that summarise the whole run (the mode tail) once it has ended. */
+void hsi_peaks_finish(hsi_run_ctx *ctx);
 
 /* What the model's current point (t, y) gives the peaks: the margin c c' / (3 R) from the
  * kinematics; where hs_model_rhs was called there (evaluated >= 1) the force, and with
@@ -101,7 +105,7 @@ void hsi_peaks_free(hsi_run_ctx *ctx);
  * start and the end only); NaN otherwise. Taken before anything moves the model's point, noted
  * once the point is known to lie before the run's end. */
 typedef struct hsi_point {
-    double t, margin, force, centre_pressure;
+    double t, margin, force, centre_pressure, contact;
 } hsi_point;
 hsi_point hsi_run_point(const hsi_run_ctx *ctx, double t, int evaluated);
 /* Notes p, and the forms' values at y unless y is NULL (hsi_run_note_step noted them). */

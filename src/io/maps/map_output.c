@@ -12,6 +12,7 @@
 #include "maps_impl.h"
 #include "store/h5util.h"
 #include "store/store.h"
+#include "study/config_keys.h"
 
 /* ---- the runs' outcomes ---- */
 
@@ -149,12 +150,28 @@ static int vec(hid_t g, const char *name, hid_t t, size_t n, const void *v, cons
     return hsi_h5_ds_write(g, name, t, 1, dims, n ? v : NULL, units);
 }
 
+/* A key's values as the variable of its name in the file (hsi_key_name), with the key and its
+ * label, of shape dims (rank 1 or 2). */
+static int key_var(hid_t g, const hs_map_axis *a, int rank, const hsize_t *dims, const double *x)
+{
+    char name[HS_NAME_MAX];
+    hsi_key_name(a->key, name, sizeof name);
+    int s = hsi_h5_ds_write(g, name, H5T_NATIVE_DOUBLE, rank, dims, dims[0] ? x : NULL, a->unit);
+    hid_t d = s ? -1 : H5Dopen2(g, name, H5P_DEFAULT);
+    if (!s)
+        s = d < 0 || hsi_h5_attr_str(d, "config_key", a->key) || hsi_h5_attr_str(d, "long_name", hsi_key_label(a->key));
+    if (d >= 0) H5Dclose(d);
+    return s;
+}
+
 /* The axes' names and units as two string datasets. */
 static int write_axes(hid_t g, const char *name, const char *units_name, const hs_map_axis *a, int n)
 {
     const char *keys[HS_MAP_AXES_MAX], *units[HS_MAP_AXES_MAX];
     for (int i = 0; i < n; i++) keys[i] = a[i].key, units[i] = a[i].unit;
-    return hsi_h5_write_names(g, name, keys, (size_t)n) || hsi_h5_write_names(g, units_name, units, (size_t)n);
+    /* the names are the coordinate of their own dimension, which the units share */
+    return hsi_h5_write_names(g, name, keys, (size_t)n) || hsi_h5_write_names(g, units_name, units, (size_t)n) ||
+           hsi_h5_make_scale(g, name) || hsi_h5_attach(g, units_name, name, 0);
 }
 
 /* The key and unit of coordinate column i: a map or threshold axis, then an over axis. */
@@ -175,8 +192,8 @@ static int write_points(hid_t g, const hsi_map_report *rep)
     int s = !x || !l || !str;
     for (int i = 0; !s && i < m->n_axes + m->n_over; i++) {
         for (size_t k = 0; k < n; k++) x[k] = rep->rec[k].x[i];
-        const hs_map_axis *a = column_axis(m, i);
-        s = vec(p, a->key, H5T_NATIVE_DOUBLE, n, x, a->unit);
+        const hsize_t dims[1] = {n};
+        s = key_var(p, column_axis(m, i), 1, dims, x);
     }
     for (size_t k = 0; !s && k < n; k++) str[k] = rep->rec[k].run;
     if (!s) s = hsi_h5_write_names(p, "run", str, n);
@@ -197,6 +214,7 @@ static int write_points(hid_t g, const hsi_map_report *rep)
         }
         s = vec(p, dnames[j], H5T_NATIVE_DOUBLE, n, x, dunits[j]);
     }
+    if (!s) s = hsi_h5_index_scale(p, "point", n) || hsi_h5_attach_all(p, "point", 0);
     free(x), free(l), free(str);
     H5Gclose(p);
     return s;
@@ -220,7 +238,8 @@ static int write_thresholds(hid_t g, const hsi_map_report *rep)
                 rest /= (size_t)m->over[j].n;
             }
         }
-        s = vec(t, m->over[i].key, H5T_NATIVE_DOUBLE, n, x, m->over[i].unit);
+        const hsize_t dims[1] = {n};
+        s = key_var(t, &m->over[i], 1, dims, x);
     }
     /* lower and upper: the bracket's ends by value (the search runs from `from` to `to`) */
     for (int end = 0; !s && end < 2; end++) {
@@ -252,6 +271,7 @@ static int write_thresholds(hid_t g, const hsi_map_report *rep)
     if (!s) s = hsi_h5_write_names(t, "status", str, n);
     for (size_t k = 0; !s && k < n; k++) l[k] = rep->lines[k].line.steps;
     if (!s) s = vec(t, "runs", H5T_NATIVE_LONG, n, l, "1");
+    if (!s) s = hsi_h5_index_scale(t, "line", n) || hsi_h5_attach_all(t, "line", 0);
     free(x), free(l), free(str);
     H5Gclose(t);
     return s;
@@ -272,9 +292,12 @@ static int write_cells(hid_t g, const hsi_map_report *rep)
             x[2 * k + 1] = hs_map_coordinate(m, i, r->cells[k].hi[i]);
         }
         const hsize_t dims[2] = {n, 2};
-        const hs_map_axis *a = column_axis(m, i);
-        s = hsi_h5_ds_write(c, a->key, H5T_NATIVE_DOUBLE, 2, dims, n ? x : NULL, a->unit);
+        s = key_var(c, column_axis(m, i), 2, dims, x);
     }
+    static const char *const bounds[] = {"lower", "upper"};
+    if (!s)
+        s = hsi_h5_index_scale(c, "cell", n) || hsi_h5_write_names(c, "bound", bounds, 2) ||
+            hsi_h5_make_scale(c, "bound") || hsi_h5_attach_all(c, "cell", 0) || hsi_h5_attach_all(c, "bound", 1);
     free(x);
     H5Gclose(c);
     return s;
@@ -405,7 +428,10 @@ static int read_thresholds(hid_t g, hs_map_info *mi)
     s = s || !x || !str || !mi->thresholds;
     if (!s) mi->n_thresholds = nn;
     for (int i = 0; !s && i < mi->n_over; i++) {
-        s = read_vec(t, mi->over[i], nn, x);
+        /* by the key's variable name; by the key itself in a file from before them */
+        char name[HS_NAME_MAX];
+        hsi_key_name(mi->over[i], name, sizeof name);
+        s = read_vec(t, name, nn, x) && read_vec(t, mi->over[i], nn, x);
         for (size_t k = 0; !s && k < nn; k++) mi->thresholds[k].over[i] = x[k];
     }
     for (int j = 0; !s && j < 2; j++) {
@@ -474,7 +500,10 @@ static int read_map(hid_t maps, const char *name, hs_map_info *mi)
         if (!s) s = read_vec(g, "next_level_runs", 1, &v);
         mi->next_level_runs = (long)v;
         hid_t c = s ? -1 : H5Gopen2(g, "cells", H5P_DEFAULT);
-        hid_t d = c >= 0 && mi->n_axes > 0 ? H5Dopen2(c, mi->axes[0], H5P_DEFAULT) : -1;
+        char var[HS_NAME_MAX];
+        hsi_key_name(mi->n_axes > 0 ? mi->axes[0] : "", var, sizeof var);
+        if (c >= 0 && H5Lexists(c, var, H5P_DEFAULT) <= 0) snprintf(var, sizeof var, "%s", mi->axes[0]);
+        hid_t d = c >= 0 && mi->n_axes > 0 ? H5Dopen2(c, var, H5P_DEFAULT) : -1;
         hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
         hsize_t dims[2] = {0, 0};
         if (sp < 0 || H5Sget_simple_extent_ndims(sp) != 2 || H5Sget_simple_extent_dims(sp, dims, NULL) < 0) s = -1;

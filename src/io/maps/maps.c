@@ -77,6 +77,32 @@ static int tally(hs_batch_summary *sum, const hs_batch_summary *add)
     return HS_SUCCESS;
 }
 
+/* The most runs map m can take: its cap, else a threshold's bisection (both ends, then one
+ * run a halving down to the tolerance, per line); 0 for an adaptive map without a cap. */
+static size_t run_bound(const hs_map_spec *m)
+{
+    if (m->max_runs > 0) return (size_t)m->max_runs;
+    if (m->kind != HS_MAP_THRESHOLD || !(m->tolerance > 0.0)) return 0;
+    const double halvings = ceil(log2(fmax(1.0, fabs(m->axes[0].to - m->axes[0].from) / m->tolerance)));
+    return hs_map_lines(m) * (size_t)(2.0 + halvings);
+}
+
+/* A round's progress as the map's: its runs counted on from the map's earlier rounds. */
+typedef struct round_progress {
+    const driver *dv;
+    size_t before;
+} round_progress;
+
+static void map_progress(void *ctx, const hs_progress *p)
+{
+    const round_progress *rp = ctx;
+    hs_progress q = *p;
+    q.index += rp->before, q.count += rp->before;
+    q.map = rp->dv->m->name;
+    q.bound = run_bound(rp->dv->m);
+    rp->dv->opt->progress(rp->dv->opt->progress_ctx, &q);
+}
+
 /* The round's n cases as one batch appended to the file, then their outcomes (every rank). */
 static int round_run(driver *dv, hs_case *cases, size_t n, hsi_map_outcome *out)
 {
@@ -86,6 +112,8 @@ static int round_run(driver *dv, hs_case *cases, size_t n, hsi_map_outcome *out)
     batch.n = n, batch.cases = cases, batch.n_maps = 0, batch.maps = NULL;
     hs_batch_options bo = *dv->opt;
     bo.force = 0, bo.resume = 1, bo.only = NULL, bo.n_only = 0, bo.shard_index = bo.shard_count = 0;
+    round_progress rp = {dv, dv->n_rec};
+    if (bo.progress) bo.progress = map_progress, bo.progress_ctx = &rp;
     hs_batch_summary rs;
     int s = dv->use_mpi ? hsi_batch_run_mpi_held(&batch, &bo, 1, dv->ctx, &rs, dv->msg, dv->msglen)
                         : hsi_batch_run_held(&batch, &bo, 1, dv->ctx, &rs, dv->msg, dv->msglen);

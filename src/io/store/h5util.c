@@ -1,5 +1,7 @@
 #include "h5util.h"
 
+#include <hdf5_hl.h>
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdint.h>
@@ -538,6 +540,77 @@ hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk, int deflate)
     /* last, so that it checks the bytes on disk: damage is found before inflate sees it */
     H5Pset_fletcher32(pl);
     return pl;
+}
+
+int hsi_h5_make_scale(hid_t g, const char *name)
+{
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return 0;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    int s = d < 0 || H5DSset_scale(d, name) < 0;
+    if (d >= 0) H5Dclose(d);
+    return s ? -1 : 0;
+}
+
+int hsi_h5_index(hid_t g, const char *name, size_t n)
+{
+    long *v = malloc((n + 1) * sizeof *v);
+    if (v == NULL) return -1;
+    for (size_t i = 0; i < n; i++) v[i] = (long)i;
+    const hsize_t dims[1] = {n};
+    int s = hsi_h5_ds_write(g, name, H5T_NATIVE_LONG, 1, dims, n ? v : NULL, "1");
+    free(v);
+    return s;
+}
+
+int hsi_h5_index_scale(hid_t g, const char *name, size_t n)
+{
+    return hsi_h5_index(g, name, n) || hsi_h5_make_scale(g, name);
+}
+
+int hsi_h5_attach(hid_t g, const char *ds, const char *scale, unsigned dim)
+{
+    if (H5Lexists(g, ds, H5P_DEFAULT) <= 0 || H5Lexists(g, scale, H5P_DEFAULT) <= 0) return 0;
+    hid_t d = H5Dopen2(g, ds, H5P_DEFAULT), sc = H5Dopen2(g, scale, H5P_DEFAULT);
+    int s = d < 0 || sc < 0 || H5DSattach_scale(d, sc, dim) < 0;
+    if (d >= 0) H5Dclose(d);
+    if (sc >= 0) H5Dclose(sc);
+    return s ? -1 : 0;
+}
+
+/* The extent of dataset `name` of g along dim, or -1 (absent, of lower rank, not a dataset). */
+static long long extent_of(hid_t g, const char *name, unsigned dim)
+{
+    H5O_info_t info;
+    if (H5Oget_info_by_name(g, name, &info, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_DATASET) return -1;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d < 0 ? -1 : H5Dget_space(d);
+    hsize_t dims[H5S_MAX_RANK];
+    const int rank = sp < 0 ? -1 : H5Sget_simple_extent_dims(sp, dims, NULL);
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    return rank > (int)dim ? (long long)dims[dim] : -1;
+}
+
+int hsi_h5_attach_all(hid_t g, const char *scale, unsigned dim)
+{
+    const long long n = extent_of(g, scale, 0);
+    if (n < 0) return 0;
+    H5G_info_t gi;
+    int s = H5Gget_info(g, &gi) < 0;
+    for (hsize_t i = 0; !s && i < gi.nlinks; i++) {
+        char name[256];
+        const ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
+        if (len < 0 || (size_t)len >= sizeof name) {
+            s = 1;
+            break;
+        }
+        if (strcmp(name, scale) == 0 || extent_of(g, name, dim) != n) continue;
+        hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+        /* another scale (a coordinate) keeps its own dimension */
+        const htri_t other = d < 0 ? -1 : H5DSis_scale(d);
+        if (d >= 0) H5Dclose(d);
+        s = other < 0 || (!other && hsi_h5_attach(g, name, scale, dim));
+    }
+    return s ? -1 : 0;
 }
 
 int hsi_h5_ds_double(hid_t loc, const char *name, double v, const char *units)

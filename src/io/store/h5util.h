@@ -92,6 +92,18 @@ hid_t hsi_h5_dcpl_series(int rank, const hsize_t *chunk, int deflate);
 int hsi_h5_write_names(hid_t loc, const char *name, const char *const *names, size_t n);
 char **hsi_h5_read_names(hid_t loc, const char *name, size_t *n);
 void hsi_h5_free_names(char **v, size_t n);
+/* Dimension scales, so that netCDF-4 readers (xarray's h5netcdf and netcdf4 engines) name every
+ * dimension: an existing dataset made a scale of its own name; a new index 0..n-1 (long, units
+ * "1") where a dimension has no coordinate of its own, made a scale or not (a run's, in its
+ * scratch file: hsi_output_scales makes it one where it is stored); the scale attached to dimension
+ * dim of dataset ds; or to dimension dim of every other dataset of g whose extent there equals
+ * the scale's. Each does nothing where a dataset is absent; 0 or -1. */
+int hsi_h5_make_scale(hid_t g, const char *name);
+int hsi_h5_index(hid_t g, const char *name, size_t n);
+int hsi_h5_index_scale(hid_t g, const char *name, size_t n);
+int hsi_h5_attach(hid_t g, const char *ds, const char *scale, unsigned dim);
+int hsi_h5_attach_all(hid_t g, const char *scale, unsigned dim);
+
 /* A scalar string dataset, malloc'd into *out. */
 int hsi_h5_read_text(hid_t loc, const char *name, char **out);
 

@@ -119,7 +119,8 @@ static int write_config(hid_t f, const hs_study *st)
     if (!s && st->n_includes > 0) {
         hid_t g = H5Gcreate2(f, "config_includes", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         s = g < 0 || hsi_h5_write_names(g, "path", (const char *const *)st->include_paths, st->n_includes) ||
-            hsi_h5_write_names(g, "text", (const char *const *)st->include_texts, st->n_includes);
+            hsi_h5_write_names(g, "text", (const char *const *)st->include_texts, st->n_includes) ||
+            hsi_h5_index_scale(g, "include", st->n_includes) || hsi_h5_attach_all(g, "include", 0);
         if (g >= 0) H5Gclose(g);
     }
     return s;
@@ -142,7 +143,7 @@ int hs_output_create(const char *path, const hs_study *study, const char *const 
             hsi_h5_attr_str(o->file, "git_commit", HS_GIT_COMMIT) || hsi_h5_attr_str(o->file, "created", when) ||
             hsi_h5_attr_str(o->file, "hdf5_version", hdf5v) || hsi_h5_attr_str(o->file, "sundials_version", sunv) ||
             (shard && hsi_h5_attr_str(o->file, "shard", shard)) || hsi_h5_write_names(o->file, "run_table", names, n) ||
-            write_config(o->file, study);
+            hsi_h5_make_scale(o->file, "run_table") || write_config(o->file, study);
     if (!s) {
         hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
         H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
@@ -377,7 +378,9 @@ int hs_output_update_table(hs_output *o, char *msg, size_t msglen)
     if (!s && !same) s = hsi_h5_reserve(o->file, bytes);
     if (!s && !same && H5Lexists(o->file, "run_table", H5P_DEFAULT) > 0)
         s = H5Ldelete(o->file, "run_table", H5P_DEFAULT) < 0;
-    if (!s && !same) s = hsi_h5_write_names(o->file, "run_table", (const char *const *)names, n);
+    if (!s && !same)
+        s = hsi_h5_write_names(o->file, "run_table", (const char *const *)names, n) ||
+            hsi_h5_make_scale(o->file, "run_table");
     hsi_h5_free_names(names, n);
     if (!s && !same) s = output_flush(o->file);
     return s ? hsi_h5_fail(msg, msglen, "cannot write the run table", o->path) : HS_SUCCESS;
@@ -472,51 +475,61 @@ int hsi_output_run_digest(hid_t run, char out[HSI_DIGEST_LEN])
 
 /* ---- commit ---- */
 
-static int attach(hid_t g, const char *ds, const char *scale, unsigned dim)
-{
-    if (H5Lexists(g, ds, H5P_DEFAULT) <= 0 || H5Lexists(g, scale, H5P_DEFAULT) <= 0) return 0;
-    hid_t d = H5Dopen2(g, ds, H5P_DEFAULT), sc = H5Dopen2(g, scale, H5P_DEFAULT);
-    int s = d < 0 || sc < 0 || H5DSattach_scale(d, sc, dim) < 0;
-    if (d >= 0) H5Dclose(d);
-    if (sc >= 0) H5Dclose(sc);
-    return s ? -1 : 0;
-}
-
-static int make_scale(hid_t g, const char *name)
-{
-    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return 0;
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    int s = d < 0 || H5DSset_scale(d, name) < 0;
-    if (d >= 0) H5Dclose(d);
-    return s ? -1 : 0;
-}
-
 static herr_t copy_child(hid_t src, const char *name, const H5L_info_t *info, void *data)
 {
     (void)info;
     return H5Ocopy(src, name, *(hid_t *)data, name, H5P_DEFAULT, H5P_DEFAULT) < 0 ? -1 : 0;
 }
 
+/* Group `name` of run, or -1 where it has none (0: absent, no error). */
+static hid_t open_if(hid_t run, const char *name, int *s)
+{
+    if (*s || H5Lexists(run, name, H5P_DEFAULT) <= 0) return -1;
+    hid_t g = H5Gopen2(run, name, H5P_DEFAULT);
+    if (g < 0) *s = 1;
+    return g;
+}
+
 int hsi_output_scales(hid_t run)
 {
     int s = 0;
-    if (H5Lexists(run, "series", H5P_DEFAULT) > 0) {
-        hid_t g = H5Gopen2(run, "series", H5P_DEFAULT);
-        s = g < 0 || make_scale(g, "time") || make_scale(g, "probe_angle") || make_scale(g, "mode_a") ||
-            make_scale(g, "mode_b");
+    hid_t g = open_if(run, "series", &s);
+    if (g >= 0) {
+        s = hsi_h5_make_scale(g, "time") || hsi_h5_make_scale(g, "probe_angle") || hsi_h5_make_scale(g, "mode_a") ||
+            hsi_h5_make_scale(g, "mode_b");
         /* entry 0 is time itself */
-        for (size_t i = 1; !s && i < HSI_SERIES_COUNT; i++) s = attach(g, hsi_series[i].name, "time", 0);
+        for (size_t i = 1; !s && i < HSI_SERIES_COUNT; i++) s = hsi_h5_attach(g, hsi_series[i].name, "time", 0);
         for (size_t i = 0; !s && i < HSI_SERIES_COUNT; i++)
-            if (hsi_series[i].scale) s = attach(g, hsi_series[i].name, hsi_series[i].scale, 1);
-        if (g >= 0) H5Gclose(g);
+            if (hsi_series[i].scale) s = hsi_h5_attach(g, hsi_series[i].name, hsi_series[i].scale, 1);
+        H5Gclose(g);
     }
-    if (!s && H5Lexists(run, "snapshots", H5P_DEFAULT) > 0) {
-        hid_t g = H5Gopen2(run, "snapshots", H5P_DEFAULT);
-        s = g < 0 || make_scale(g, "time") || make_scale(g, "point");
+    g = open_if(run, "snapshots", &s);
+    if (g >= 0) {
+        s = hsi_h5_make_scale(g, "time") || hsi_h5_make_scale(g, "point");
         static const char *const snaps[] = {"x", "shape", "velocity", "pressure"};
-        for (size_t i = 0; !s && i < 4; i++) s = attach(g, snaps[i], "time", 0) || attach(g, snaps[i], "point", 1);
-        if (g >= 0) H5Gclose(g);
+        for (size_t i = 0; !s && i < 4; i++)
+            s = hsi_h5_attach(g, snaps[i], "time", 0) || hsi_h5_attach(g, snaps[i], "point", 1);
+        H5Gclose(g);
     }
+    /* the per-probe extremes along probe_angle (a run without probes has none) */
+    g = open_if(run, "peaks", &s);
+    if (g >= 0) {
+        s = hsi_h5_make_scale(g, "probe_angle") || hsi_h5_attach_all(g, "probe_angle", 0);
+        H5Gclose(g);
+    }
+    /* a group of one row (a file from before holds a compound dataset, left as it is); the
+     * indexes `event` and `state` are the writer's (run_writer.c) */
+    H5O_info_t info;
+    if (!s && H5Lexists(run, "events", H5P_DEFAULT) > 0 &&
+        H5Oget_info_by_name(run, "events", &info, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_GROUP) {
+        g = open_if(run, "events", &s);
+        if (g >= 0) {
+            s = hsi_h5_make_scale(g, "event") || hsi_h5_attach_all(g, "event", 0);
+            H5Gclose(g);
+        }
+    }
+    /* only what the run holds: a copied run's digest covers its datasets */
+    if (!s) s = hsi_h5_make_scale(run, "state") || hsi_h5_attach(run, "final_state", "state", 0);
     return s;
 }
 

@@ -275,35 +275,18 @@ static int write_solver(hid_t file, const hs_run_result *res, double T, double L
     return s ? -1 : 0;
 }
 
-typedef struct event_row {
-    const char *kind;
-    double time, x, theta;
-} event_row;
-
-/* One row: the terminal event. Its kind is a variable-length UTF-8 string like every string
- * of the file; the table is compact, inside its checksummed object header (HDF5 puts no filter
- * on a type holding variable-length data). */
+/* The terminal event as a group of one row along the dimension `event` (hsi_output_scales):
+ * a compound table would hold the same, but netCDF-4 readers (xarray) skip compound types. */
 static int write_events(hid_t file, const hs_run_result *res, double T, double L)
 {
-    hid_t kind = hsi_h5_str_type();
-    hid_t t = H5Tcreate(H5T_COMPOUND, sizeof(event_row));
-    H5Tinsert(t, "kind", HOFFSET(event_row, kind), kind);
-    H5Tinsert(t, "time", HOFFSET(event_row, time), H5T_NATIVE_DOUBLE);
-    H5Tinsert(t, "x", HOFFSET(event_row, x), H5T_NATIVE_DOUBLE);
-    H5Tinsert(t, "theta", HOFFSET(event_row, theta), H5T_NATIVE_DOUBLE);
-    const event_row row = {
-        .kind = hs_event_name(res->end.kind), .time = res->end.t * T, .x = res->end.x * L, .theta = res->end.theta};
-    const hsize_t dims[1] = {1};
-    hid_t sp = H5Screate_simple(1, dims, NULL), pl = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_layout(pl, H5D_COMPACT);
-    hid_t d = H5Dcreate2(file, "events", t, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
-    H5Pclose(pl);
-    int s = d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &row) < 0 ||
-            hsi_h5_attr_str(d, "units", "kind: 1, time: s, x: m, theta: rad");
-    if (d >= 0) H5Dclose(d);
-    H5Sclose(sp);
-    H5Tclose(t);
-    H5Tclose(kind);
+    hid_t g = H5Gcreate2(file, "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) return -1;
+    const char *kind = hs_event_name(res->end.kind);
+    const double time = res->end.t * T, x = res->end.x * L, theta = res->end.theta;
+    int s = hsi_h5_write_names(g, "kind", &kind, 1) || hsi_h5_ds_vector(g, "time", 1, &time, "s") ||
+            hsi_h5_ds_vector(g, "x", 1, &x, "m") || hsi_h5_ds_vector(g, "theta", 1, &theta, "rad") ||
+            hsi_h5_index(g, "event", 1);
+    H5Gclose(g);
     return s ? -1 : 0;
 }
 
@@ -336,7 +319,9 @@ static int write_peaks(const hs_run_writer *w, const hs_run_result *res, double 
             hsi_h5_attr_str(g, "series", w->series >= 0 ? "yes" : "no") ||
             write_extreme(g, "wetting_margin", &k->margin, 1.0, "1", T) ||
             write_extreme(g, "force", &k->force, P * L, "N/m", T) ||
-            write_extreme(g, "centre_pressure", &k->centre_pressure, P, "Pa", T);
+            write_extreme(g, "centre_pressure", &k->centre_pressure, P, "Pa", T) ||
+            write_extreme(g, "contact_half_width", &k->contact, L, "m", T);
+    if (!s && w->elastic && w->modes >= 4) s = hsi_h5_ds_double(g, "mode_tail", k->mode_tail, "1");
     if (!s && w->elastic && w->modes >= 2) s = write_extreme(g, "modal_a2", &k->ovalisation, L, "m", T);
     if (!s && np > 0)
         s = hsi_h5_ds_vector(g, "probe_angle", np, w->probes_deg, "degree") ||
@@ -367,7 +352,7 @@ int hs_run_writer_finish(hs_run_writer *w, const hs_run_result *res, const doubl
         H5Gclose(g);
     }
     int s = flush_rows(w) || write_solver(w->file, res, T, L) || write_events(w->file, res, T, L) ||
-            hsi_h5_ds_vector(w->file, "final_state", ny, y, "1") ||
+            hsi_h5_ds_vector(w->file, "final_state", ny, y, "1") || hsi_h5_index(w->file, "state", ny) ||
             hsi_h5_ds_double(w->file, "max_penetration", (1.0 - res->min_gap) * L, "m") || write_peaks(w, res, T, L, P);
     for (int i = 0; i < NCOL; i++)
         if (w->col[i].ds >= 0) H5Dclose(w->col[i].ds), w->col[i].ds = -1;

@@ -139,6 +139,33 @@ const hsi_key *hsi_key_find(const char *path)
     return NULL;
 }
 
+const char *hsi_key_label(const char *path)
+{
+    /* the paper's symbols (primes: dimensional) */
+    static const struct {
+        const char *path, *label;
+    } labels[] = {{"shell.radius", "shell radius R'"},
+                  {"shell.thickness", "wall thickness h0"},
+                  {"shell.youngs_modulus", "Young's modulus E"},
+                  {"shell.poisson_ratio", "Poisson's ratio nu"},
+                  {"shell.density", "shell density rho_s"},
+                  {"water.depth", "layer depth h'"},
+                  {"water.density", "water density rho"},
+                  {"impact.velocity", "impact speed V"},
+                  {"impact.motion", "motion (0 free, 1 constant velocity)"},
+                  {"model.modes", "ring modes N"}};
+    for (size_t i = 0; i < sizeof labels / sizeof labels[0]; i++)
+        if (strcmp(labels[i].path, path) == 0) return labels[i].label;
+    return path;
+}
+
+void hsi_key_name(const char *path, char *out, size_t len)
+{
+    size_t i = 0;
+    for (; len > 0 && path[i] && i + 1 < len; i++) out[i] = path[i] == '.' ? '_' : path[i];
+    if (len > 0) out[i] = '\0';
+}
+
 void hsi_key_set_real(const hsi_key *k, hs_case *c, double v)
 {
     if (k->set_real)

@@ -47,6 +47,12 @@ typedef struct hsi_key {
 
 const hsi_key *hsi_keys(size_t *count);
 const hsi_key *hsi_key_find(const char *path);
+/* How a key is named in a results file: its label for a reader's axes (`long_name`: the
+ * physical name and the paper's symbol, "wall thickness h0"; the path itself for keys without
+ * one), and the name of its variable there, the path with '_' for '.' ("shell_thickness"),
+ * which netCDF readers can use as an attribute name. */
+const char *hsi_key_label(const char *path);
+void hsi_key_name(const char *path, char *out, size_t len);
 /* Stores a parsed value: a real (SI), an integer or an enum index (checked to fit the member). */
 void hsi_key_set_real(const hsi_key *k, hs_case *c, double v);
 int hsi_key_set_int(const hsi_key *k, hs_case *c, long long v);
