@@ -10,6 +10,7 @@ Usage: test_cli.py HYDROSHELL [CUT_SHIM] [-k WORD]   (CUT_SHIM: tests/shim/cut_a
 for the kill inside HDF5's flush; -k WORD: only the tests whose name holds WORD, e.g. merge)"""
 import functools
 import glob
+import math
 import os
 import shutil
 import signal
@@ -706,6 +707,30 @@ def info_formats(d):
                 print("  differs:", row["name"], row, want, nums)
                 break
     check(ok, "every field equals the file's: parameters, outcome, key, peaks (empty for the failed run)")
+    # the validity hints, judged afresh from the peaks by the limits of docs/model.md
+    got, want = {}, {}
+    with h5py.File(out, "r") as f:
+        for row in rows:
+            g = f["runs"][row["name"]]
+            got[row["name"]] = row["hints"].split()
+            if g.attrs["status"] != "completed":
+                want[row["name"]] = []
+                continue
+            k, radius = g["peaks"], g["parameters/radius"][()]
+            w = []
+            if k["contact_half_width"][()] / radius > math.radians(30):
+                w.append("contact_angle")
+            if "modal_a2" in k and k["modal_a2"][()] / radius > 0.1:
+                w.append("ovalisation")
+            if "mode_tail" in k and k["mode_tail"][()] > 0.03:
+                w.append("modes")
+            if g.attrs["end_event"] == "validity_limit":
+                w.append("validity_limit")
+            want[row["name"]] = w
+    check(got == want and got.get("bad") == [] and any(got.values()),
+          f"the hints of csv are the limits applied to the file's peaks: {got}")
+    check(all(("contact angle" in r["hint_reasons"]) == ("contact_angle" in r["hints"]) for r in rows),
+          "a reason for every hint and none without")
     check([o["flow"] for o in objs] == ["wagner", "thin_layer", "thin_layer"] and objs[0]["depth_mm"] == 30 and
           objs[0]["velocity"] == 2 and all(o["key"].startswith("fnv1a64:") for o in objs),
           "the Wagner run's flow, h' and V; every run's key")

@@ -16,6 +16,7 @@
 
 #include "hydroshell/run.h"
 #include "hydroshell/study.h"
+#include "hydroshell/validity.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -150,6 +151,9 @@ typedef struct hs_results_run {
     char material[32], flow[32], structure[32], integrator[32];
     double thickness, radius, depth, velocity; /* [m], [m/s] */
     long modes;
+    /* A completed run's validity measures (validity.h) from its peaks and end event; NaN (and
+     * at_validity_limit -1) for other runs and for what a file written before them lacks. */
+    hs_validity validity;
 } hs_results_run;
 
 /* Opens a results file read-only: its provenance, /config, /run_table and the list of /runs.

@@ -19,7 +19,26 @@ static int peaks_valid(const hs_results_run *run) { return run->status == HS_RUN
 typedef struct info_row {
     hs_results_run run;
     int damaged;
+    /* the validity hints (validity.h): their names, reasons and letters ("" for a run that is
+     * not judged, "-" for none) */
+    char hints[64], reasons[768], letters[8];
 } info_row;
+
+/* One letter a hint, in the bits' order: the table's short form. */
+static const char hint_letters[HS_HINT_COUNT + 1] = "aoml";
+
+static void judge(info_row *row)
+{
+    unsigned known = 0;
+    const unsigned h = hs_validity_hints(&row->run.validity, &known);
+    hs_hint_names(h, row->hints, sizeof row->hints);
+    hs_validity_reasons(&row->run.validity, h, row->reasons, sizeof row->reasons);
+    size_t k = 0;
+    for (unsigned i = 0; i < HS_HINT_COUNT; i++)
+        if (h & (1u << i)) row->letters[k++] = hint_letters[i];
+    if (k == 0 && known) row->letters[k++] = '-';
+    row->letters[k] = '\0';
+}
 
 /* The probe angles of every run, in the order first met: the columns of csv and json. */
 typedef struct probe_columns {
@@ -59,20 +78,21 @@ static const char *cell(double v, char *out, size_t len)
 static void print_table(const info_row *rows, size_t n)
 {
     char h0[32], depth[32], speed[32];
-    printf("%-20s %-12s %-15s %-16s %10s %-10s %7s %7s %7s  %s\n", "run", "status", "regime", "end event", "end [ms]",
-           "flow", "h0[mm]", "h'[mm]", "V[m/s]", "peak inner strain [microstrain] at probe [deg]");
+    printf("%-20s %-12s %-15s %-16s %10s %-10s %7s %7s %7s %-5s  %s\n", "run", "status", "regime", "end event",
+           "end [ms]", "flow", "h0[mm]", "h'[mm]", "V[m/s]", "hints", "peak inner strain [microstrain] at probe [deg]");
     for (size_t i = 0; i < n; i++) {
         const hs_results_run *run = &rows[i].run;
         if (rows[i].damaged) {
             printf("%-20s %-12s\n", run->name, "damaged");
             continue;
         }
-        printf("%-20s %-12s %-15s %-16s %10.5g %-10s %7s %7s %7s ", run->name,
+        printf("%-20s %-12s %-15s %-16s %10.5g %-10s %7s %7s %7s %-5s ", run->name,
                or_dash(run->status != HS_RUN_STATUS_COUNT, hs_run_status_name(run->status)),
                or_dash(run->regime != HS_REGIME_COUNT, hs_regime_name(run->regime)),
                or_dash(run->end_event != HS_EVENT_COUNT, hs_event_name(run->end_event)), run->end_time * 1e3,
                or_dash(run->flow[0] != '\0', run->flow), cell(run->thickness * 1e3, h0, sizeof h0),
-               cell(run->depth * 1e3, depth, sizeof depth), cell(run->velocity, speed, sizeof speed));
+               cell(run->depth * 1e3, depth, sizeof depth), cell(run->velocity, speed, sizeof speed),
+               rows[i].letters[0] ? rows[i].letters : "");
         for (int j = 0; j < run->n_probes; j++) {
             if (peaks_valid(run))
                 printf(" %g:%.1f", run->probe_angle[j], run->peak_inner[j] * 1e6);
@@ -84,8 +104,8 @@ static void print_table(const info_row *rows, size_t n)
 }
 
 /* The text fields of a row, as csv and json name them. */
-static const char *const text_fields[] = {"name", "status",   "regime",     "end_event",
-                                          "flow", "material", "integrator", "key"};
+static const char *const text_fields[] = {"name",     "status",     "regime", "end_event", "flow",
+                                          "material", "integrator", "key",    "hints",     "hint_reasons"};
 
 static const char *text_field(const info_row *row, int f)
 {
@@ -98,7 +118,9 @@ static const char *text_field(const info_row *row, int f)
     case 4: return row->damaged ? "" : run->flow;
     case 5: return row->damaged ? "" : run->material;
     case 6: return row->damaged ? "" : run->integrator;
-    default: return row->damaged ? "" : run->key;
+    case 7: return row->damaged ? "" : run->key;
+    case 8: return row->damaged ? "" : row->hints;
+    default: return row->damaged ? "" : row->reasons;
     }
 }
 
@@ -122,7 +144,7 @@ static double number_field(const info_row *row, int f)
 
 /* The columns in order: name, status, regime, end_event, end_time_ms, flow, material, then the
  * numbers, integrator, key, then the peaks. Negative: a text field (-1 - index). */
-static const int column_order[] = {-1, -2, -3, -4, 0, -5, -6, 1, 2, 3, 4, 5, -7, -8};
+static const int column_order[] = {-1, -2, -3, -4, 0, -5, -6, 1, 2, 3, 4, 5, -7, -8, -9, -10};
 #define NCOLUMNS (sizeof column_order / sizeof column_order[0])
 
 static void probe_name(double angle, char *out, size_t len) { snprintf(out, len, "peak_inner_%gdeg", angle); }
@@ -220,6 +242,27 @@ static void print_json(const info_row *rows, size_t n, const probe_columns *pc)
     printf("%s]\n", n ? "\n" : "");
 }
 
+/* What the letters of the hints column mean, once, where a run has one. */
+static void hint_legend(const info_row *rows, size_t n)
+{
+    unsigned seen = 0;
+    for (size_t i = 0; i < n; i++)
+        for (unsigned k = 0; k < HS_HINT_COUNT; k++)
+            if (strchr(rows[i].letters, hint_letters[k])) seen |= 1u << k;
+    if (seen == 0) return;
+    printf("hints (docs/model.md, \"Validity hints\"; --format csv gives each run's reasons):");
+    static const char *const what[HS_HINT_COUNT] = {"contact angle beyond 30 deg", "ovalisation beyond 10 % of R'",
+                                                    "too few modes (mode tail above 0.03)",
+                                                    "ended at the validity limit"};
+    const char *sep = " ";
+    for (unsigned k = 0; k < HS_HINT_COUNT; k++)
+        if (seen & (1u << k)) {
+            printf("%s%c %s", sep, hint_letters[k], what[k]);
+            sep = "; ";
+        }
+    printf("\n");
+}
+
 int hs_cli_info(const char *path, hs_info_format format)
 {
     hs_results *r;
@@ -247,6 +290,7 @@ int hs_cli_info(const char *path, hs_info_format format)
         }
         by_status[run->status]++;
         add_probes(&pc, run);
+        judge(&rows[i]);
     }
     hs_results_close(r);
     if (format == HS_INFO_CSV) {
@@ -267,6 +311,7 @@ int hs_cli_info(const char *path, hs_info_format format)
                 }
             if (damaged) printf("%s%zu damaged", sep, damaged);
             printf("\n");
+            hint_legend(rows, n);
         }
     }
     free(rows);

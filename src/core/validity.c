@@ -62,8 +62,8 @@ void hs_validity_reasons(const hs_validity *v, unsigned hints, char *buf, size_t
     char c[160];
     if (hints & HS_HINT_CONTACT_ANGLE) {
         snprintf(c, sizeof c,
-                 "contact angle %.1f deg beyond %.0f deg, where the paper questions its flow model "
-                 "(shallow water, flat turnover region)",
+                 "contact angle %.1f deg beyond %.0f deg, past the small slopes of the flow model (where the "
+                 "paper questions its shallow water and flat turnover region)",
                  v->contact_angle * deg, HS_VALIDITY_CONTACT_ANGLE * deg);
         append(buf, len, "; ", c);
     }

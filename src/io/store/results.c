@@ -357,6 +357,20 @@ static void read_parameters(hid_t run, hs_results_run *info)
     }
 }
 
+/* The validity measures from the run's peaks (absent ones stay NaN) and its end event. */
+static void read_validity(hid_t run, hs_results_run *info)
+{
+    hs_validity *v = &info->validity;
+    if (info->end_event != HS_EVENT_COUNT) v->at_validity_limit = info->end_event == HS_EVENT_VALIDITY;
+    if (H5Lexists(run, "peaks", H5P_DEFAULT) <= 0) return;
+    hid_t g = H5Gopen2(run, "peaks", H5P_DEFAULT);
+    if (g < 0) return;
+    v->contact_angle = scalar(g, "contact_half_width") / info->radius;
+    v->ovalisation = scalar(g, "modal_a2") / info->radius;
+    v->mode_tail = scalar(g, "mode_tail");
+    H5Gclose(g);
+}
+
 static int poisoned(const hs_results *r, size_t i, char *msg, size_t msglen)
 {
     return hs_error(msg, msglen, HS_EINVAL,
@@ -375,7 +389,8 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
                              .radius = (double)NAN,
                              .depth = (double)NAN,
                              .velocity = (double)NAN,
-                             .modes = -1};
+                             .modes = -1,
+                             .validity = {(double)NAN, (double)NAN, (double)NAN, -1}};
     if (i >= r->n) return hs_error(msg, msglen, HS_EINVAL, "%s: no run %zu", r->path, i);
     snprintf(info->name, sizeof info->name, "%s", r->names[i]);
     if (r->poison && r->poison[i]) return poisoned(r, i, msg, msglen);
@@ -391,6 +406,7 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
     hsi_h5_read_attr_str(run, "message", info->message, sizeof info->message);
     read_parameters(run, info);
     const int s = read_peaks(run, info);
+    if (!s && info->status == HS_RUN_COMPLETED) read_validity(run, info);
     H5Gclose(run);
     if (s)
         return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its strain series cannot be read", r->path,
