@@ -132,9 +132,9 @@ int main(void)
     }
     ht_check(&t, tail[0] > HS_VALIDITY_MODE_TAIL && tail[3] < HS_VALIDITY_MODE_TAIL,
              "5 modes flagged (%.4g), 40 not (%.4g)", tail[0], tail[3]);
-    {
+    for (int modes = 1; modes <= 2; modes++) {
         hs_params p = hs_params_steel_default();
-        p.modes = 1;
+        p.modes = modes;
         hs_nondim nd;
         hs_params_nondim(&p, &nd, NULL, 0);
         hs_model *m = NULL;
@@ -144,8 +144,12 @@ int main(void)
         hs_run_options o = hs_run_options_default();
         o.t_end = 0.5;
         const int st = y ? hs_run(m, &o, 0.0, NULL, NULL, y, &r) : 2;
-        ht_check(&t, st == 0 && isnan(r.peaks.mode_tail) && r.peaks.contact.value > 0.0,
-                 "1 mode: no tail (NaN), a contact half-width");
+        if (modes == 1)
+            ht_check(&t, st == 0 && isnan(r.peaks.mode_tail) && r.peaks.contact.value > 0.0,
+                     "1 mode: no tail (NaN), a contact half-width");
+        else
+            ht_check(&t, st == 0 && r.peaks.mode_tail == 1.0, "2 modes: the top quarter is mode 2, the tail 1 (%g)",
+                     r.peaks.mode_tail);
         free(y);
         hs_model_free(m);
     }

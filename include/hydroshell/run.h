@@ -132,7 +132,7 @@ typedef struct hs_run_peaks {
     hs_extreme contact;         /* largest c (units of h'), at the step ends and the end */
     /* The modal series' tail (validity.h): the largest n^2 max(|a_n|, |b_n|) over the step ends
      * among the top quarter of the modes (n >= N - N/4 = ceil(3N/4)), over the largest for n >= 2. NaN: rigid,
-     * or fewer than 4 modes. */
+     * or fewer than 2 modes (with 2 or 3 the top quarter is the top mode: 2 modes give 1). */
     double mode_tail;
     int located; /* 1: strain extremes located on the continuous extension */
 } hs_run_peaks;

@@ -38,7 +38,7 @@ typedef enum hs_hint {
 typedef struct hs_validity {
     double contact_angle; /* largest c / R' reached, rad */
     double ovalisation;   /* largest |a_2| / R' (NaN: rigid) */
-    double mode_tail;     /* the tail share above (NaN: rigid, fewer than 4 modes, or unknown) */
+    double mode_tail;     /* the tail share above (NaN: rigid, fewer than 2 modes, or unknown) */
     int at_validity_limit;
 } hs_validity;
 

@@ -38,7 +38,7 @@ int hsi_peaks_alloc(hsi_run_ctx *ctx)
     pk->nc = 2 * N + 1;
     pk->nf = 2 * pk->np + (N >= 2);
     pk->w_max = hs_shell_max_frequency(nd);
-    if (N >= 4) {
+    if (N >= 2) {
         pk->mode_amp = calloc(N + 1, sizeof *pk->mode_amp);
         if (pk->mode_amp == NULL) return HS_ENOMEM;
         pk->modes = N;

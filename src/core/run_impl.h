@@ -17,7 +17,7 @@ typedef struct hsi_peaks {
     double *v0, *v1, *v; /* nf values there, and scratch */
     double *ys;          /* n: a state of the continuous extension */
     double w_max;        /* the ring's highest in-vacuo frequency: a step's pieces are pi / w_max long */
-    double *mode_amp;    /* N + 1: the largest max(|a_n|, |b_n|) seen so far (elastic, N >= 4) */
+    double *mode_amp;    /* N + 1: the largest max(|a_n|, |b_n|) seen so far (elastic, N >= 2) */
     size_t modes;        /* N where mode_amp is tracked, else 0 */
     int at_outputs;      /* note the points where samples are due (an integrator without steps of its own) */
 } hsi_peaks;

@@ -321,7 +321,7 @@ static int write_peaks(const hs_run_writer *w, const hs_run_result *res, double 
             write_extreme(g, "force", &k->force, P * L, "N/m", T) ||
             write_extreme(g, "centre_pressure", &k->centre_pressure, P, "Pa", T) ||
             write_extreme(g, "contact_half_width", &k->contact, L, "m", T);
-    if (!s && w->elastic && w->modes >= 4) s = hsi_h5_ds_double(g, "mode_tail", k->mode_tail, "1");
+    if (!s && w->elastic && w->modes >= 2) s = hsi_h5_ds_double(g, "mode_tail", k->mode_tail, "1");
     if (!s && w->elastic && w->modes >= 2) s = write_extreme(g, "modal_a2", &k->ovalisation, L, "m", T);
     if (!s && np > 0)
         s = hsi_h5_ds_vector(g, "probe_angle", np, w->probes_deg, "degree") ||
