@@ -5,6 +5,7 @@ differ in cost; shards merged equal it too; merge reconciles runs by name and ke
 killed with SIGKILL leaves a file that --resume completes to the same numbers.
 Prints PASS/FAIL lines. Usage: test_mpi.py HYDROSHELL"""
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -50,8 +51,15 @@ def content(path):
 def order(path):
     """Run names in the file's creation order (what `hydroshell info` lists)."""
     r = hydro("info", path)
-    # the table's rows, between its header and the summary line ("7 runs: ...")
-    return [line.split()[0] for line in r.stdout.splitlines()[1:-1] if line.strip()]
+    # the table's rows, between its header and the summary line ("7 runs: ..."), which a legend
+    # of the hints may follow
+    rows = []
+    for line in r.stdout.splitlines()[1:]:
+        if re.match(r"\d+ runs?:", line):
+            break
+        if line.strip():
+            rows.append(line.split()[0])
+    return rows
 
 
 def launch(cmd):
