@@ -10,6 +10,7 @@
 #include "hydroshell/batch.h"
 #include "hydroshell/map_spec.h"
 #include "hydroshell/study.h"
+#include "hydroshell/validity.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -52,6 +53,9 @@ typedef struct hs_map_info {
     long next_level_runs; /* map stopped by its cap: the runs its next level needs */
     size_t n_points, n_cells;
     long regime_count[HS_REGIME_COUNT]; /* points by regime */
+    /* The points with a validity hint (validity.h), and by hint in hs_hint's bit order; -1 in
+     * a file written before the map recorded them. */
+    long hinted, hint_count[HS_HINT_COUNT];
     size_t n_thresholds;
     hs_map_threshold *thresholds;
 } hs_map_info;

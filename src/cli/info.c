@@ -374,6 +374,16 @@ int hs_cli_maps(const char *path)
         for (int g = 0; g < HS_REGIME_COUNT; g++)
             if (mi->regime_count[g]) printf(" %ld %s", mi->regime_count[g], hs_regime_name((hs_regime)g));
         printf("\n");
+        if (mi->hinted > 0) {
+            printf("  validity hints at %ld of %zu points:", mi->hinted, mi->n_points);
+            const char *sep = " ";
+            for (unsigned b = 0; b < HS_HINT_COUNT; b++)
+                if (mi->hint_count[b]) {
+                    printf("%s%s %ld", sep, hs_hint_name((hs_hint)(1u << b)), mi->hint_count[b]);
+                    sep = ", ";
+                }
+            printf(" (docs/model.md, \"Validity hints\")\n");
+        }
         if (mi->kind == HS_MAP_THRESHOLD) print_threshold(mi);
     }
     hs_map_info_free(maps, n);

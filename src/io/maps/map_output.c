@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "hydroshell/error.h"
+#include "hydroshell/validity.h"
 #include "maps_impl.h"
 #include "store/h5util.h"
 #include "store/store.h"
@@ -69,6 +70,9 @@ static int read_peaks(hid_t run, double R, hsi_map_outcome *o)
     if (g < 0) return 0;
     o->margin = scalar(g, "wetting_margin");
     o->ovalisation = scalar(g, "modal_a2") / R;
+    const hs_validity v = {scalar(g, "contact_half_width") / R, o->ovalisation, scalar(g, "mode_tail"),
+                           o->regime == HS_REGIME_VALIDITY_LIMIT};
+    o->hints = hs_validity_hints(&v, &o->judged);
     H5Gclose(g);
     return 1;
 }
@@ -205,6 +209,15 @@ static int write_points(hid_t g, const hsi_map_report *rep)
         for (size_t k = 0; k < n; k++) l[k] = rep->rec[k].line;
         s = vec(p, "line", H5T_NATIVE_LONG, n, l, "1");
     }
+    /* the validity hints by name (hs_hint_names), as /study and info give them */
+    char *hints = calloc(n + 1, 64);
+    s = s || hints == NULL;
+    for (size_t k = 0; !s && k < n; k++) {
+        hs_hint_names(rep->rec[k].out.hints, hints + 64 * k, 64);
+        str[k] = hints + 64 * k;
+    }
+    if (!s) s = hsi_h5_write_names(p, "hints", str, n);
+    free(hints);
     static const char *const dnames[] = {"end_time", "penetration", "margin", "ovalisation"};
     static const char *const dunits[] = {"s", "1", "1", "1"};
     for (int j = 0; !s && j < 4; j++) {
@@ -490,6 +503,27 @@ static int read_map(hid_t maps, const char *name, hs_map_info *mi)
             if (!hs_regime_parse(reg + 32 * k, &r)) mi->regime_count[r]++;
         }
         free(reg);
+    }
+    mi->hinted = -1;
+    if (!s && H5Lexists(g, "points/hints", H5P_DEFAULT) > 0) {
+        char *h = calloc(mi->n_points + 1, 64);
+        s = h == NULL || read_strs(g, "points/hints", mi->n_points, h, 64);
+        if (!s) mi->hinted = 0;
+        for (size_t k = 0; !s && k < mi->n_points; k++) {
+            const char *names = h + 64 * k;
+            if (names[0]) mi->hinted++;
+            for (unsigned b = 0; b < HS_HINT_COUNT; b++) {
+                /* the names are whole words of a space-separated list */
+                const char *w = hs_hint_name((hs_hint)(1u << b));
+                const size_t len = strlen(w);
+                for (const char *at = strstr(names, w); at; at = strstr(at + 1, w))
+                    if ((at == names || at[-1] == ' ') && (at[len] == '\0' || at[len] == ' ')) {
+                        mi->hint_count[b]++;
+                        break;
+                    }
+            }
+        }
+        free(h);
     }
     if (!s && mi->kind == HS_MAP_THRESHOLD) s = read_vec(g, "tolerance", 1, &mi->tolerance) || read_thresholds(g, mi);
     if (!s && mi->kind == HS_MAP_ADAPTIVE) {

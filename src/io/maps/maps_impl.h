@@ -21,6 +21,8 @@ typedef struct hsi_map_outcome {
     /* The largest |a_2| / R' over the run: the ring's ovalisation, which eqs (1)-(2) assume
      * small (NaN: no modes, the rigid circle). */
     double ovalisation;
+    /* The validity hints of a completed run (validity.h) and those that could be judged. */
+    unsigned hints, judged;
 } hsi_map_outcome;
 
 /* The outcomes of runs names[0..n) of the results file at path. */
