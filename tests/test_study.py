@@ -6,6 +6,8 @@ path of hydroshell writes: a mixed study (thin layer and Wagner, two materials, 
 sweep, a threshold and a map), the OUT.partial a SIGKILL leaves (the rows of its committed
 runs), --resume of it, --resume of an edited config, --reuse, merge of shards, salvage and MPI.
 Prints PASS/FAIL lines. Usage: test_study.py HYDROSHELL"""
+import csv
+import io
 import math
 import os
 import shutil
@@ -258,6 +260,14 @@ def mixed(d):
           f"({chunked} {nosum})")
     r = run("info", out)
     check(r.returncode == 0, "hydroshell info verifies the file with its table " + r.stderr.strip()[-200:])
+    # the hints as info judges them (validity.c through results.c): the same words, run by run
+    info = {row["name"]: row for row in csv.DictReader(io.StringIO(run("info", out, "--format", "csv").stdout))}
+    differ = [k for k in one.index if (one.loc[k, "hints"], one.loc[k, "hint_reasons"]) !=
+              (info[k]["hints"], info[k]["hint_reasons"])]
+    elastic = one[(one["structure"] == "elastic") & (one["status"] == "completed")]
+    check(not differ and (elastic["hint_modes"] != -1).all() and one.loc["rigid", "hint_modes"] == -1,
+          f"hints and hint_reasons as hydroshell info gives them for every run; the modes hint judged for every "
+          f"completed elastic run, not for the rigid one {differ}")
     return cfg, out
 
 

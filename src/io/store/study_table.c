@@ -27,7 +27,7 @@
 typedef struct study_row {
     size_t index; /* its row */
     char run[HS_NAME_MAX], material[32], flow[32], motion[32], structure[32], integrator[32], key[HS_KEY_LEN];
-    char status[32], regime[32], end_event[32], hints[128], hint_reasons[1024];
+    char status[32], regime[32], end_event[32], hints[128], hint_reasons[2048];
     double youngs_modulus, poisson_ratio, shell_density, water_density, thickness, radius, depth, velocity, modes;
     double end_time, contact_half_width, penetration, centre_pressure_max, force_max, ovalisation_max;
     double contact_angle_max, mode_tail;
