@@ -821,9 +821,10 @@ def signals(d):
     interrupt_big(d, "bdf", 'integrator = "cvode"; method = "bdf";', signal.SIGINT)
     cfg = write(d, "signals/study.cfg", STUDY)
     out = os.path.join(base, "full.h5")
-    # no `trap '' XFSZ`: the program itself must not die of the signal; 600 KiB hold the first
-    # run, not the second (each commit first reserves what it may write)
-    r = subprocess.run(["bash", "-c", f"ulimit -f 600; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"],
+    # no `trap '' XFSZ`: the program itself must not die of the signal; 700 KiB hold the first
+    # run (with /study's fixed part, a chunk index per column), not the second (each commit
+    # first reserves what it may write)
+    r = subprocess.run(["bash", "-c", f"ulimit -f 700; exec '{EXE}' run '{cfg}' -o '{out}' --quiet"],
                        capture_output=True, text=True, timeout=600)
     check(r.returncode == 1 and "File too large" in r.stderr,
           f"SIGXFSZ (file-size limit): exit {r.returncode}, the write error reported: {r.stderr.strip()[-200:]}")

@@ -20,9 +20,9 @@
 #include "output_impl.h"
 
 /* Rows per chunk: a commit rewrites one chunk of each column, so small ones keep it cheap. */
-#define ROWS 128
+#define ROWS 64
 /* Probe angles per chunk of the (run x probe_angle) columns. */
-#define ANGLES 8
+#define ANGLES 4
 
 typedef struct study_row {
     size_t index; /* its row */
@@ -613,18 +613,43 @@ static int write_block(hid_t d, const column *c, const study_row *r, size_t k, c
     return bad ? -1 : 0;
 }
 
+/* What writing the staged rows may add to the file, reserved before it (docs/output.md,
+ * "Crash safety"): the table's headers when it is new, the rows' strings in the global heap
+ * (a new collection at most), the chunks that the rows beyond the written ones start, the
+ * strain columns laid out again where a staged probe angle is new, and room for the headers'
+ * and chunk indexes' growth. */
+static unsigned long long sync_bytes(const hsi_study *s)
+{
+    unsigned long long bytes = ((unsigned long long)32 << 10) + (s->have_table ? 0 : (unsigned long long)64 << 10);
+    size_t last = s->n_file, grow = 0;
+    for (size_t i = 0; i < s->n_staged; i++) {
+        const study_row *r = &s->staged[i];
+        for (size_t c = 0; c < NCOLUMNS; c++)
+            if (columns[c].kind == COL_STR) bytes += 32 + strlen((const char *)r + columns[c].offset);
+        if (r->index + 1 > last) last = r->index + 1;
+        for (int j = 0; j < r->n_probes; j++) grow += angle_at(s->angles, s->n_angles, r->probe[j]) < 0;
+    }
+    bytes += 4096;
+    const size_t m = s->n_angles + grow, chunks = (last + ROWS - 1) / ROWS - (s->n_file + ROWS - 1) / ROWS;
+    for (size_t c = 0; c < NCOLUMNS; c++) {
+        const col_kind k = columns[c].kind;
+        const unsigned long long row = k == COL_STR    ? 16
+                                       : k == COL_HINT ? 1
+                                       : k == COL_NUM  ? 8
+                                                       : 8 * ANGLES * ((m + ANGLES - 1) / ANGLES);
+        bytes += (chunks + 1) * ROWS * row;
+    }
+    if (grow) bytes += (unsigned long long)s->n_file * m * 8 * 4 * 2;
+    return bytes;
+}
+
 int hsi_study_sync(hs_output *o)
 {
     hsi_study *s = study_load(o, 0);
     if (s == NULL) return -1;
     if (s->have_table && s->n_staged == 0) return 0;
-    /* what the rows may add (their strings, a chunk of each column) and, where new probe angles
-     * lay out the strains again, those columns; given back by the flush */
-    unsigned long long bytes = ((unsigned long long)128 << 10) + (unsigned long long)s->n_staged * 4096 +
-                               (unsigned long long)NCOLUMNS * ROWS * ANGLES * 8 +
-                               (unsigned long long)s->n_file * (s->n_angles + HS_PROBES_MAX) * 8 * 4;
     errno = 0;
-    if (hsi_h5_reserve(o->file, bytes)) return -1;
+    if (hsi_h5_reserve(o->file, sync_bytes(s))) return -1;
     if (!s->have_table) {
         if (table_create(o->file)) return -1;
         s->have_table = 1;
