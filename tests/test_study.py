@@ -311,6 +311,22 @@ def flip(path, at):
         f.write(bytes([b[0] ^ 0x5A]))
 
 
+def many(d):
+    """More runs than the table holds in memory before it writes them (1024): declared at once,
+    killed early, the OUT.partial's table holds every one in order."""
+    cfg = write(d, "many/many.cfg", """
+defaults = { model = { structure = "rigid"; }; solver = { end_time = "0.2 ms"; }; output = { series = false; }; };
+sweeps = ( { name = "v"; vary = ( { key = "impact.velocity"; from = "1 m/s"; to = "5 m/s"; steps = 1500; } ); } );
+""")
+    out = os.path.join(d, "many", "many.h5")
+    p = subprocess.Popen([EXE, "run", cfg, "-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    ok = wait_for(p, "[3/1500]")
+    p.kill()
+    p.wait()
+    check(ok, "a batch of 1500 runs killed in its third")
+    table_matches(out + ".partial", "1500 runs declared at once")
+
+
 def damaged_table(d, cfg, out):
     """A damaged table never makes a sound file fail: info verifies it, --resume writes the table
     again from the runs (a numeric chunk whose checksum fails, a string's heap reference)."""
@@ -396,6 +412,7 @@ def main():
         mcfg, mout = mixed(d)
         cfg, out = killed(d)
         damaged_table(d, cfg, out)
+        many(d)
         edited(d, cfg, out)
         m = merged(d, cfg)
         salvaged(d, m)

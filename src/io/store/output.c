@@ -746,7 +746,7 @@ int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const
     hs_run_status status;
     if (!s && o->keys && !hsi_run_key(o->runs, to, &status, key) && key[0] && hsi_keys_add(o->keys, key, to, 0))
         return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
-    if (!s && hsi_study_put(o, to)) return hs_error(msg, msglen, HS_ENOMEM, "out of memory");
+    if (!s && hsi_study_put(o, to)) return hsi_h5_fail(msg, msglen, "cannot copy a run", o->path);
     return s ? hsi_h5_fail(msg, msglen, "cannot copy a run", o->path) : HS_SUCCESS;
 }
 

@@ -21,6 +21,8 @@
 
 /* Rows per chunk: a commit rewrites one chunk of each column, so small ones keep it cheap. */
 #define ROWS 64
+/* The most rows held in memory before they are written (a row takes about 4 KiB). */
+#define STAGED_MAX 1024
 /* Probe angles per chunk of the (run x probe_angle) columns. */
 #define ANGLES 4
 
@@ -491,7 +493,8 @@ int hsi_study_put(hs_output *o, const char *name)
     study_row *r = &s->staged[s->n_staged++];
     r->index = (size_t)tag;
     row_read(o->runs, name, r);
-    return 0;
+    /* a study of many runs declared at once is written a block at a time, not held whole */
+    return s->n_staged >= STAGED_MAX ? hsi_study_sync(o) : 0;
 }
 
 int hsi_study_rebuild(hs_output *o)

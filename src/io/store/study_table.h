@@ -12,7 +12,8 @@
 typedef struct hsi_study hsi_study;
 
 /* Stages the row of run `name` of o, built from its group as it stands (a new name gets the
- * next row): 0, or -1 when out of memory. */
+ * next row), writing the staged rows when they are many: 0, or -1 (out of memory, or the write
+ * failed: errno as the system left it). */
 int hsi_study_put(hs_output *o, const char *name);
 /* Writes the staged rows (the space reserved first; the table created where the file has
  * none): 0 or -1 (errno as the system left it). Call before a flush. */
