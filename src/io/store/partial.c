@@ -98,7 +98,13 @@ static int maps_damaged(const hs_results *r, char *why, size_t len)
  * rebuilt from them, which writes it again, rather than a damaged table be deleted in place. */
 static int study_damaged(const hs_results *r, char *why, size_t len)
 {
-    if (hsi_h5_superblock_version(r->path) < 2 || H5Lexists(r->file, "study", H5P_DEFAULT) <= 0) return 0;
+    if (H5Lexists(r->file, "study", H5P_DEFAULT) <= 0) return 0;
+    /* the format before checksums: HDF5 could crash on its damage, reading or deleting it, and
+     * the rehearsal covers the runs only */
+    if (hsi_h5_superblock_version(r->path) < 2) {
+        snprintf(why, len, "its /study table is in the format before checksums (derived from the runs: written again)");
+        return 1;
+    }
     hid_t g = H5Gopen2(r->file, "study", H5P_DEFAULT);
     size_t n = 0;
     char **names = g < 0 ? NULL : hsi_output_links(g, H5_INDEX_NAME, &n);
