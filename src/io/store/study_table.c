@@ -153,7 +153,7 @@ static double scalar(hid_t g, const char *name)
 }
 
 /* The last value of the 1-D dataset `name` of g; NaN if absent, empty or not one. */
-static double last(hid_t g, const char *name)
+static double last_value(hid_t g, const char *name)
 {
     double v = (double)NAN;
     if (g < 0 || H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
@@ -282,9 +282,10 @@ static void row_read(hid_t runs, const char *name, study_row *r)
         /* c at the end: the last sample, else the state's last entry (model.h: c ends every
          * layout), nondimensional in units of h' */
         hid_t se = open_group(g, "series");
-        r->contact_half_width = last(se, "contact_half_width");
+        r->contact_half_width = last_value(se, "contact_half_width");
         if (se >= 0) H5Gclose(se);
-        if (isnan(r->contact_half_width)) r->contact_half_width = last(g, "final_state") * scalar(p, "length_scale");
+        if (isnan(r->contact_half_width))
+            r->contact_half_width = last_value(g, "final_state") * scalar(p, "length_scale");
         r->penetration = scalar(g, "max_penetration");
         hid_t pk = open_group(g, "peaks");
         double c_max = (double)NAN;
