@@ -311,6 +311,22 @@ def flip(path, at):
         f.write(bytes([b[0] ^ 0x5A]))
 
 
+def pruned(d, cfg, out):
+    """A map made finer, then coarser again with --resume --force: the points the coarser map no
+    longer has are dropped (the runs and their rows)."""
+    fine = write(d, "mixed/fine.cfg", open(cfg).read().replace('from = "1 m/s"; to = "6 m/s"; steps = 2;',
+                                                                 'from = "1 m/s"; to = "6 m/s"; steps = 3;'))
+    r = run("run", fine, "-o", out, "--resume", "--quiet")
+    with h5py.File(out, "r") as f:
+        before = len(f["runs"])
+    r = run("run", cfg, "-o", out, "--resume", "--force", "--quiet")
+    with h5py.File(out, "r") as f:
+        after = len(f["runs"])
+    check(r.returncode in (0, 3) and after < before, f"a map made coarser again, resumed with --force, drops its "
+          f"earlier points ({before} runs, then {after}) " + r.stderr.strip()[-200:])
+    table_matches(out, "after a map's earlier points were dropped")
+
+
 def many(d):
     """More runs than the table holds in memory before it writes them (1024): declared at once,
     killed early, the OUT.partial's table holds every one in order."""
@@ -410,6 +426,7 @@ def main():
     d = tempfile.mkdtemp(prefix="hs_study_")
     try:
         mcfg, mout = mixed(d)
+        pruned(d, mcfg, mout)
         cfg, out = killed(d)
         damaged_table(d, cfg, out)
         many(d)
