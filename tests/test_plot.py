@@ -1,9 +1,16 @@
 #!/usr/bin/python3
 """tools/plot on small results files made by the hydroshell executable: a 3-run 1-D sweep with
 snapshots, a rigid run beside a run that fails at its start, a 2x2 2-D sweep, a file with a
-run edited behind hydroshell's back, one with a pending run, a file with a map and a threshold. Checks which PNG files are written (valid PNGs of a reasonable size, the list
-printed), that runs are skipped as documented, that the shape the figure draws from the modal
-series matches the snapshots, and that errors give "plot: ..." on stderr and exit status 1.
+run edited behind hydroshell's back, one with a pending run, a file with a map and a threshold,
+a mixed study (aluminium and gfp, a thickness sweep, a Wagner run, a threshold and a map), and
+thickness sweeps of two materials and two mode counts. Checks which PNG files are written (valid
+PNGs of a reasonable size, the list printed), that runs are skipped as documented, that the shape
+the figure draws from the modal series matches the snapshots, and that errors give "plot: ..."
+on stderr and exit status 1; that the mixed study plots under -W error with nothing on stderr,
+that every title names its parameters (svg text and the figure objects), that axis labels are
+symbols and never config keys, that no study figure's line joins runs differing in more than the
+plotted parameters (the grouping and the lines' data), that Wagner runs have no bottom line, and
+that --format svg/pdf and --dpi write files of that type and size.
 Mutants: bit-flipped copies of a small finished file (a fixed seed), each plotted as
 `hydroshell info` judges it: no traceback, exit 0 or 1 as info's, every run info finds damaged
 named, a file info refuses refused with its message; the same files read without info (no
@@ -13,8 +20,10 @@ PASS/FAIL lines.
 
 Usage: test_plot.py HYDROSHELL [--mutants N] [--seed S]"""
 import argparse
+import html
 import importlib.machinery
 import importlib.util
+import itertools
 import os
 import random
 import re
@@ -75,7 +84,8 @@ maps = (
 DEEP = """
 defaults = { model = { modes = 5; }; solver = { end_time = "1 ms"; };
              output = { sample_interval = "0.05 ms"; probe_angles = ["0 deg", "20 deg"]; }; };
-runs = ( { name = "wagner"; model = { flow = "wagner"; }; } );
+runs = ( { name = "wagner"; model = { flow = "wagner"; }; },
+         { name = "wagner2"; model = { flow = "wagner"; }; water = { depth = "100 mm"; }; } );
 sweeps = ( { name = "layer"; vary = "water.depth"; values = ["20 mm", "40 mm", "80 mm"]; } );
 """
 
@@ -96,6 +106,44 @@ sweeps = ( { name = "h"; vary = "shell.thickness"; values = ["2 mm", "3 mm", "4 
 """
 
 
+# A new user's mixed study: aluminium and glass-fibre shells, thin layer and Wagner, a thickness
+# sweep, a threshold and a map (about 6 s).
+MIXED = """
+defaults = {
+  shell  = { material = "aluminium"; radius = "0.5 m"; thickness = "5 mm"; };
+  water  = { depth = "40 mm"; };
+  impact = { velocity = "4 m/s"; };
+  model  = { modes = 15; };
+  output = { sample_interval = "0.05 ms"; };
+};
+runs = (
+  { name = "al_wagner"; model = { flow = "wagner"; }; },
+  { name = "gfp_thin"; shell = { material = "gfp"; }; }
+);
+sweeps = (
+  { name = "al_h0"; vary = "shell.thickness"; values = ["3 mm", "5 mm", "8 mm"]; }
+);
+maps = (
+  { name = "entry"; threshold = { key = "impact.velocity"; from = "0.5 m/s"; to = "6 m/s"; tolerance = "0.2 m/s"; }; },
+  { name = "regimes";
+    map = ( { key = "impact.velocity"; from = "1 m/s"; to = "6 m/s"; steps = 3; },
+            { key = "water.depth"; from = "20 mm"; to = "80 mm"; steps = 3; } );
+    levels = 1; max_runs = 40; }
+);
+"""
+
+# Two materials and two mode counts, each a thickness sweep: no line of a study figure may join
+# aluminium and gfp runs, or runs of 4 and 6 modes, at the same thickness.
+GROUPS = """
+defaults = { model = { modes = 4; }; solver = { end_time = "0.5 ms"; };
+             output = { sample_interval = "0.05 ms"; probe_angles = ["0 deg"]; }; };
+sweeps = (
+  { name = "al4"; shell = { material = "aluminium"; }; vary = "shell.thickness"; values = ["2 mm", "3 mm", "4 mm"]; },
+  { name = "gfp4"; shell = { material = "gfp"; }; vary = "shell.thickness"; values = ["2 mm", "3 mm", "4 mm"]; },
+  { name = "al6"; shell = { material = "aluminium"; }; model = { modes = 6; }; vary = "shell.thickness";
+    values = ["2 mm", "3 mm", "4 mm"]; }
+);
+"""
 
 
 def simulate(d, name, text):
@@ -172,6 +220,213 @@ def shape_matches_snapshots(mod, path):
                                                        - run.snapshots["shape"][k]))))
                 n += 1
     return worst, n
+
+
+def drawing_module():
+    """tools/plot loaded with matplotlib (Agg) in place and its save() replaced by one that keeps
+    the figures, by file stem, for their lines and titles to be read."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker  # noqa: F401
+    mod = load_plot_module()
+    mod.plt, mod.matplotlib = plt, matplotlib
+    figs = {}
+
+    def keep(fig, outdir, stem, written, layout=True):
+        figs[stem] = fig
+        written.append(stem)
+
+    mod.save = keep
+    return mod, figs
+
+
+def texts(fig):
+    """Every text of a figure: titles, suptitle, labels, legends, ticks."""
+    return [t.get_text() for t in fig.findobj(lambda o: hasattr(o, "get_text"))]
+
+
+def svg_text(path):
+    """The text of an svg written with svg.fonttype = none: what its <text> elements hold."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = f.read()
+    except OSError:
+        return ""  # a figure not written: every check of its text fails
+    return html.unescape(" ".join(re.findall(r"<text[^>]*>(.*?)</text>", doc, re.S)))
+
+
+def title_words(run):
+    """What a per-run title must name of a run: its material, h0, R', h' (thin layer), V, flow
+    and modes, as tools/plot writes them."""
+    p = run.params
+    words = [run.material, f"h0 = {p['thickness'] * 1e3:.4g} mm", f"R' = {p['radius'] * 1e3:.4g} mm",
+             f"V = {p['velocity']:.4g} m/s", f"N = {p['modes']:.4g} modes",
+             "Wagner" if run.flow == "wagner" else "thin layer"]
+    if run.flow != "wagner":
+        words.append(f"h' = {p['depth'] * 1e3:.4g} mm")
+    return words
+
+
+def mixed_study(tmp, env):
+    """(d) the mixed study plotted with warnings as errors and nothing on stderr; (a) every
+    figure's title names its parameters; axis labels are symbols, never config keys; (e) the
+    Wagner run's figures have no bottom; deep water pairs the Wagner run with its match only."""
+    path, r = simulate(tmp, "mixed", MIXED)
+    if not check(r.returncode == 0, "the mixed study runs" + why(r, r.returncode == 0)):
+        return
+    out = os.path.join(tmp, "mixed_svg")
+    r = subprocess.run(["/usr/bin/python3", "-W", "error", PLOT, path, "-o", out, "--format", "svg"],
+                       capture_output=True, text=True, timeout=300, env=env)
+    check(r.returncode == 0 and r.stderr == "",
+          f"(d) the mixed study plots under -W error with nothing on stderr (exit {r.returncode}: {r.stderr[-400:]!r})")
+    have = sorted(os.listdir(out)) if os.path.isdir(out) else []
+    per = [f"{n}_{k}.svg" for n in ("al_wagner", "gfp_thin", "al_h0_000", "al_h0_001", "al_h0_002")
+           for k in PER_RUN if k != "velocity"]
+    study = ["deep_water.svg", "regime_map_thickness.svg", "peak_strain_thickness.svg",
+             "regime_map_youngs_modulus.svg", "peak_strain_youngs_modulus.svg", "regime_map_velocity-depth.svg",
+             "threshold_entry.svg", "map_regimes.svg"]
+    check(have == sorted(per + study), f"the mixed study: one figure per comparison, suffixed by its axes ({have})")
+    mod = load_plot_module()
+    with h5py.File(path, "r") as f:
+        runs, _ = mod.load_runs(f, path, None)
+    by = {r.name: r for r in runs}
+    bad = []
+    for name in per:
+        run = by[name.rsplit("_", 1)[0]]
+        t = svg_text(os.path.join(out, name))
+        missing = [w for w in title_words(run) if w not in t]
+        if missing:
+            bad.append(f"{name}: {missing}")
+    check(not bad, f"(a) every per-run title names material, h0, R', h' (thin layer), V, flow and modes ({bad[:3]})")
+    fixed = {"regime_map_thickness.svg": ["h0 varies", "fixed: aluminium", "h' = 40 mm", "V = 4 m/s",
+                                          "N = 15 modes", "thin layer"],
+             "peak_strain_thickness.svg": ["h0 varies", "fixed: aluminium", "h' = 40 mm"],
+             "regime_map_youngs_modulus.svg": ["E varies", "fixed: h0 = 5 mm", "gfp", "aluminium"],
+             "regime_map_velocity-depth.svg": ["V and h' vary", "fixed: aluminium, h0 = 5 mm", "R' = 500 mm"],
+             "deep_water.svg": ["fixed: aluminium, h0 = 5 mm", "V = 4 m/s", "Wagner al_wagner"],
+             "map_regimes.svg": ["V, h' vary; fixed: aluminium, h0 = 5 mm", "thin layer"],
+             "threshold_entry.svg": ["V varies; fixed: aluminium, h0 = 5 mm", "h' = 40 mm"]}
+    bad = [f"{n}: {[w for w in ws if w not in svg_text(os.path.join(out, n))]}" for n, ws in fixed.items()
+           if not all(w in svg_text(os.path.join(out, n)) for w in ws)]
+    check(not bad, f"(a) every study and map title says what varies and what is held fixed ({bad})")
+    labels = {"map_regimes.svg": ["V [m/s]", "h' [mm]"], "regime_map_velocity-depth.svg": ["V [m/s]", "h' [mm]"],
+              "regime_map_thickness.svg": ["h0 [mm]"], "regime_map_youngs_modulus.svg": ["E [GPa]"],
+              "threshold_entry.svg": ["V [m/s]"], "deep_water.svg": ["h' [mm]"]}
+    bad = [n for n, ws in labels.items() if not all(w in svg_text(os.path.join(out, n)) for w in ws)]
+    keys = [n for n in have if re.search(r"\b(shell|water|impact|model)\.[a-z_]+", svg_text(os.path.join(out, n)))]
+    check(not bad and not keys, f"axis labels are symbols with units, no config key anywhere ({bad}, {keys})")
+    wag = [n for n in ("al_wagner_centre.svg", "al_wagner_shape.svg") if "bottom" in svg_text(os.path.join(out, n))]
+    thin = [n for n in ("gfp_thin_centre.svg", "gfp_thin_shape.svg") if "bottom" not in svg_text(os.path.join(out, n))]
+    check(not wag and not thin, f"(e) the Wagner run's centre and shape have no bottom, the thin layer's do ({wag}, {thin})")
+    sets = [([w.name for w in ws], [t.name for t in ts]) for ws, ts in mod.deep_water_sets(runs)]
+    check(sets == [(["al_wagner"], ["al_h0_001"])],
+          f"deep water pairs the Wagner run with the one thin-layer run alike in all but h' ({sets})")
+
+    # (e) in the figures' data: no line at -h' in the Wagner run's centre and shape figures
+    dmod, figs = drawing_module()
+    with h5py.File(path, "r") as f:
+        two, _ = dmod.load_runs(f, path, ["al_wagner", "gfp_thin"])
+    for run in two:
+        dmod.fig_centre(run, tmp, [])
+        dmod.fig_shape(run, tmp, [])
+    flat = {}
+    for stem, fig in figs.items():
+        run = by[stem.rsplit("_", 1)[0]]
+        h = -run.params["depth"] * 1e3
+        flat[stem] = any(np.allclose(l.get_ydata(), h) for ax in fig.axes for l in ax.lines if len(l.get_ydata()))
+    check(flat == {"al_wagner_centre": False, "al_wagner_shape": False, "gfp_thin_centre": True,
+                   "gfp_thin_shape": True}, f"(e) a line at -h' in the thin layer's figures only ({flat})")
+    # (a) in the figure objects: each title of the mixed runs' figures names the run's parameters
+    bad = [s for s, fig in figs.items()
+           if not all(x in fig.axes[0].get_title() for x in title_words(by[s.rsplit("_", 1)[0]]))]
+    check(not bad, f"(a) the titles in the figure objects name the parameters ({bad})")
+
+
+def grouping_study(tmp, env):
+    """(b) two materials and two mode counts, each a thickness sweep: the comparisons and the
+    lines of the peak-strain figures never join runs that differ in more than the plotted axes."""
+    path, r = simulate(tmp, "groups", GROUPS)
+    if not check(r.returncode == 0, "the two-material, two-mode study runs" + why(r, r.returncode == 0)):
+        return
+    mod, figs = drawing_module()
+    with h5py.File(path, "r") as f:
+        runs, _ = mod.load_runs(f, path, None)
+    groups = mod.comparisons(runs)
+    got = sorted((c.name, sorted(r.name for r in c.runs)) for c in groups)
+    al4, gfp4, al6 = ([f"{s}_00{i}" for i in range(3)] for s in ("al4", "gfp4", "al6"))
+    want = sorted([("thickness-modes", sorted(al4 + al6)), ("thickness-youngs_modulus", sorted(al4 + gfp4))])
+    check(got == want, f"(b) the comparisons: h0 and the material, h0 and the modes ({got})")
+    # the physical parameters, listed here (not taken from tools/plot); a material sets four
+    material = {"material", "youngs_modulus", "poisson_ratio", "shell_density"}
+    physical = ["thickness", "depth", "velocity", "radius", "modes", "water_density"] + sorted(material - {"material"})
+    wrong = []
+    for c in groups:
+        allowed = set(c.keys())
+        if allowed & material:
+            allowed |= material
+        for a, b in itertools.combinations(c.runs, 2):
+            differ = {k for k in physical if not np.isclose(a.params[k], b.params[k], rtol=1e-12, atol=0)}
+            differ |= {"material"} if a.material != b.material else set()
+            if not differ <= allowed or a.flow != b.flow or a.structure != b.structure:
+                wrong.append((c.name, a.name, b.name, sorted(differ)))
+    check(not wrong and all(len(c.axes) <= 2 for c in groups),
+          f"(b) within each comparison runs differ only in its axes ({wrong[:3]})")
+    written = []
+    mod.study_figures(runs, tmp, written)
+    check(sorted(written) == sorted(f"{k}_{c}" for k in ("regime_map", "peak_strain")
+                                    for c in ("thickness-modes", "thickness-youngs_modulus")),
+          f"(b) one regime map and one peak-strain figure per comparison, suffixed ({sorted(written)})")
+    peak = {r.name: mod.peak_inner(r)[0] for r in runs}
+    bad, lines = [], 0
+    for stem, fig in figs.items():
+        if not stem.startswith("peak_strain"):
+            continue
+        for line in fig.axes[0].lines:
+            if line.get_label().startswith("_"):
+                continue  # the zero line
+            pts = list(zip(line.get_xdata(), line.get_ydata()))
+            on = [r for r in runs
+                  if any(np.isclose(x, r.params["thickness"] * 1e3) and np.isclose(y, peak[r.name]) for x, y in pts)]
+            lines += 1
+            same = len({(r.material, r.params["modes"]) for r in on}) == 1
+            if len(on) != len(pts) or len(pts) != 3 or not same:
+                bad.append(f"{stem}: line {line.get_label()!r} joins {[r.name for r in on]}")
+            elif on[0].material not in line.get_label() and \
+                    f"N = {on[0].params['modes']:g} modes" not in line.get_label():
+                bad.append(f"{stem}: line {line.get_label()!r} does not name its runs' set")
+    check(not bad and lines == 4, f"(b) each line of h0 joins one material's or one mode count's sweep, "
+                                  f"named in the legend ({lines} lines; {bad[:3]})")
+
+
+def formats(sweep, tmp, env):
+    """(c) --format svg and pdf write files of that type; --dpi sets the png's pixels (the
+    figure's size in inches is fixed: 6.3 in wide)."""
+    for fmt, magic in (("svg", b"<svg"), ("pdf", b"%PDF-")):
+        out = os.path.join(tmp, f"fmt_{fmt}")
+        r = plot(sweep, "-o", out, "--per-run", "h0_000", "--format", fmt, env=env)
+        have = sorted(os.listdir(out)) if os.path.isdir(out) else []
+        heads = []
+        for n in have:
+            with open(os.path.join(out, n), "rb") as f:
+                heads.append(f.read(400))
+        ok = r.returncode == 0 and len(have) == 8 and all(n.endswith("." + fmt) for n in have) and \
+            all(magic in h for h in heads) and {os.path.basename(l) for l in r.stdout.split()} == set(have)
+        check(ok, f"(c) --format {fmt}: {len(have)} files, each a {fmt} file, listed" + why(r, ok))
+    widths = {}
+    for dpi in (None, "80", "300"):
+        out = os.path.join(tmp, f"dpi_{dpi}")
+        r = plot(sweep, "-o", out, "--per-run", "h0_000", *(["--dpi", dpi] if dpi else []), env=env)
+        p = os.path.join(out, "h0_000_strain.png")
+        if r.returncode == 0 and os.path.exists(p):
+            with open(p, "rb") as f:
+                widths[dpi] = struct.unpack(">II", f.read(24)[16:24])
+    check(widths == {None: (945, 645), "80": (504, 344), "300": (1890, 1290)},
+          f"(c) --dpi: 6.3 x 4.3 in at 150 dpi by default, at 80 and 300 when asked ({widths})")
+    for args in (["--dpi", "0"], ["--dpi", "x"], ["--format", "jpg"]):
+        r = plot(sweep, "-o", os.path.join(tmp, "nope_figs"), *args, env=env)
+        ok = r.returncode == 1 and r.stderr.strip().splitlines()[-1].startswith("plot: ") and not r.stdout.strip()
+        check(ok, f"{' '.join(args)}: exit 1, 'plot: ...' on stderr" + why(r, ok))
 
 
 def info_verdict(path):
@@ -342,8 +597,8 @@ def main():
                            [f"h0_00{i}_{k}.png" for i in range(3) for k in PER_RUN] + ["peak_strain.png"],
                            "runs without series")
 
-        # Thin layers of three depths beside Wagner's deep water: deep_water.png, and the study
-        # figures of the thin-layer runs (the Wagner run has no depth to place it at).
+        # Thin layers of three depths beside two runs of Wagner's deep water: deep_water.png, and
+        # the study figures of the thin-layer runs (a Wagner run has no depth to place it at).
         deep, r = simulate(tmp, "deep", DEEP)
         if check(r.returncode == 0, "the deep-water study runs" + why(r, r.returncode == 0)):
             out = os.path.join(tmp, "deep_figs")
@@ -352,8 +607,17 @@ def main():
             mod = load_plot_module()
             with h5py.File(deep, "r") as f:
                 runs, _ = mod.load_runs(f, deep, None)
-            check(sorted(r.flow for r in runs) == ["thin_layer"] * 3 + ["wagner"],
+            check(sorted(r.flow for r in runs) == ["thin_layer"] * 3 + ["wagner"] * 2,
                   "the runs' flow is read from parameters@flow")
+            # two Wagner runs alike (Wagner's flow has no depth): one figure, each run named
+            out = os.path.join(tmp, "deep_svg")
+            r = plot(deep, "-o", out, "--per-run", "--format", "svg", env=env)
+            t = svg_text(os.path.join(out, "deep_water.svg"))
+            named = [w for w in ("Wagner wagner, 0°", "Wagner wagner2, 0°", "thin layer, 0°", "Wagner wagner, 20°",
+                                 "Wagner wagner2, 20°", "thin layer, 20°") if w not in t]
+            check(r.returncode == 0 and not named and sorted(os.listdir(out)) ==
+                  ["deep_water.svg", "peak_strain.svg", "regime_map.svg"],
+                  f"two Wagner runs beside a depth sweep: one deep-water figure naming every curve (missing {named})")
 
         # A rigid run (no strains) beside a run that fails at its start (one sample).
         rigid, r = simulate(tmp, "rigid", RIGID)
@@ -404,6 +668,11 @@ def main():
             mod.map_geometry(mp)
             check(mp.axis_levels == [1, 1] and mp.axis_log == [False, False],
                   f"the figure finds each axis's levels and spacing from the points ({mp.axis_levels})")
+
+        mixed_study(tmp, env)
+        grouping_study(tmp, env)
+        if os.path.exists(sweep):
+            formats(sweep, tmp, env)
 
         # Errors: "plot: ..." on stderr, exit 1, nothing written.
         text_file = write(tmp, "notes.txt", "not a results file\n")
