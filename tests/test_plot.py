@@ -318,7 +318,8 @@ def mixed_study(tmp, env):
     check(not bad and not keys, f"axis labels are symbols with units, no config key anywhere ({bad}, {keys})")
     wag = [n for n in ("al_wagner_centre.svg", "al_wagner_shape.svg") if "bottom" in svg_text(os.path.join(out, n))]
     thin = [n for n in ("gfp_thin_centre.svg", "gfp_thin_shape.svg") if "bottom" not in svg_text(os.path.join(out, n))]
-    check(not wag and not thin, f"(e) the Wagner run's centre and shape have no bottom, the thin layer's do ({wag}, {thin})")
+    check(not wag and not thin,
+          f"(e) the Wagner run's centre and shape have no bottom, the thin layer's do ({wag}, {thin})")
     sets = [([w.name for w in ws], [t.name for t in ts]) for ws, ts in mod.deep_water_sets(runs)]
     check(sets == [(["al_wagner"], ["al_h0_001"])],
           f"deep water pairs the Wagner run with the one thin-layer run alike in all but h' ({sets})")
