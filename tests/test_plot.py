@@ -342,6 +342,19 @@ def mixed_study(tmp, env):
     bad = [s for s, fig in figs.items()
            if not all(x in fig.axes[0].get_title() for x in title_words(by[s.rsplit("_", 1)[0]]))]
     check(not bad, f"(a) the titles in the figure objects name the parameters ({bad})")
+    # a map figure hatches exactly the points whose runs carry a validity hint, and says so
+    with h5py.File(path, "r") as f:
+        maps, _ = dmod.load_maps(f, path)
+        every, _ = dmod.load_runs(f, path, None)
+    grid = [m for m in maps if m.name == "regimes"][0]
+    dmod.fig_map(grid, {r.name: r for r in every}, tmp, [])
+    fig = figs["map_regimes"]
+    hatched = sum(1 for ax in fig.axes for p in ax.patches if p.get_hatch())
+    want = sum(1 for h in grid.hints if h)
+    words = " ".join(texts(fig))
+    check(grid.hints is not None and want > 0 and hatched == want and
+          f"validity hints at {want} of {len(grid.hints)} points" in words,
+          f"the map hatches its {want} points with validity hints ({hatched} hatched) and its note counts them")
 
 
 def grouping_study(tmp, env):

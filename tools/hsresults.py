@@ -121,6 +121,8 @@ class MapGroup:
         self.regime = [text(v) for v in p["regime"][()]]
         self.run = [text(v) for v in p["run"][()]]
         self.ovalisation = p["ovalisation"][()]
+        # each point's validity hints (space-separated names; None in a file from before them)
+        self.hints = [text(v) for v in p["hints"][()]] if "hints" in p else None
         self.level = p["level"][()] if "level" in p else None
         self.thresholds = None
         if "thresholds" in g:
