@@ -51,6 +51,28 @@ def groups(path):
     return out
 
 
+def docs_example(out, d):
+    """The lines of docs/output.md's "From Python", as a reader would paste them, on this file."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, "..", "docs", "output.md")) as f:
+        text = f.read()
+    part = text.split("## From Python", 1)[1]
+    lines = []
+    for line in part.splitlines()[1:]:
+        if line.startswith("## "):
+            break
+        if line.startswith("    "):
+            lines.append(line[4:])
+        elif lines:
+            break
+    code = "\n".join(lines).replace('"tools"', repr(os.path.join(here, "..", "tools"))).replace('"out.h5"', repr(out))
+    script = write(d, "example.py", code + "\n")
+    r = subprocess.run(["/usr/bin/python3", script], capture_output=True, text=True,
+                       cwd=d)
+    check(r.returncode == 0 and len(lines) == 5 and "gfp" in r.stdout and "wagner" in r.stdout,
+          f"docs/output.md's {len(lines)}-line example runs and prints the table: {r.stderr[-300:]}")
+
+
 def main(exe):
     d = tempfile.mkdtemp(prefix="hs_netcdf_")
     try:
@@ -119,6 +141,22 @@ def main(exe):
         with h5py.File(out, "r") as f:
             a = f["runs/gfp"].attrs["regime"]
             check(isinstance(a, str), f"h5py returns string attributes as str ({type(a).__name__})")
+        # a map's points carry their runs' hints, as info judges them
+        import csv
+        import io
+        rc = run(exe, "info", out, "--format", "csv")
+        by_run = {row["name"]: row["hints"] for row in csv.DictReader(io.StringIO(rc.stdout))}
+        info = run(exe, "info", out)
+        with h5py.File(out, "r") as f:
+            for m in ("grid", "entry"):
+                p = f["maps"][m]["points"]
+                pts = [(r.decode(), h.decode()) for r, h in zip(p["run"][()], p["hints"][()])]
+                check(pts and all(by_run[r] == h for r, h in pts),
+                      f"map {m}: every point's hints are its run's ({len(pts)} points)")
+                n = sum(1 for _, h in pts if h)
+                check(n == 0 or f"validity hints at {n} of {len(pts)} points" in info.stdout,
+                      f"info counts map {m}'s points with hints: {n}")
+        docs_example(out, d)
         if shutil.which("ncdump"):
             nc = subprocess.run(["ncdump", "-h", out], capture_output=True, text=True)
             check(nc.returncode == 0 and "group: runs" in nc.stdout, f"ncdump -h reads the file: {nc.stderr[-200:]}")
