@@ -730,6 +730,11 @@ int hsi_output_copy_run_as(hs_output *o, hid_t src_runs, const char *name, const
     /* a run that cannot be sized fails in H5Ocopy's reading, before anything is written */
     if (src >= 0) H5Ovisit(src, H5_INDEX_NAME, H5_ITER_NATIVE, add_size, &bytes);
     if (src >= 0) H5Gclose(src);
+    /* a damaged run's sizes can be anything: it cannot take more than its whole file */
+    hid_t sf = H5Iget_file_id(src_runs);
+    hsize_t whole = 0;
+    if (sf >= 0 && H5Fget_filesize(sf, &whole) >= 0 && whole > 0 && bytes > whole) bytes = whole;
+    if (sf >= 0) H5Fclose(sf);
     /* an eighth more, as for a commit, for what HDF5 lays out differently (strings included) */
     errno = 0;
     if (hsi_h5_reserve(o->file, bytes + bytes / 8 + META_RESERVE))

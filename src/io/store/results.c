@@ -77,6 +77,10 @@ static long rehearse_open(void *ctx, const char *path)
         h->made = 1;
         const hs_study st = {.path = "", .text = (char *)""};
         if (hs_output_create(h->tmp, &st, NULL, 0, NULL, &h->o, msg, sizeof msg)) h->o = NULL;
+        /* gone from the folder at once: a child that crashes (what the rehearsal is for)
+         * leaves nothing behind, its space freed when it ends */
+        if (h->o) unlink(h->tmp);
+        h->made = h->o == NULL;
     }
     return (long)h->r->n;
 }
