@@ -73,6 +73,34 @@ def docs_example(out, d):
           f"docs/output.md's {len(lines)}-line example runs and prints the table: {r.stderr[-300:]}")
 
 
+def readme_example(exe, d):
+    """The README's table example, on the main job's study: it runs and prints what it shows."""
+    here = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    with open(os.path.join(here, "README.md")) as f:
+        part = f.read().split("## The results as a table", 1)[1]
+    blocks, cur = [], []
+    for line in part.splitlines():
+        if line.startswith("## "):
+            break
+        if line.startswith("    "):
+            cur.append(line[4:])
+        elif cur and line.strip():
+            blocks.append(cur)
+            cur = []
+    if cur:
+        blocks.append(cur)
+    out = os.path.join(d, "default.h5")
+    r = run(exe, "run", os.path.join(here, "config", "default.cfg"), "-o", out, "-q")
+    if not check(r.returncode == 0 and len(blocks) >= 2, f"the main job's study runs ({r.returncode})"):
+        return
+    cmd = "\n".join(blocks[0]).replace('"default.h5"', f'"{out}"')
+    p = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, cwd=here)
+    got = [l.split() for l in p.stdout.splitlines()]
+    want = [l.split() for l in blocks[1]]
+    check(p.returncode == 0 and got == want, f"the README's table example prints what the README shows: {p.stdout!r} "
+          f"{p.stderr[-200:]}")
+
+
 def main(exe):
     d = tempfile.mkdtemp(prefix="hs_netcdf_")
     try:
@@ -157,6 +185,7 @@ def main(exe):
                 check(n == 0 or f"validity hints at {n} of {len(pts)} points" in info.stdout,
                       f"info counts map {m}'s points with hints: {n}")
         docs_example(out, d)
+        readme_example(exe, d)
         if shutil.which("ncdump"):
             nc = subprocess.run(["ncdump", "-h", out], capture_output=True, text=True)
             check(nc.returncode == 0 and "group: runs" in nc.stdout, f"ncdump -h reads the file: {nc.stderr[-200:]}")
