@@ -174,6 +174,15 @@ def main(exe):
         import io
         rc = run(exe, "info", out, "--format", "csv")
         by_run = {row["name"]: row["hints"] for row in csv.DictReader(io.StringIO(rc.stdout))}
+        import pandas
+        df = pandas.read_csv(io.StringIO(rc.stdout), keep_default_na=False, na_values=[""])
+        with h5py.File(out, "r") as f:
+            names = list(f["runs"])
+            h0 = {n: f["runs"][n]["parameters/thickness"][()] * 1e3 for n in names}
+        check(sorted(df["name"]) == sorted(names) and df["thickness_mm"].dtype.kind in "fi" and
+              all(abs(t - h0[n]) <= 1e-12 * h0[n] for n, t in zip(df["name"], df["thickness_mm"])) and
+              "hints" in df.columns,
+              f"pandas.read_csv reads info --format csv: {len(df)} rows, numeric columns, the file's h0")
         info = run(exe, "info", out)
         with h5py.File(out, "r") as f:
             for m in ("grid", "entry"):
