@@ -76,13 +76,14 @@ static double tail_of(const sampled *s)
 /* The steel shell of section 7 at N modes; dt > 0: observed every dt. */
 static int run(int N, double dt, sampled *s, hs_run_result *res, double *peak)
 {
+    *s = (sampled){.N = N, .c = 0.0}; /* amp NULL: the caller frees it whatever happens */
     hs_params p = hs_params_steel_default();
     p.modes = N;
     hs_nondim nd;
     hs_params_nondim(&p, &nd, NULL, 0);
     hs_model *m = NULL;
     if (hs_model_alloc(&nd, NULL, &m, NULL, 0)) return 2;
-    *s = (sampled){.l = hs_model_layout(m), .N = N, .c = 0.0};
+    s->l = hs_model_layout(m);
     s->amp = calloc((size_t)N + 1, sizeof *s->amp);
     double *y = malloc(s->l.size * sizeof *y);
     const double theta = 0.0;
@@ -133,25 +134,17 @@ int main(void)
     ht_check(&t, tail[0] > HS_VALIDITY_MODE_TAIL && tail[3] < HS_VALIDITY_MODE_TAIL,
              "5 modes flagged (%.4g), 40 not (%.4g)", tail[0], tail[3]);
     for (int modes = 1; modes <= 2; modes++) {
-        hs_params p = hs_params_steel_default();
-        p.modes = modes;
-        hs_nondim nd;
-        hs_params_nondim(&p, &nd, NULL, 0);
-        hs_model *m = NULL;
-        if (hs_model_alloc(&nd, NULL, &m, NULL, 0)) return 2;
-        double *y = malloc(hs_model_layout(m).size * sizeof *y);
+        sampled s;
         hs_run_result r;
-        hs_run_options o = hs_run_options_default();
-        o.t_end = 0.5;
-        const int st = y ? hs_run(m, &o, 0.0, NULL, NULL, y, &r) : 2;
+        double pk;
+        const int st = run(modes, 0.0, &s, &r, &pk);
+        free(s.amp);
         if (modes == 1)
             ht_check(&t, st == 0 && isnan(r.peaks.mode_tail) && r.peaks.contact.value > 0.0,
                      "1 mode: no tail (NaN), a contact half-width");
         else
             ht_check(&t, st == 0 && r.peaks.mode_tail == 1.0, "2 modes: the top quarter is mode 2, the tail 1 (%g)",
                      r.peaks.mode_tail);
-        free(y);
-        hs_model_free(m);
     }
     return ht_finish(&t, "validity");
 }

@@ -17,21 +17,6 @@
 
 /* ---- the runs' outcomes ---- */
 
-static double scalar(hid_t g, const char *name)
-{
-    double v = (double)NAN;
-    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    if (d < 0) return v;
-    hid_t sp = H5Dget_space(d);
-    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
-        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
-        v = (double)NAN;
-    if (sp >= 0) H5Sclose(sp);
-    H5Dclose(d);
-    return v;
-}
-
 /* Column `col` of the series `name` (1-D: col 0), malloc'd into *out; its length, 0 if absent. */
 static size_t column(hid_t series, const char *name, hsize_t col, double **out)
 {
@@ -61,30 +46,30 @@ static size_t column(hid_t series, const char *name, hsize_t col, double **out)
     return n;
 }
 
-/* The margin and the ovalisation from the run's peaks group (1; 0 if it has none, as a file
+/* The margin, the ovalisation and the validity hints from the run's peaks group (1; 0 if it has none, as a file
  * written before it). */
-static int read_peaks(hid_t run, double R, hsi_map_outcome *o)
+static int read_peaks(hid_t run, hsi_map_outcome *o)
 {
     if (H5Lexists(run, "peaks", H5P_DEFAULT) <= 0) return 0;
     hid_t g = H5Gopen2(run, "peaks", H5P_DEFAULT);
     if (g < 0) return 0;
-    o->margin = scalar(g, "wetting_margin");
-    o->ovalisation = scalar(g, "modal_a2") / R;
-    const hs_validity v = {scalar(g, "contact_half_width") / R, o->ovalisation, scalar(g, "mode_tail"),
-                           o->regime == HS_REGIME_VALIDITY_LIMIT};
-    o->hints = hs_validity_hints(&v, &o->judged);
+    o->margin = hsi_h5_scalar(g, "wetting_margin");
     H5Gclose(g);
+    const hs_validity v = hsi_run_validity(run, (double)NAN);
+    o->ovalisation = v.ovalisation;
+    o->hints = hs_validity_hints(&v, &o->judged);
     return 1;
 }
 
 static void read_series(hid_t run, hsi_map_outcome *o)
 {
     hid_t p = H5Lexists(run, "parameters", H5P_DEFAULT) > 0 ? H5Gopen2(run, "parameters", H5P_DEFAULT) : -1;
-    const double R = p >= 0 ? scalar(p, "radius") : (double)NAN, V = p >= 0 ? scalar(p, "velocity") : (double)NAN;
-    const double h = p >= 0 ? scalar(p, "depth") : (double)NAN;
+    const double R = p >= 0 ? hsi_h5_scalar(p, "radius") : (double)NAN,
+                 V = p >= 0 ? hsi_h5_scalar(p, "velocity") : (double)NAN;
+    const double h = p >= 0 ? hsi_h5_scalar(p, "depth") : (double)NAN;
     if (p >= 0) H5Gclose(p);
-    o->penetration = scalar(run, "max_penetration") / h;
-    if (read_peaks(run, R, o)) return;
+    o->penetration = hsi_h5_scalar(run, "max_penetration") / h;
+    if (read_peaks(run, o)) return;
     if (H5Lexists(run, "series", H5P_DEFAULT) <= 0) return;
     hid_t s = H5Gopen2(run, "series", H5P_DEFAULT);
     if (s < 0) return;

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -653,6 +654,38 @@ int hsi_h5_attach_all(hid_t g, const char *scale, unsigned dim)
         s = other < 0 || (!other && hsi_h5_attach(g, name, scale, dim));
     }
     return s ? -1 : 0;
+}
+
+double hsi_h5_scalar(hid_t g, const char *name)
+{
+    double v = (double)NAN;
+    if (g < 0 || H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d >= 0 ? H5Dget_space(d) : -1;
+    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
+        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+        v = (double)NAN;
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    return v;
+}
+
+double hsi_h5_last(hid_t g, const char *name)
+{
+    double v = (double)NAN;
+    if (g < 0 || H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d >= 0 ? H5Dget_space(d) : -1;
+    hsize_t n = 0;
+    if (sp >= 0 && H5Sget_simple_extent_ndims(sp) == 1 && H5Sget_simple_extent_dims(sp, &n, NULL) == 1 && n > 0) {
+        const hsize_t off = n - 1, one = 1;
+        hid_t ms = H5Screate_simple(1, &one, NULL);
+        if (H5Sselect_hyperslab(sp, H5S_SELECT_SET, &off, NULL, &one, NULL) < 0 ||
+            H5Dread(d, H5T_NATIVE_DOUBLE, ms, sp, H5P_DEFAULT, &v) < 0)
+            v = (double)NAN;
+        H5Sclose(ms);
+    }
+    if (sp >= 0) H5Sclose(sp);
+    if (d >= 0) H5Dclose(d);
+    return v;
 }
 
 int hsi_h5_ds_double(hid_t loc, const char *name, double v, const char *units)

@@ -109,6 +109,11 @@ int hsi_h5_index_scale(hid_t g, const char *name, size_t n);
 int hsi_h5_attach(hid_t g, const char *ds, const char *scale, unsigned dim);
 int hsi_h5_attach_all(hid_t g, const char *scale, unsigned dim);
 
+/* A dataset of one number as a double, and the last number of a 1-D dataset; NaN where g < 0,
+ * the dataset is absent or not of that shape. */
+double hsi_h5_scalar(hid_t g, const char *name);
+double hsi_h5_last(hid_t g, const char *name);
+
 /* A scalar string dataset, malloc'd into *out. */
 int hsi_h5_read_text(hid_t loc, const char *name, char **out);
 

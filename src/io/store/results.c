@@ -318,20 +318,6 @@ static int read_peaks(hid_t run, hs_results_run *info)
     return s ? -1 : 0;
 }
 
-/* A scalar numeric dataset of g as a double; NaN if absent or not one. */
-static double scalar(hid_t g, const char *name)
-{
-    double v = (double)NAN;
-    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d >= 0 ? H5Dget_space(d) : -1;
-    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
-        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
-        v = (double)NAN;
-    if (sp >= 0) H5Sclose(sp);
-    if (d >= 0) H5Dclose(d);
-    return v;
-}
-
 /* What the run was computed with (info's columns): its parameters and its integrator; a run
  * not yet stored has neither group, and keeps the blanks. */
 static void read_parameters(hid_t run, hs_results_run *info)
@@ -343,11 +329,11 @@ static void read_parameters(hid_t run, hs_results_run *info)
             hsi_h5_read_attr_str(g, "material", info->material, sizeof info->material);
             hsi_h5_read_attr_str(g, "flow", info->flow, sizeof info->flow);
             hsi_h5_read_attr_str(g, "structure", info->structure, sizeof info->structure);
-            info->thickness = scalar(g, "thickness");
-            info->radius = scalar(g, "radius");
-            info->depth = scalar(g, "depth");
-            info->velocity = scalar(g, "velocity");
-            const double m = scalar(g, "modes");
+            info->thickness = hsi_h5_scalar(g, "thickness");
+            info->radius = hsi_h5_scalar(g, "radius");
+            info->depth = hsi_h5_scalar(g, "depth");
+            info->velocity = hsi_h5_scalar(g, "velocity");
+            const double m = hsi_h5_scalar(g, "modes");
             info->modes = isfinite(m) && m >= 0 && m < 1e9 ? (long)m : -1;
             H5Gclose(g);
         }
@@ -362,17 +348,23 @@ static void read_parameters(hid_t run, hs_results_run *info)
 }
 
 /* The validity measures from the run's peaks (absent ones stay NaN) and its end event. */
-static void read_validity(hid_t run, hs_results_run *info)
+hs_validity hsi_run_validity(hid_t run, double c_fallback)
 {
-    hs_validity *v = &info->validity;
-    if (info->end_event != HS_EVENT_COUNT) v->at_validity_limit = info->end_event == HS_EVENT_VALIDITY;
-    if (H5Lexists(run, "peaks", H5P_DEFAULT) <= 0) return;
-    hid_t g = H5Gopen2(run, "peaks", H5P_DEFAULT);
-    if (g < 0) return;
-    v->contact_angle = scalar(g, "contact_half_width") / info->radius;
-    v->ovalisation = scalar(g, "modal_a2") / info->radius;
-    v->mode_tail = scalar(g, "mode_tail");
-    H5Gclose(g);
+    hs_validity v = {(double)NAN, (double)NAN, (double)NAN, -1};
+    char end[64];
+    hs_event_kind kind;
+    if (!hsi_h5_read_attr_str(run, "end_event", end, sizeof end) && !hs_event_parse(end, &kind))
+        v.at_validity_limit = kind == HS_EVENT_VALIDITY;
+    hid_t p = H5Lexists(run, "parameters", H5P_DEFAULT) > 0 ? H5Gopen2(run, "parameters", H5P_DEFAULT) : -1;
+    const double R = hsi_h5_scalar(p, "radius");
+    if (p >= 0) H5Gclose(p);
+    hid_t g = H5Lexists(run, "peaks", H5P_DEFAULT) > 0 ? H5Gopen2(run, "peaks", H5P_DEFAULT) : -1;
+    const double c = hsi_h5_scalar(g, "contact_half_width");
+    v.contact_angle = (isnan(c) ? c_fallback : c) / R;
+    v.ovalisation = hsi_h5_scalar(g, "modal_a2") / R;
+    v.mode_tail = hsi_h5_scalar(g, "mode_tail");
+    if (g >= 0) H5Gclose(g);
+    return v;
 }
 
 static int poisoned(const hs_results *r, size_t i, char *msg, size_t msglen)
@@ -410,7 +402,7 @@ int hs_results_run_read(const hs_results *r, size_t i, hs_results_run *info, cha
     hsi_h5_read_attr_str(run, "message", info->message, sizeof info->message);
     read_parameters(run, info);
     const int s = read_peaks(run, info);
-    if (!s && info->status == HS_RUN_COMPLETED) read_validity(run, info);
+    if (!s && info->status == HS_RUN_COMPLETED) info->validity = hsi_run_validity(run, (double)NAN);
     H5Gclose(run);
     if (s)
         return hs_error(msg, msglen, HS_EINVAL, "%s: run %s is damaged: its strain series cannot be read", r->path,

@@ -34,6 +34,12 @@ int hsi_map_point_of(const char *name, const char *map);
 int hsi_output_prune_map(const char *path, const char *map, const char *const *names, size_t n, int force,
                          size_t *renamed, size_t *kept, size_t *dropped, char *msg, size_t msglen);
 
+/* A completed run's validity measures (validity.h) from its group: the largest c of its peaks
+ * (else c_fallback, m) and its largest |a_2| over parameters/radius, its mode tail, whether its
+ * end_event is the validity limit; NaN (at_validity_limit -1) where the run does not say. The
+ * one reading of them, for info, /study and a map's points. */
+hs_validity hsi_run_validity(hid_t run, double c_fallback);
+
 /* The names of the links of group g in creation order (NULL-terminated, malloc'd; NULL when out
  * of memory or unreadable), freed with hsi_h5_free_names(v, n). */
 char **hsi_output_links(hid_t g, H5_index_t order, size_t *n);

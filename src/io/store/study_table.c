@@ -138,40 +138,6 @@ void hsi_study_free(hsi_study *s)
 
 /* ---- a row from its run group ---- */
 
-/* The scalar dataset `name` of g as a double; NaN if absent or not one. */
-static double scalar(hid_t g, const char *name)
-{
-    double v = (double)NAN;
-    if (g < 0 || H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d >= 0 ? H5Dget_space(d) : -1;
-    if (sp < 0 || H5Sget_simple_extent_npoints(sp) != 1 ||
-        H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
-        v = (double)NAN;
-    if (sp >= 0) H5Sclose(sp);
-    if (d >= 0) H5Dclose(d);
-    return v;
-}
-
-/* The last value of the 1-D dataset `name` of g; NaN if absent, empty or not one. */
-static double last_value(hid_t g, const char *name)
-{
-    double v = (double)NAN;
-    if (g < 0 || H5Lexists(g, name, H5P_DEFAULT) <= 0) return v;
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT), sp = d >= 0 ? H5Dget_space(d) : -1;
-    hsize_t n = 0;
-    if (sp >= 0 && H5Sget_simple_extent_ndims(sp) == 1 && H5Sget_simple_extent_dims(sp, &n, NULL) == 1 && n > 0) {
-        const hsize_t off = n - 1, one = 1;
-        hid_t ms = H5Screate_simple(1, &one, NULL);
-        if (H5Sselect_hyperslab(sp, H5S_SELECT_SET, &off, NULL, &one, NULL) < 0 ||
-            H5Dread(d, H5T_NATIVE_DOUBLE, ms, sp, H5P_DEFAULT, &v) < 0)
-            v = (double)NAN;
-        H5Sclose(ms);
-    }
-    if (sp >= 0) H5Sclose(sp);
-    if (d >= 0) H5Dclose(d);
-    return v;
-}
-
 /* The 1-D dataset `name` of g into v (n values exactly): 0, or -1 when it is not that. */
 static int vector(hid_t g, const char *name, double *v, int n)
 {
@@ -263,15 +229,15 @@ static void row_read(hid_t runs, const char *name, study_row *r)
         hsi_h5_read_attr_str(p, "flow", r->flow, sizeof r->flow);
         hsi_h5_read_attr_str(p, "motion", r->motion, sizeof r->motion);
         hsi_h5_read_attr_str(p, "structure", r->structure, sizeof r->structure);
-        r->youngs_modulus = scalar(p, "youngs_modulus");
-        r->poisson_ratio = scalar(p, "poisson_ratio");
-        r->shell_density = scalar(p, "shell_density");
-        r->water_density = scalar(p, "water_density");
-        r->thickness = scalar(p, "thickness");
-        r->radius = scalar(p, "radius");
-        r->depth = scalar(p, "depth");
-        r->velocity = scalar(p, "velocity");
-        r->modes = scalar(p, "modes");
+        r->youngs_modulus = hsi_h5_scalar(p, "youngs_modulus");
+        r->poisson_ratio = hsi_h5_scalar(p, "poisson_ratio");
+        r->shell_density = hsi_h5_scalar(p, "shell_density");
+        r->water_density = hsi_h5_scalar(p, "water_density");
+        r->thickness = hsi_h5_scalar(p, "thickness");
+        r->radius = hsi_h5_scalar(p, "radius");
+        r->depth = hsi_h5_scalar(p, "depth");
+        r->velocity = hsi_h5_scalar(p, "velocity");
+        r->modes = hsi_h5_scalar(p, "modes");
     }
     hid_t sv = open_group(g, "solver");
     if (sv >= 0) {
@@ -282,13 +248,12 @@ static void row_read(hid_t runs, const char *name, study_row *r)
         /* c at the end: the last sample, else the state's last entry (model.h: c ends every
          * layout), nondimensional in units of h' */
         hid_t se = open_group(g, "series");
-        r->contact_half_width = last_value(se, "contact_half_width");
+        r->contact_half_width = hsi_h5_last(se, "contact_half_width");
         if (se >= 0) H5Gclose(se);
         if (isnan(r->contact_half_width))
-            r->contact_half_width = last_value(g, "final_state") * scalar(p, "length_scale");
-        r->penetration = scalar(g, "max_penetration");
+            r->contact_half_width = hsi_h5_last(g, "final_state") * hsi_h5_scalar(p, "length_scale");
+        r->penetration = hsi_h5_scalar(g, "max_penetration");
         hid_t pk = open_group(g, "peaks");
-        double c_max = (double)NAN;
         if (pk >= 0) {
             const int n = length(pk, "probe_angle", HS_PROBES_MAX);
             if (n > 0 && !vector(pk, "probe_angle", r->probe, n)) {
@@ -296,18 +261,14 @@ static void row_read(hid_t runs, const char *name, study_row *r)
                 probe_peaks(pk, "strain_inner", n, r->strain_inner_peak, r->strain_inner_peak_time);
                 probe_peaks(pk, "strain_outer", n, r->strain_outer_peak, r->strain_outer_peak_time);
             }
-            r->centre_pressure_max = scalar(pk, "centre_pressure");
-            r->force_max = scalar(pk, "force");
-            r->ovalisation_max = scalar(pk, "modal_a2") / r->radius;
-            r->mode_tail = scalar(pk, "mode_tail");
-            c_max = scalar(pk, "contact_half_width");
+            r->centre_pressure_max = hsi_h5_scalar(pk, "centre_pressure");
+            r->force_max = hsi_h5_scalar(pk, "force");
             H5Gclose(pk);
         }
-        r->contact_angle_max = (isnan(c_max) ? r->contact_half_width : c_max) / r->radius;
-        const hs_validity v = {.contact_angle = r->contact_angle_max,
-                               .ovalisation = r->ovalisation_max,
-                               .mode_tail = r->mode_tail,
-                               .at_validity_limit = r->end_event[0] ? strcmp(r->end_event, "validity_limit") == 0 : -1};
+        const hs_validity v = hsi_run_validity(g, r->contact_half_width);
+        r->ovalisation_max = v.ovalisation;
+        r->mode_tail = v.mode_tail;
+        r->contact_angle_max = v.contact_angle;
         unsigned known = 0;
         const unsigned set = hs_validity_hints(&v, &known);
         signed char *flag[HS_HINT_COUNT] = {&r->hint_contact_angle, &r->hint_ovalisation, &r->hint_modes,
