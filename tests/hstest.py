@@ -3,6 +3,7 @@ test program is counted, and scripts/summarize.py adds the counts up), the hydro
 run with its output captured, a config file written into a test folder."""
 import os
 import subprocess
+import time
 
 results = {"passed": 0, "failed": 0}
 
@@ -26,3 +27,16 @@ def write(d, name, text):
     with open(p, "w") as f:
         f.write(text)
     return p
+
+
+def wait_for(proc, marker, limit=300):
+    """Reads proc's stderr line by line until one holds marker (True), it ends or limit seconds
+    pass (False)."""
+    t0 = time.time()
+    while time.time() - t0 < limit:
+        line = proc.stderr.readline()
+        if not line:
+            return False
+        if marker in line:
+            return True
+    return False

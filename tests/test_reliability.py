@@ -59,7 +59,7 @@ import h5py
 
 from h5content import runs_content, same
 import hstest
-from hstest import check, results, write
+from hstest import check, results, wait_for, write
 
 ap = argparse.ArgumentParser()
 ap.add_argument("exe")
@@ -162,17 +162,6 @@ def content_of(path):
 def statuses(path):
     with h5py.File(path, "r") as f:
         return {k: f["runs"][k].attrs["status"] for k in f["runs"]}
-
-
-def wait_for(proc, marker, limit=300):
-    t0 = time.time()
-    while time.time() - t0 < limit:
-        line = proc.stderr.readline()
-        if not line:
-            return False
-        if marker in line:
-            return True
-    return False
 
 
 def scratch_files(d, base):

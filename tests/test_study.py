@@ -11,7 +11,6 @@ import io
 import math
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
@@ -22,7 +21,7 @@ import numpy as np
 import xarray as xr
 
 import hstest
-from hstest import check, results, write
+from hstest import check, results, wait_for, write
 
 EXE = os.path.abspath(sys.argv[1])
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -199,17 +198,6 @@ def table_matches(path, what, engine="h5netcdf"):
                  f"its run group read with h5py ({engine})" + (": " + "; ".join(bad[:4]) if bad else ""))
 
 
-def wait_for(proc, marker, limit=300):
-    t0 = time.time()
-    while time.time() - t0 < limit:
-        line = proc.stderr.readline()
-        if not line:
-            return False
-        if marker in line:
-            return True
-    return False
-
-
 def mixed(d):
     cfg = write(d, "mixed/mixed.cfg", MIXED)
     out = os.path.join(d, "mixed", "mixed.h5")
@@ -356,7 +344,7 @@ def damaged_table(d, cfg, out):
         check(r.returncode == 0, f"info of a file whose /study/{col} is damaged: exit 0, the runs verified "
               + r.stderr.strip()[-200:])
         r = run("run", cfg, "-o", bad, "--resume", "--quiet")
-        check(r.returncode == 0 and "study" in r.stderr, f"--resume of it: the table written again from the runs: "
+        check(r.returncode == 0 and "study" in r.stderr, "--resume of it: the table written again from the runs: "
               + r.stderr.strip()[-240:])
         table_matches(bad, f"... the table made again after /study/{col} was damaged")
 
